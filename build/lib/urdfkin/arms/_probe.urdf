@@ -1,0 +1,1 @@
+<robot name="probe"><link name="a"/></robot>
