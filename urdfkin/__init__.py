@@ -1,1 +1,40 @@
-"""urdfkin."""
+"""urdfkin: screw axes, product-of-exponentials kinematics, Jacobians and IK for arms described in URDF.
+
+    >>> import urdfkin
+    >>> chain = urdfkin.load("pincher")          # a tutorial arm, an example-robot-data robot or a path
+    >>> chain.screw_axes                          # (n, 6) unit twists (ω, v) in the base frame at q = 0
+    >>> chain.fk([0.1, 0.2, 0.3, 0.4])            # (4, 4) T_base_tool
+    >>> chain.jacobian([0.1, 0.2, 0.3, 0.4], "space")   # (6, n), rows (ω; v)
+
+Heavy modules (Pinocchio, yourdfpy) are imported on first use, so ``import urdfkin`` stays cheap.
+"""
+
+from importlib import import_module
+
+from .chain import Chain, Coupling
+from .errors import UrdfkinError
+
+__version__ = "0.1.0"
+
+# public name -> module that defines it (imported lazily)
+_LAZY = {
+    "load": "load",
+    "list_tips": "load",
+    "from_dh": "dh",
+    "LinkChain": "links",
+    "PlanarView": "planar",
+    "is_planar": "planar",
+    "validate": "validate",
+    "analyze": "report",
+    "resolve_robot": "robots",
+}
+
+__all__ = ["Chain", "Coupling", "UrdfkinError", "__version__", *_LAZY]
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        value = getattr(import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'urdfkin' has no attribute {name!r}")

@@ -1,0 +1,98 @@
+"""Text and JSON views of chains and results for the ``urdfkin`` command (no computation here)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import screws
+
+
+def _finite_or_none(values) -> list:
+    """JSON has no inf: unbounded limits are written as null."""
+    return [float(v) if np.isfinite(v) else None for v in np.asarray(values, dtype=float)]
+
+
+def chain_info(chain) -> dict:
+    """The ``info --json`` document: keys robot, base, tip, joint_names, joint_types, screw_axes
+    (rows (ω, v), base frame, q = 0), axis_points, pitches, home, lower, upper (null = unbounded)."""
+    S = chain.screw_axes
+    return {
+        "robot": chain.name,
+        "base": chain.base,
+        "tip": chain.tip,
+        "joint_names": list(chain.joint_names),
+        "joint_types": chain.joint_types,
+        "screw_axes": S.tolist(),
+        "axis_points": [None if np.any(np.isnan(p)) else p.tolist() for p in screws.axis_point(S)],
+        "pitches": _finite_or_none(screws.pitch(S)),
+        "home": chain.home.tolist(),
+        "lower": _finite_or_none(chain.lower),
+        "upper": _finite_or_none(chain.upper),
+    }
+
+
+def _fmt(x: float, width: int = 9) -> str:
+    return f"{x:{width}.4f}" if np.isfinite(x) else f"{'-' if x < 0 else ''}inf".rjust(width)
+
+
+def _matrix(M) -> str:
+    return "\n".join("  " + " ".join(_fmt(v) for v in row) for row in np.asarray(M))
+
+
+def info_text(chain) -> str:
+    lines = [f"robot: {chain.name}", f"chain: {chain.base} -> {chain.tip}, {chain.n} joints, {chain.joint_types}", ""]
+    lines.append(f"{'joint':<24} {'type':<4} {'lower':>9} {'upper':>9}")
+    for name, kind, lo, hi in zip(chain.joint_names, chain.joint_types, chain.lower, chain.upper):
+        lines.append(f"{name:<24} {kind:<4} {_fmt(lo)} {_fmt(hi)}")
+    lines += ["", "screw axes in the base frame at q = 0, ξ = (ω, v):"]
+    lines.append(f"{'factor':<24} {'ωx':>7} {'ωy':>7} {'ωz':>7} {'vx':>9} {'vy':>9} {'vz':>9}   axis point               pitch")
+    points, pitches = screws.axis_point(chain.screw_axes), screws.pitch(chain.screw_axes)
+    for name, s, p, h in zip(chain.factor_names, chain.screw_axes, points, pitches):
+        point = "(prismatic)" if np.any(np.isnan(p)) else "(" + ", ".join(f"{c:.4f}" for c in p) + ")"
+        pitch = "inf" if not np.isfinite(h) else f"{h:.4f}"
+        lines.append(
+            f"{name:<24} " + " ".join(f"{c:7.4f}" for c in s[:3]) + " " + " ".join(f"{c:9.4f}" for c in s[3:])
+            + f"   {point:<24} {pitch}"
+        )
+    lines += ["", f"home pose T_{chain.base}_{chain.tip}(0):", _matrix(chain.home)]
+    return "\n".join(lines)
+
+
+def planar_pose(chain, q):
+    """(x, y, θ) for planar chains, else None."""
+    from .planar import PlanarView, is_planar
+
+    if not is_planar(chain):
+        return None
+    return PlanarView(chain).pose(q)
+
+
+def fk_text(T, planar, deg: bool) -> str:
+    text = "tip pose:\n" + _matrix(T)
+    if planar is not None:
+        theta = np.degrees(planar[2]) if deg else planar[2]
+        text += f"\nplanar (x, y, θ): ({planar[0]:.6f}, {planar[1]:.6f}, {theta:.6f}{'°' if deg else ''})"
+    return text
+
+
+def jacobian_text(chain, J, frame: str) -> str:
+    head = f"{frame} Jacobian, rows (ωx ωy ωz vx vy vz), columns {', '.join(chain.joint_names)}:"
+    return head + "\n" + _matrix(J)
+
+
+def validate_text(data: dict) -> str:
+    keys = [k for k in data if k.endswith("_max_error")]
+    lines = [f"{data.get('robot')} -> {data.get('tip')}: {data.get('samples')} samples"]
+    lines += [f"  {k:<36} {v:.3e}" if isinstance(v, (int, float)) else f"  {k:<36} {v}" for k, v in ((k, data[k]) for k in keys)]
+    lines.append("passed" if data["passed"] else "FAILED")
+    return "\n".join(lines)
+
+
+def bench_text(result: dict) -> str:
+    lines = []
+    machine = result.get("machine", {})
+    if machine:
+        lines.append("machine: " + ", ".join(f"{k} {v}" for k, v in machine.items()))
+    for row in result.get("rows", []):
+        lines.append("  ".join(f"{k}={v}" for k, v in row.items()))
+    return "\n".join(lines)
