@@ -92,3 +92,126 @@ class ChainError(UrdfkinError):
 def nearest_names(name: str, valid: Iterable[str], n: int = 3) -> list[str]:
     """Up to ``n`` names of ``valid`` closest to ``name`` (for 'did you mean' hints)."""
     return difflib.get_close_matches(name, list(valid), n=n, cutoff=0.5)
+
+
+# intake errors
+# Raised by urdfkin.intake, the safe reader in front of every URDF loader.  Read errors name the file
+# and, once parsing has started, the line; structure errors name the file, the element (with its
+# line) and the problem, through UrdfStructureError(source, element, problem).
+
+
+class UrdfSourceError(UrdfReadError):
+    """A read error located in a file: carries ``source`` (the file), ``line`` (or None) and ``problem``."""
+
+    def __init__(self, source: str, problem: str, line: int | None = None):
+        self.source = source
+        self.problem = problem
+        self.line = line
+        where = source if line is None else f"{source}: line {line}"
+        super().__init__(f"{where}: {problem}")
+
+
+class UrdfFileError(UrdfSourceError):
+    """The file is missing, is not a regular file, or cannot be read."""
+
+
+class UrdfTooLargeError(UrdfSourceError):
+    """The file is larger than the ``max_bytes`` limit of the reader."""
+
+
+class UrdfXmlError(UrdfSourceError):
+    """The file is empty or is not well-formed XML (``line`` is where the parser stopped)."""
+
+
+class UrdfUnsafeXmlError(UrdfSourceError):
+    """XML refused for safety: a DOCTYPE with an internal subset or external DTD, entity
+    declarations (billion laughs, external entities), or element nesting/count beyond the limits."""
+
+
+class RootElementError(UrdfStructureError):
+    """The root element is not ``<robot>``, or the robot has no name."""
+
+
+class MissingFieldError(UrdfStructureError):
+    """A required element or attribute is missing (a link or joint name, a joint's <parent>, <mass>...)."""
+
+
+class NoLinksError(UrdfStructureError):
+    """The robot has no <link>."""
+
+
+class DuplicateNameError(UrdfStructureError):
+    """Two links, or two joints, share a name."""
+
+
+class UnknownLinkError(UrdfStructureError):
+    """A joint's parent or child names a link that does not exist."""
+
+
+class UnknownJointTypeError(UrdfStructureError):
+    """A joint type other than revolute, continuous, prismatic, fixed, floating, planar."""
+
+
+class BadNumberError(UrdfStructureError):
+    """A numeric attribute that is not a plain decimal number or has the wrong number of values."""
+
+
+class NonFiniteValueError(BadNumberError):
+    """A numeric attribute that is NaN or infinite (or overflows to infinity)."""
+
+
+class ZeroAxisError(UrdfStructureError):
+    """A revolute, continuous, prismatic or planar joint whose axis is the zero vector."""
+
+
+class MissingLimitError(UrdfStructureError):
+    """A revolute or prismatic joint without <limit> (the URDF spec requires it)."""
+
+
+class InvertedLimitError(UrdfStructureError):
+    """A revolute or prismatic joint whose lower limit is above its upper limit."""
+
+
+class InvalidInertialError(UrdfStructureError):
+    """An <inertial> with a negative mass."""
+
+
+class MultipleParentsError(UrdfStructureError):
+    """A link that is the child of more than one joint."""
+
+
+class MultipleRootsError(UrdfStructureError):
+    """More than one link has no parent joint: the links do not form one tree."""
+
+
+class KinematicLoopError(UrdfStructureError):
+    """The joints form a closed loop (including a joint whose parent is its child)."""
+
+
+class MimicError(UrdfStructureError):
+    """A <mimic> that cannot be honoured: missing or self leader, a joint type that cannot mimic
+    or be mimicked, or a leader that is itself a mimic joint."""
+
+
+class MimicCycleError(MimicError):
+    """Mimic joints that mimic each other in a cycle."""
+
+
+class ModelTooLargeError(UrdfStructureError):
+    """The model exceeds a size limit of the reader (``max_links`` or ``max_depth``)."""
+
+
+class TooManyLinksError(ModelTooLargeError):
+    """More links (or joints) than ``max_links``."""
+
+
+class TreeTooDeepError(ModelTooLargeError):
+    """A link more than ``max_depth`` joints below the root."""
+
+
+class DuplicateElementError(UrdfStructureError):
+    """An element that may appear once appears twice (two <origin> in a joint, two <mass>...)."""
+
+
+class InvalidGeometryError(UrdfStructureError):
+    """A <visual> or <collision> <geometry> that is not exactly one box, cylinder, sphere or mesh."""

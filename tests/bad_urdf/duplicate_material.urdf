@@ -1,0 +1,6 @@
+<?xml version="1.0"?>
+<robot name="arm">
+  <material name="grey"><color rgba="0.5 0.5 0.5 1"/></material>
+  <link name="base"/>
+  <material name="grey"><color rgba="0.6 0.6 0.6 1"/></material>
+</robot>

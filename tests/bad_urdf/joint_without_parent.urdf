@@ -1,0 +1,8 @@
+<?xml version="1.0"?>
+<robot name="arm">
+  <link name="base"/>
+  <link name="upper"/>
+  <joint name="shoulder" type="fixed">
+    <child link="upper"/>
+  </joint>
+</robot>

@@ -1,0 +1,19 @@
+<?xml version="1.0"?>
+<robot name="arm">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="ab" type="revolute">
+    <parent link="a"/>
+    <child link="b"/>
+    <origin xyz="0 0 0.1" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1.5" upper="1.5" effort="10" velocity="2"/>
+  </joint>
+  <joint name="ba" type="revolute">
+    <parent link="b"/>
+    <child link="a"/>
+    <origin xyz="0 0 0.1" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1.5" upper="1.5" effort="10" velocity="2"/>
+  </joint>
+</robot>

@@ -1,0 +1,39 @@
+<?xml version="1.0"?>
+<robot name="arm">
+  <link name="base"/>
+  <link name="a"/>
+  <link name="b"/>
+  <link name="c"/>
+  <link name="d"/>
+  <joint name="j0" type="revolute">
+    <parent link="base"/>
+    <child link="a"/>
+    <origin xyz="0 0 0.1" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1.5" upper="1.5" effort="10" velocity="2"/>
+  </joint>
+  <joint name="j1" type="revolute">
+    <parent link="a"/>
+    <child link="b"/>
+    <origin xyz="0 0 0.1" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1.5" upper="1.5" effort="10" velocity="2"/>
+    <mimic joint="j3"/>
+  </joint>
+  <joint name="j2" type="revolute">
+    <parent link="b"/>
+    <child link="c"/>
+    <origin xyz="0 0 0.1" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1.5" upper="1.5" effort="10" velocity="2"/>
+    <mimic joint="j1"/>
+  </joint>
+  <joint name="j3" type="revolute">
+    <parent link="c"/>
+    <child link="d"/>
+    <origin xyz="0 0 0.1" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1.5" upper="1.5" effort="10" velocity="2"/>
+    <mimic joint="j2"/>
+  </joint>
+</robot>
