@@ -18,13 +18,14 @@ __version__ = "0.1.0"
 
 # public name -> module that defines it (imported lazily)
 _LAZY = {
-    "load": "load",
-    "list_tips": "load",
+    "load": "loading",
+    "list_tips": "loading",
+    "load_robot": "loading",
     "from_dh": "dh",
     "LinkChain": "links",
     "PlanarView": "planar",
     "is_planar": "planar",
-    "validate": "validate",
+    "validate": "validation",
     "analyze": "report",
     "resolve_robot": "robots",
 }

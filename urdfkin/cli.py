@@ -126,7 +126,7 @@ def _joint_values(chain, values, deg: bool) -> np.ndarray:
 
 
 def _load(args):
-    from .load import load
+    from .loading import load
 
     return load(args.robot, tip=args.tip, base=args.base)
 
@@ -137,7 +137,7 @@ def _print_json(obj) -> None:
 
 def cmd_info(args) -> int:
     if args.list_tips:
-        from .load import list_tips
+        from .loading import list_tips
 
         tips = list_tips(args.robot)
         _print_json({"robot": args.robot, "tips": tips}) if args.json else print("\n".join(tips))
@@ -174,7 +174,7 @@ def cmd_jacobian(args) -> int:
 
 
 def cmd_validate(args) -> int:
-    from .validate import validate
+    from .validation import validate
 
     if args.samples < 1:
         raise UsageError("--samples must be at least 1")

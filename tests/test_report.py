@@ -1,0 +1,80 @@
+"""analyze(): the Markdown + JSON report of a chain."""
+
+import json
+
+import numpy as np
+import pytest
+
+import urdfkin
+from urdfkin.report import analyze, manipulability
+
+PINCHER_LENGTH = 0.275  # m, joint 2 to the tool at rest (errata: 27.5 cm)
+
+
+@pytest.fixture(scope="module")
+def pincher_report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("report")
+    messages = []
+    report = analyze("pincher", out_dir=out, samples=300, validation_samples=10, seed=1, progress=messages.append)
+    return out, report, messages
+
+
+def test_files_are_written_and_json_matches(pincher_report):
+    out, report, _ = pincher_report
+    assert sorted(p.name for p in out.iterdir()) == ["report.json", "report.md"]
+    data = json.loads((out / "report.json").read_text())
+    assert data == report
+    assert report["files"] == [str(out / "report.md"), str(out / "report.json")]
+    md = (out / "report.md").read_text()
+    for heading in ("## Joints", "## Screw axes", "## Home pose", "## Validation", "## Manipulability", "## Sampled workspace"):
+        assert heading in md
+
+
+def test_report_content(pincher_report):
+    _, r, messages = pincher_report
+    chain = urdfkin.load("pincher")
+    assert (r["robot"], r["base"], r["tip"], r["n"]) == ("pincher", "base_link", "tool", 4)
+    assert [j["name"] for j in r["joints"]] == chain.joint_names
+    np.testing.assert_allclose([s["omega"] + s["v"] for s in r["screw_axes"]], chain.screw_axes)
+    # joint 3 is about x through (0, 0, 0.105): axis point and pitch 0, by the errata
+    np.testing.assert_allclose(r["screw_axes"][2]["axis_point"], [0, 0, 0.105], atol=1e-12)
+    assert r["screw_axes"][2]["pitch"] == pytest.approx(0.0, abs=1e-12)
+    np.testing.assert_allclose(r["home"], chain.home)
+    assert r["validation"]["passed"] is True
+    assert any("sampled 300/300" in m for m in messages) and any("validating" in m for m in messages)
+
+
+def test_home_of_the_pincher_is_singular(pincher_report):
+    """At rest the arm points straight up: joints 2-4 are parallel, J has rank 3 < 4."""
+    _, r, _ = pincher_report
+    home = r["manipulability"]["home"]
+    assert home["yoshikawa"] == 0.0 and home["condition"] is None  # inf is written as null
+    sampled = r["manipulability"]["sampled"]
+    assert 0 < sampled["yoshikawa"]["median"] <= sampled["yoshikawa"]["max"]
+
+
+def test_workspace_within_reach(pincher_report):
+    _, r, _ = pincher_report
+    w = r["workspace"]
+    assert 0.2 < w["max_reach"] <= PINCHER_LENGTH + 1e-12
+    assert all(lo < hi for lo, hi in zip(w["min"], w["max"]))
+
+
+def test_manipulability_is_yoshikawa():
+    rng = np.random.default_rng(0)
+    J7 = rng.normal(size=(6, 7))
+    w, c = manipulability(J7)
+    assert w == pytest.approx(np.sqrt(np.linalg.det(J7 @ J7.T)))
+    s = np.linalg.svd(J7, compute_uv=False)
+    assert c == pytest.approx(s[0] / s[-1])
+    J4 = rng.normal(size=(6, 4))
+    assert manipulability(J4)[0] == pytest.approx(np.sqrt(np.linalg.det(J4.T @ J4)))
+    singular = np.column_stack([J4[:, :3], J4[:, 0] + J4[:, 1]])
+    w, c = manipulability(singular)
+    assert w == 0.0 and np.isinf(c)
+
+
+def test_report_of_a_robot_with_continuous_joints(tmp_path):
+    r = analyze("kinova", tip="j2s6s200_end_effector", out_dir=tmp_path, samples=50, validation_samples=3)
+    assert r["validation"]["passed"]
+    assert [j["upper"] for j in r["joints"] if j["urdf_type"] == "continuous"] == [None] * 3

@@ -1,0 +1,289 @@
+"""``urdfkin.load``: a robot reference (name or URDF path) → a :class:`Chain` base → tip.
+
+The data path: :func:`urdfkin.robots.resolve_robot` (names → files) → :func:`urdfkin.intake.read_urdf`
+(safe reading and structural checks; Pinocchio never sees a file intake refused) →
+``pin.buildModelFromUrdf`` (no meshes, no geometry) → :mod:`urdfkin.convert` (plan the path, read the
+screw axes) → :class:`UrdfChain`.
+
+Defaults:
+- base: the URDF root link; when the path from the root to the tip starts with floating or planar
+  joints (before any 1-dof joint), the chain starts at the child link of the last of them (a floating
+  base is no part of a chain).
+- tip: the robot's only leaf; for the tutorial arms (kind ``"tutorial"``) the link ``tool``;
+  otherwise a robot with several leaves is refused with :class:`AmbiguousTipError` listing them.
+- ``ignore_broken_mimic``: ``None`` = True for example-robot-data robots (a ``<mimic>`` whose leader
+  does not exist is ignored, as Pinocchio does), False for files and tutorial arms.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from . import convert
+from .chain import Chain
+from .errors import AmbiguousTipError, InvalidInputError, UrdfReadError
+from .intake import ONE_DOF_TYPES, UrdfDocument, read_urdf
+from .robots import KIND_EXAMPLE_ROBOT_DATA, KIND_TUTORIAL, RobotSource, resolve_robot
+
+TUTORIAL_DEFAULT_TIP = "tool"
+"""The tip of the tutorial arms when none is given (their gripper branches are other leaves)."""
+
+# Half-width of the box from which validation draws free-flyer and planar translations (meters).
+RANDOM_TRANSLATION = 1.0
+
+
+class UrdfChain(Chain):
+    """A :class:`Chain` read from a URDF; remembers where it came from so it can be validated.
+
+    Extra attributes: ``source`` (:class:`~urdfkin.robots.RobotSource`), ``locked`` (joint → value
+    held fixed), ``ignore_broken_mimic`` (how the file was read).
+    """
+
+    source: RobotSource
+    locked: dict
+    ignore_broken_mimic: bool
+
+
+@dataclass(eq=False)
+class RobotModel:
+    """An opened robot: its source, URDF document and Pinocchio models, built once for all its chains.
+
+    Attributes:
+        source: where the URDF is.
+        document: intake's reading of the kinematic tree.
+        ignore_broken_mimic: how intake read it.
+        model: Pinocchio model without mimic support and without added root joint (for conversion).
+        check_model: Pinocchio model for validation: with mimic support when Pinocchio can build it,
+            and a free-flyer root joint when the example-robot-data loader adds one.
+        check_mimic: whether ``check_model`` has mimic support; ``check_mimic_problem``: why not.
+        data, check_data: a ``pin.Data`` of each model, reused by every computation on it.
+    """
+
+    source: RobotSource
+    document: UrdfDocument
+    ignore_broken_mimic: bool
+    model: pin.Model
+    check_model: pin.Model
+    check_mimic: bool
+    check_mimic_problem: str | None = None
+
+    def __post_init__(self):
+        # pin.Data of each model, made once: createData costs ~40 ms on a 100-joint robot
+        self.data = self.model.createData()
+        self.check_data = self.check_model.createData()
+
+    @property
+    def name(self) -> str:
+        return self.source.name
+
+    def leaves(self, base: str | None = None) -> list[str]:
+        """Leaf links below ``base`` (default: the root), depth first, children in file order."""
+        doc = self.document
+        start = doc.root if base is None else convert.resolve_frame(doc, self.name, base)
+        out, todo = [], [start]
+        while todo:
+            link = todo.pop()
+            kids = doc.children[link]
+            if not kids:
+                out.append(link)
+            todo.extend(reversed(kids))
+        return out
+
+    def default_base(self, tip_link: str) -> str:
+        """The root link, moved below any floating/planar joints that precede the first 1-dof joint."""
+        base = self.document.root
+        for j in self.document.path_to(tip_link):
+            if j.type in ONE_DOF_TYPES:
+                break
+            if j.type in convert.MULTI_DOF_TYPES:
+                base = j.child
+        return base
+
+    def default_tip(self, base: str | None = None) -> str:
+        """The only leaf (below ``base``), or ``tool`` for a tutorial arm; AmbiguousTipError otherwise."""
+        leaves = self.leaves(base)
+        if len(leaves) == 1:
+            return leaves[0]
+        if self.source.kind == KIND_TUTORIAL and TUTORIAL_DEFAULT_TIP in leaves:
+            return TUTORIAL_DEFAULT_TIP
+        raise AmbiguousTipError(self.name, leaves)
+
+    def chain(self, tip: str | None = None, base: str | None = None, locked=None) -> "LoadedRobot":
+        """The chain base → tip as a :class:`LoadedRobot` (chain + the Pinocchio mapping)."""
+        doc = self.document
+        tip = self.default_tip(base) if tip is None else tip
+        tip_link = convert.resolve_frame(doc, self.name, tip)
+        base = self.default_base(tip_link) if base is None else base
+        plan = convert.plan_chain(doc, self.name, base, tip, locked)
+        chain = convert.chain_from_model(self.model, plan, doc, chain_class=UrdfChain, data=self.data)
+        chain.source = self.source
+        chain.locked = {name: plan.held[name] for name in dict(locked or {})}
+        chain.ignore_broken_mimic = self.ignore_broken_mimic
+        return LoadedRobot(self, plan, chain)
+
+
+def _default_ignore_broken_mimic(source: RobotSource, flag: bool | None) -> bool:
+    return source.kind == KIND_EXAMPLE_ROBOT_DATA if flag is None else bool(flag)
+
+
+def open_robot(robot, *, ignore_broken_mimic: bool | None = None) -> RobotModel:
+    """Resolve, read (intake first) and build the Pinocchio models of ``robot``.
+
+    Args:
+        robot: a name, a URDF path, a :class:`RobotSource` or an already opened :class:`RobotModel`.
+        ignore_broken_mimic: see the module docstring.
+
+    Raises:
+        UnknownRobotError, UrdfReadError, UrdfStructureError subclasses (from robots and intake);
+        UrdfReadError if Pinocchio cannot build a model of a file intake accepted.
+    """
+    if isinstance(robot, RobotModel):
+        return robot
+    source = robot if isinstance(robot, RobotSource) else resolve_robot(robot)
+    ignore = _default_ignore_broken_mimic(source, ignore_broken_mimic)
+    document = read_urdf(source.urdf_path, ignore_broken_mimic=ignore)  # before Pinocchio sees the file
+    path = os.fspath(source.urdf_path)
+    root_args = (pin.JointModelFreeFlyer(),) if source.free_flyer else ()
+    try:
+        model = pin.buildModelFromUrdf(path)
+        problem = None
+        try:
+            check_model, mimic = pin.buildModelFromUrdf(path, *root_args, mimic=True), True
+        except ValueError as err:  # e.g. "The parent joint of the mimic joint is not in the kinematic tree"
+            check_model, mimic, problem = pin.buildModelFromUrdf(path, *root_args), False, str(err)
+    except (ValueError, RuntimeError) as err:
+        raise UrdfReadError(f"{path}: Pinocchio cannot build a model of it: {err}") from err
+    if not convert.mimic_table(document):
+        problem = None
+    return RobotModel(source, document, ignore, model, check_model, mimic, problem)
+
+
+def list_tips(robot, base: str | None = None, *, ignore_broken_mimic: bool | None = None) -> list[str]:
+    """The candidate tips of ``robot``: the leaf links (below ``base``), depth first in file order."""
+    return open_robot(robot, ignore_broken_mimic=ignore_broken_mimic).leaves(base)
+
+
+def load_robot(robot, tip: str | None = None, *, base: str | None = None, locked=None,
+               ignore_broken_mimic: bool | None = None) -> "LoadedRobot":
+    """Like :func:`load`, returning the :class:`LoadedRobot` (chain, Pinocchio model, q mapping)."""
+    return open_robot(robot, ignore_broken_mimic=ignore_broken_mimic).chain(tip, base, locked)
+
+
+def load(robot, tip: str | None = None, *, base: str | None = None, locked=None,
+         ignore_broken_mimic: bool | None = None) -> UrdfChain:
+    """The chain of ``robot`` from ``base`` to ``tip`` in product-of-exponentials form.
+
+    Args:
+        robot: tutorial arm name (``"pincher"``), example-robot-data name (``"ur5"``) or URDF path.
+        tip: any link or joint name (a joint's frame is its child link's); default: see module docstring.
+        base: a link that is an ancestor of the tip; default: the URDF root link.
+        locked: joint name → value (radians/meters) held fixed and removed from the chain (grippers).
+        ignore_broken_mimic: see module docstring.
+
+    Returns:
+        :class:`UrdfChain` with screw axes (m, 6) (ω, v) in the base frame at q = 0, home T_base_tip,
+        the URDF's joint names and limits (continuous joints unbounded), and the mimic coupling.
+
+    Raises:
+        UnknownRobotError, UrdfReadError, UrdfStructureError (bad robot or file), UnknownFrameError
+        (tip/base/locked name), AmbiguousTipError (several leaves, no tip), ChainError (base is not an
+        ancestor of tip), UnsupportedJointError (floating/planar joint inside the chain).
+    """
+    return load_robot(robot, tip, base=base, locked=locked, ignore_broken_mimic=ignore_broken_mimic).chain
+
+
+@dataclass(eq=False)
+class LoadedRobot:
+    """A chain together with the Pinocchio model it is checked against and the map between their q.
+
+    ``chain.q`` (n,) ↔ ``check_model`` q (nq,): the variables are written into their joints (angles as
+    (cos, sin) for continuous joints), held joints at their values; without Pinocchio mimic support the
+    followers are written as multiplier · q_leader + offset.  Joints off the chain keep the values of a
+    background configuration (neutral by default).
+    """
+
+    robot: RobotModel
+    plan: convert.ChainPlan
+    chain: UrdfChain
+
+    def __post_init__(self):
+        m = self.robot.check_model
+        name = self.robot.name
+        self.base_frame_id = convert.link_frame_id(m, name, self.plan.base)
+        self.tip_frame_id = convert.link_frame_id(m, name, self.plan.tip_link)
+        self._var_ids = [convert.joint_id(m, name, v) for v in self.plan.variables]
+        self._held = [(m.getJointId(j), v) for j, v in self.plan.held.items() if m.existJointName(j)]
+        self._followers = []
+        if not self.robot.check_mimic:
+            for f, (leader, mult, off) in convert.mimic_table(self.robot.document).items():
+                if m.existJointName(f) and m.existJointName(leader):
+                    self._followers.append((m.getJointId(f), m.getJointId(leader), mult, off))
+
+    @property
+    def model(self) -> pin.Model:
+        return self.robot.check_model
+
+    @property
+    def data(self) -> pin.Data:
+        return self.robot.check_data
+
+    def neutral(self) -> np.ndarray:
+        """Pinocchio's neutral configuration of ``model``, (nq,)."""
+        return pin.neutral(self.model)
+
+    def random_background(self, rng: np.random.Generator) -> np.ndarray:
+        """A random configuration (nq,) of every joint of ``model``: 1-dof joints within their limits
+        (±π when unbounded), free flyers and planar joints anywhere in a ±1 m box with any orientation."""
+        m = self.model
+        q = pin.neutral(m)
+        for jid in range(1, m.njoints):
+            jm = m.joints[jid]
+            i, nq, nv = jm.idx_q, jm.nq, jm.nv
+            if nq == 1:
+                lo, hi = m.lowerPositionLimit[i], m.upperPositionLimit[i]
+                q[i] = rng.uniform(lo if np.isfinite(lo) else -np.pi, hi if np.isfinite(hi) else np.pi)
+            elif nq == 2 and nv == 1:
+                a = rng.uniform(-np.pi, np.pi)
+                q[i:i + 2] = np.cos(a), np.sin(a)
+            elif nq == 7 and nv == 6:  # free flyer: x y z, quaternion x y z w
+                quat = rng.normal(size=4)
+                q[i:i + 3] = rng.uniform(-RANDOM_TRANSLATION, RANDOM_TRANSLATION, 3)
+                q[i + 3:i + 7] = quat / np.linalg.norm(quat)
+            elif nq == 4 and nv == 3:  # planar: x y cos sin
+                a = rng.uniform(-np.pi, np.pi)
+                q[i:i + 4] = *rng.uniform(-RANDOM_TRANSLATION, RANDOM_TRANSLATION, 2), np.cos(a), np.sin(a)
+        return q
+
+    def pinocchio_q(self, q, background=None) -> np.ndarray:
+        """Pinocchio configuration(s) of ``model`` for chain configuration(s) q (n,) → (nq,), (N, n) → (N, nq)."""
+        q = self.chain.check_q(q)
+        if q.ndim > 1:
+            return np.stack([self.pinocchio_q(row, background) for row in q.reshape(-1, q.shape[-1])]).reshape(
+                q.shape[:-1] + (self.model.nq,)
+            )
+        m = self.model
+        out = (self.neutral() if background is None else np.array(background, dtype=float)).copy()
+        if out.shape != (m.nq,):
+            raise InvalidInputError(f"background: expected shape ({m.nq},), got {out.shape}")
+        for jid, value in self._held:
+            convert.set_joint_value(m, out, jid, value)
+        for jid, value in zip(self._var_ids, q):
+            convert.set_joint_value(m, out, jid, value)
+        for fid, lid, mult, off in self._followers:
+            convert.set_joint_value(m, out, fid, mult * convert.get_joint_value(m, out, lid) + off)
+        return out
+
+    def velocity_map(self) -> np.ndarray:
+        """G (nv, n) with v_pinocchio = G · q̇_chain: a Pinocchio Jacobian J (6, nv) gives the chain's as J G."""
+        m = self.model
+        G = np.zeros((m.nv, self.chain.n))
+        for k, jid in enumerate(self._var_ids):
+            G[m.joints[jid].idx_v, k] = 1.0
+        for fid, lid, mult, _ in self._followers:
+            if lid in self._var_ids:
+                G[m.joints[fid].idx_v, self._var_ids.index(lid)] += mult
+        return G

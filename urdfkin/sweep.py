@@ -1,0 +1,201 @@
+"""The example-robot-data sweep: every base → leaf chain of every robot, converted and validated.
+
+For each robot of :func:`urdfkin.robots.example_robot_names` the URDF is read once (intake), the
+Pinocchio models are built once (``pin.buildModelFromUrdf``: no meshes, no geometry) and every leaf
+link becomes the tip of one chain from the default base (the root link).  Each chain is compared with
+Pinocchio over a few random configurations and with yourdfpy (:func:`urdfkin.validate.validate`).
+Robots that cannot be read and chains that cannot be converted are recorded with the reason.
+
+    python -m urdfkin.sweep --markdown docs/robots.md      # regenerate the docs table
+    python -m urdfkin.sweep --json                          # the figures as JSON
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from .errors import UrdfkinError
+from .loading import open_robot
+from .robots import example_robot_names, example_robot_unmapped
+from .validation import DEFAULT_TOL, validate
+from .yourdfpy_check import open_urdf
+
+DEFAULT_SWEEP_SAMPLES = 3
+
+
+@dataclass
+class RobotSweep:
+    """The sweep of one robot.
+
+    ``chains``: chains converted and compared; ``passed``: of those, how many agreed within ``tol``;
+    ``worst_error``: largest FK/Jacobian error against Pinocchio over all chains; ``worst_yourdfpy``:
+    largest difference from yourdfpy; ``max_dof``: most joint variables in one chain;
+    ``refused_chains``: tip → reason; ``failed_chains``: tip → worst error for chains over ``tol``;
+    ``reason``: why the whole robot was refused (None if it was read); ``notes``: facts worth knowing.
+    """
+
+    robot: str
+    leaves: int = 0
+    chains: int = 0
+    passed: int = 0
+    max_dof: int = 0
+    worst_error: float = 0.0
+    worst_yourdfpy: float = 0.0
+    seconds: float = 0.0
+    refused_chains: dict[str, str] = field(default_factory=dict)
+    failed_chains: dict[str, float] = field(default_factory=dict)
+    reason: str | None = None
+    notes: list[str] = field(default_factory=list)
+
+
+def sweep_robot(name: str, *, samples: int = DEFAULT_SWEEP_SAMPLES, seed: int = 0, tol: float = DEFAULT_TOL) -> RobotSweep:
+    """Convert and validate every base → leaf chain of the example-robot-data robot ``name``."""
+    start = time.perf_counter()
+    result = RobotSweep(name)
+    try:
+        robot = open_robot(name)
+        urdf = open_urdf(robot.source.urdf_path)
+    except (UrdfkinError, ValueError, RuntimeError, OSError) as err:
+        result.reason = f"{type(err).__name__}: {err}"
+        result.seconds = time.perf_counter() - start
+        return result
+    if robot.document.ignored_mimics:
+        result.notes.append(f"{len(robot.document.ignored_mimics)} `<mimic>` ignored (e.g. "
+                            f"{robot.document.ignored_mimics[0][0]}: {robot.document.ignored_mimics[0][1]})")
+    if robot.check_mimic_problem:
+        result.notes.append(f"compared with Pinocchio without mimic support ({robot.check_mimic_problem})")
+    if robot.source.free_flyer:
+        result.notes.append("free-flyer root")
+    leaves = robot.leaves()
+    result.leaves = len(leaves)
+    for tip in leaves:
+        try:
+            loaded = robot.chain(tip)
+        except UrdfkinError as err:
+            result.refused_chains[tip] = f"{type(err).__name__}: {err}"
+            continue
+        report = validate(loaded, samples=samples, seed=seed, tol=tol, yourdfpy_urdf=urdf)
+        result.chains += 1
+        result.max_dof = max(result.max_dof, report.n)
+        result.worst_error = max(result.worst_error, report.pinocchio_max_error)
+        result.worst_yourdfpy = max(result.worst_yourdfpy, report.yourdfpy_max_error)
+        if report.passed:
+            result.passed += 1
+        else:
+            result.failed_chains[tip] = report.max_error
+    result.seconds = time.perf_counter() - start
+    return result
+
+
+def sweep(names=None, *, samples: int = DEFAULT_SWEEP_SAMPLES, seed: int = 0, tol: float = DEFAULT_TOL,
+          progress=None) -> list[RobotSweep]:
+    """:func:`sweep_robot` for each name (default: every example-robot-data URDF robot), then one
+    refused entry per example-robot-data name that has no URDF (SDF-only loaders)."""
+    names = example_robot_names() if names is None else list(names)
+    results = []
+    for k, name in enumerate(names):
+        if progress is not None:
+            progress(f"[{k + 1}/{len(names)}] {name}")
+        results.append(sweep_robot(name, samples=samples, seed=seed, tol=tol))
+    for name, reason in sorted(example_robot_unmapped().items()):
+        results.append(RobotSweep(name, reason=reason))
+    return results
+
+
+def summary(results: list[RobotSweep]) -> dict:
+    """Totals: robots read, chains, chains passed, worst errors, refused robots and chains, seconds."""
+    read = [r for r in results if r.reason is None]
+    return {
+        "robots": len(results),
+        "robots_read": len(read),
+        "chains": sum(r.chains for r in read),
+        "chains_passed": sum(r.passed for r in read),
+        "chains_refused": sum(len(r.refused_chains) for r in read),
+        "worst_error": max((r.worst_error for r in read), default=0.0),
+        "worst_yourdfpy": max((r.worst_yourdfpy for r in read), default=0.0),
+        "refused_robots": {r.robot: r.reason for r in results if r.reason is not None},
+        "seconds": sum(r.seconds for r in results),
+    }
+
+
+def _fmt(x: float) -> str:
+    return "0" if x == 0 else f"{x:.1e}"
+
+
+def markdown_table(results: list[RobotSweep], *, samples: int, seed: int, tol: float) -> str:
+    """The docs page: totals, one row per robot, refused robots and chains with their reasons."""
+    s = summary(results)
+    lines = [
+        "# example-robot-data sweep",
+        "",
+        "Generated by `python -m urdfkin.sweep --markdown docs/robots.md`; do not edit by hand.",
+        "",
+        f"Every base → leaf chain (base: the URDF root link; tip: each leaf link) of every example-robot-data "
+        f"robot, converted by `urdfkin.load` and compared with Pinocchio (FK, space/body/world-aligned "
+        f"Jacobians) at {samples} random configurations per chain (seed {seed}; every other joint, free flyer "
+        f"included, random too) and with an independent yourdfpy reading. Tolerance {tol:g}.",
+        "",
+        f"**{s['robots_read']} robots read, {s['chains']} chains, {s['chains_passed']} agree within {tol:g}; "
+        f"worst error against Pinocchio {_fmt(s['worst_error'])}, against yourdfpy {_fmt(s['worst_yourdfpy'])}.** "
+        f"{len(s['refused_robots'])} robot(s) and {s['chains_refused']} chain(s) refused (below).",
+        "",
+        "| robot | chains | agree | max dof | worst error (Pinocchio) | worst error (yourdfpy) | notes |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | --- |",
+    ]
+    for r in results:
+        if r.reason is None:
+            notes = "; ".join(r.notes).replace("|", "\\|")
+            lines.append(f"| {r.robot} | {r.chains} | {r.passed} | {r.max_dof} | {_fmt(r.worst_error)} | "
+                         f"{_fmt(r.worst_yourdfpy)} | {notes} |")
+    lines += ["", "## Refused robots", ""]
+    lines += [f"- **{name}**: {reason}" for name, reason in s["refused_robots"].items()] or ["None."]
+    lines += ["", "## Refused or disagreeing chains", ""]
+    rows = [f"- **{r.robot}** → `{tip}`: {why}" for r in results for tip, why in r.refused_chains.items()]
+    rows += [f"- **{r.robot}** → `{tip}`: error {_fmt(err)} over tolerance" for r in results
+             for tip, err in r.failed_chains.items()]
+    lines += rows or ["None."]
+    return "\n".join(lines) + "\n"
+
+
+def _jsonable(x):
+    if isinstance(x, float) and not np.isfinite(x):
+        return None
+    if isinstance(x, dict):
+        return {k: _jsonable(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_jsonable(v) for v in x]
+    return x
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m urdfkin.sweep", description=__doc__.splitlines()[0])
+    parser.add_argument("robots", nargs="*", help="example-robot-data names (default: all)")
+    parser.add_argument("--samples", type=int, default=DEFAULT_SWEEP_SAMPLES)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--tol", type=float, default=DEFAULT_TOL)
+    parser.add_argument("--markdown", metavar="PATH", help="write the Markdown table to PATH")
+    parser.add_argument("--json", action="store_true", help="print the per-robot results as JSON")
+    args = parser.parse_args(argv)
+    results = sweep(args.robots or None, samples=args.samples, seed=args.seed, tol=args.tol,
+                    progress=lambda m: print(m, file=sys.stderr, flush=True))
+    if args.markdown:
+        with open(args.markdown, "w", encoding="utf-8") as f:
+            f.write(markdown_table(results, samples=args.samples, seed=args.seed, tol=args.tol))
+    s = summary(results)
+    if args.json:
+        print(json.dumps(_jsonable({"summary": s, "robots": [asdict(r) for r in results]}), indent=2))
+    else:
+        print(f"{s['robots_read']} robots, {s['chains']} chains, {s['chains_passed']} agree; worst error "
+              f"{s['worst_error']:.2e} (Pinocchio), {s['worst_yourdfpy']:.2e} (yourdfpy); "
+              f"{len(s['refused_robots'])} robots and {s['chains_refused']} chains refused; {s['seconds']:.1f} s")
+    return 0 if s["chains"] == s["chains_passed"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

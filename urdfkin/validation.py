@@ -1,0 +1,185 @@
+"""Cross-validation of a chain against Pinocchio (FK, three Jacobians) and against yourdfpy.
+
+For random chain configurations q within the limits (±π where unbounded), every other joint of the
+robot at a random value too (free-flyer root included, so the base moves in the world), Pinocchio's
+own ``framesForwardKinematics`` and ``computeFrameJacobian`` give the reference:
+
+- FK: T_base_tip = oMf[base]⁻¹ · oMf[tip].
+- space Jacobian (ours, base coordinates) = Ad(oMf[base]⁻¹) · WORLD, rows swapped (v; ω) → (ω; v).
+- body Jacobian = LOCAL (tip coordinates do not depend on the base).
+- world-aligned Jacobian = blockdiag(R_base_world, R_base_world) · LOCAL_WORLD_ALIGNED: the tip
+  origin's velocity and the angular velocity, in base axes.
+
+The chain's joints never move the base (a mimic follower above the base is refused when planning),
+so columns of a Pinocchio Jacobian taken w.r.t. the chain's joints are the chain's.  Columns are
+gathered with the velocity map G (nv, n) of :class:`~urdfkin.loading.LoadedRobot`: with Pinocchio's
+mimic support (``pin.buildModelFromUrdf(..., mimic=True)``) Pinocchio itself sums the mimic joints
+into their leader's column; when Pinocchio cannot build the model with mimic support (e.g.
+example-robot-data's romeo), the followers are written into q and their columns summed with their
+multipliers, and the report says so (``pinocchio_mimic``).  Errors are max absolute differences.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from . import se3
+from .chain import Chain
+from .errors import InvalidInputError
+from .loading import LoadedRobot, UrdfChain, load_robot, open_robot
+from .screws import pin_jacobian_to_ours
+from .yourdfpy_check import YourdfpyCheck, yourdfpy_check
+
+DEFAULT_TOL = 1e-10
+DEFAULT_SAMPLES = 100
+
+
+@dataclass
+class ValidationReport:
+    """Maximum absolute errors of the chain against Pinocchio and yourdfpy (meters, radians, unitless).
+
+    ``pinocchio_mimic``: None if the chain's robot has no mimic joint, else whether Pinocchio was built
+    with mimic support.  ``passed``: every error within ``tol`` and yourdfpy agrees.
+    """
+
+    robot: str
+    base: str
+    tip: str
+    n: int
+    joint_names: list[str]
+    samples: int
+    seed: int
+    tol: float
+    fk_position_max_error: float
+    fk_rotation_max_error: float
+    jacobian_space_max_error: float
+    jacobian_body_max_error: float
+    jacobian_world_aligned_max_error: float
+    yourdfpy_max_error: float
+    yourdfpy_problems: list[str] = field(default_factory=list)
+    pinocchio_mimic: bool | None = None
+    pinocchio_mimic_problem: str | None = None
+
+    @property
+    def fk_max_error(self) -> float:
+        return max(self.fk_position_max_error, self.fk_rotation_max_error)
+
+    @property
+    def pinocchio_max_error(self) -> float:
+        """Worst of the FK and Jacobian errors."""
+        return max(self.fk_max_error, self.jacobian_space_max_error, self.jacobian_body_max_error,
+                   self.jacobian_world_aligned_max_error)
+
+    @property
+    def max_error(self) -> float:
+        return max(self.pinocchio_max_error, self.yourdfpy_max_error)
+
+    @property
+    def passed(self) -> bool:
+        return bool(self.max_error <= self.tol and not self.yourdfpy_problems)
+
+    def to_dict(self) -> dict:
+        """JSON-ready dict: the CLI's keys (robot, tip, samples, fk_max_error, jacobian_*_max_error,
+        yourdfpy_max_error, passed) and the details; a non-finite error becomes None."""
+        d = asdict(self)
+        d["fk_max_error"] = self.fk_max_error
+        d["passed"] = self.passed
+        for k, v in d.items():
+            if isinstance(v, float) and not np.isfinite(v):
+                d[k] = None
+        return d
+
+
+def _as_loaded(robot_or_chain, tip, base, locked) -> LoadedRobot:
+    if isinstance(robot_or_chain, LoadedRobot):
+        return robot_or_chain
+    if isinstance(robot_or_chain, UrdfChain):
+        if tip is not None or base is not None or locked is not None:
+            raise InvalidInputError("validate: tip, base and locked come from the chain; do not pass them with a chain")
+        c = robot_or_chain
+        robot = open_robot(c.source, ignore_broken_mimic=c.ignore_broken_mimic)
+        fresh = robot.chain(c.tip, c.base, c.locked)
+        if fresh.chain.n != c.n:
+            raise InvalidInputError(f"validate: the chain has {c.n} variables, its URDF gives {fresh.chain.n}")
+        return LoadedRobot(robot, fresh.plan, c)  # Pinocchio's mapping, the caller's numbers
+    if isinstance(robot_or_chain, Chain):
+        raise InvalidInputError(
+            "validate: this Chain does not come from a URDF (use urdfkin.load); nothing to compare it with"
+        )
+    return load_robot(robot_or_chain, tip, base=base, locked=locked)
+
+
+def pinocchio_reference(loaded: LoadedRobot, q_pin: np.ndarray) -> dict[str, np.ndarray]:
+    """Pinocchio's T_base_tip (4, 4) and the chain's three Jacobians (6, n), rows (ω; v), at q_pin (nq,)."""
+    model, data = loaded.model, loaded.data
+    G = loaded.velocity_map()
+    pin.framesForwardKinematics(model, data, q_pin)
+    T_world_base = data.oMf[loaded.base_frame_id].homogeneous
+    T_base_world = se3.inverse(T_world_base)
+    T = T_base_world @ data.oMf[loaded.tip_frame_id].homogeneous
+    R = T_base_world[:3, :3]
+    rotate = np.zeros((6, 6))
+    rotate[:3, :3] = rotate[3:, 3:] = R
+
+    def jac(ref):
+        return pin_jacobian_to_ours(pin.computeFrameJacobian(model, data, q_pin, loaded.tip_frame_id, ref) @ G)
+
+    return {
+        "fk": T,
+        "space": se3.adjoint(T_base_world) @ jac(pin.ReferenceFrame.WORLD),
+        "body": jac(pin.ReferenceFrame.LOCAL),
+        "world_aligned": rotate @ jac(pin.ReferenceFrame.LOCAL_WORLD_ALIGNED),
+    }
+
+
+def validate(robot_or_chain, tip: str | None = None, *, base: str | None = None, locked=None,
+             samples: int = DEFAULT_SAMPLES, seed: int = 0, tol: float = DEFAULT_TOL,
+             yourdfpy_urdf=None) -> ValidationReport:
+    """Compare a chain with Pinocchio and yourdfpy over ``samples`` random configurations.
+
+    Args:
+        robot_or_chain: a robot reference (name or path; then ``tip``, ``base``, ``locked`` as in
+            :func:`urdfkin.load`), a chain from :func:`urdfkin.load`, or a :class:`LoadedRobot`.
+        samples: random configurations (≥ 1); the chain's home configuration q = 0 is not among them.
+        seed: seed of the random generator (chain q and the background joints).
+        tol: tolerance for ``passed``.
+        yourdfpy_urdf: an already parsed ``yourdfpy.URDF`` of the same file (saves re-reading it).
+    """
+    if int(samples) < 1:
+        raise InvalidInputError(f"samples: must be at least 1, got {samples}")
+    loaded = _as_loaded(robot_or_chain, tip, base, locked)
+    chain = loaded.chain
+    rng = np.random.default_rng(seed)
+    qs = chain.sample(int(samples), rng)
+    ours = {"fk": chain.fk(qs)}
+    for frame in ("space", "body", "world_aligned"):
+        ours[frame] = chain.jacobian(qs, frame)
+    worst = {k: 0.0 for k in ("position", "rotation", "space", "body", "world_aligned")}
+    for k, q in enumerate(qs):
+        ref = pinocchio_reference(loaded, loaded.pinocchio_q(q, loaded.random_background(rng)))
+        worst["position"] = max(worst["position"], float(np.max(np.abs(ours["fk"][k, :3, 3] - ref["fk"][:3, 3]))))
+        worst["rotation"] = max(worst["rotation"], float(np.max(np.abs(ours["fk"][k, :3, :3] - ref["fk"][:3, :3]))))
+        for frame in ("space", "body", "world_aligned"):
+            diff = np.abs(ours[frame][k] - ref[frame])
+            worst[frame] = max(worst[frame], float(np.max(diff)) if diff.size else 0.0)
+
+    robot = loaded.robot
+    check: YourdfpyCheck = yourdfpy_check(
+        chain, yourdfpy_urdf if yourdfpy_urdf is not None else robot.source.urdf_path,
+        locked=chain.locked,
+        ignore_broken_mimic=robot.ignore_broken_mimic, tol=tol,
+    )
+    has_mimic = any(j.mimic is not None for j in robot.document.joints)
+    return ValidationReport(
+        robot=robot.name, base=chain.base, tip=chain.tip, n=chain.n, joint_names=list(chain.joint_names),
+        samples=int(samples), seed=int(seed), tol=float(tol),
+        fk_position_max_error=worst["position"], fk_rotation_max_error=worst["rotation"],
+        jacobian_space_max_error=worst["space"], jacobian_body_max_error=worst["body"],
+        jacobian_world_aligned_max_error=worst["world_aligned"],
+        yourdfpy_max_error=check.max_error, yourdfpy_problems=list(check.problems),
+        pinocchio_mimic=robot.check_mimic if has_mimic else None,
+        pinocchio_mimic_problem=robot.check_mimic_problem if has_mimic else None,
+    )
