@@ -139,7 +139,7 @@ def cmd_info(args) -> int:
     if args.list_tips:
         from .loading import list_tips
 
-        tips = list_tips(args.robot)
+        tips = list_tips(args.robot, base=args.base)
         _print_json({"robot": args.robot, "tips": tips}) if args.json else print("\n".join(tips))
         return EXIT_OK
     chain = _load(args)

@@ -81,9 +81,15 @@ def jacobian_text(chain, J, frame: str) -> str:
 
 
 def validate_text(data: dict) -> str:
-    keys = [k for k in data if k.endswith("_max_error")]
-    lines = [f"{data.get('robot')} -> {data.get('tip')}: {data.get('samples')} samples"]
-    lines += [f"  {k:<36} {v:.3e}" if isinstance(v, (int, float)) else f"  {k:<36} {v}" for k, v in ((k, data[k]) for k in keys)]
+    lines = [f"{data.get('robot')}: {data.get('base')} -> {data.get('tip')}, {data.get('samples')} samples, tolerance {data.get('tol')}"]
+    for key in ("fk_position_max_error", "fk_rotation_max_error", "jacobian_space_max_error",
+                "jacobian_body_max_error", "jacobian_world_aligned_max_error", "yourdfpy_max_error"):
+        value = data.get(key)
+        lines.append(f"  {key:<36} " + (f"{value:.3e}" if isinstance(value, (int, float)) else str(value)))
+    for problem in data.get("yourdfpy_problems") or []:
+        lines.append(f"  yourdfpy: {problem}")
+    if data.get("pinocchio_mimic") is False:
+        lines.append(f"  note: compared with Pinocchio built without mimic support ({data.get('pinocchio_mimic_problem')})")
     lines.append("passed" if data["passed"] else "FAILED")
     return "\n".join(lines)
 

@@ -1,0 +1,107 @@
+"""The urdfkin command: JSON documents (checked against the tutorial and Pinocchio) and error exits."""
+
+import json
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from urdfkin.cli import main
+from urdfkin.robots import tutorial_urdf_path
+from urdfkin.screws import pin_jacobian_to_ours
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def run_json(capsys, *argv):
+    code, out, err = run(capsys, *argv, "--json")
+    assert code == 0, err
+    return json.loads(out)
+
+
+def pinocchio_tool(name, q):
+    model = pin.buildModelFromUrdf(str(tutorial_urdf_path(name)))
+    data = model.createData()
+    fid = model.getFrameId("tool")
+    qp = np.zeros(model.nq)
+    qp[: len(q)] = q
+    pin.framesForwardKinematics(model, data, qp)
+    return model, data, fid, qp
+
+
+def test_info_json_keys_and_pincher_twists(capsys):
+    info = run_json(capsys, "info", "pincher")
+    for key in ("robot", "base", "tip", "joint_names", "joint_types", "screw_axes", "home", "lower", "upper"):
+        assert key in info
+    assert info["joint_types"] == "RRRR" and info["tip"] == "tool"
+    # §10.5 in meters: ξ̄1 = (0,0,1,0,0,0), ξ̄2 = (1,0,0,0,0,0), ξ̄3 = (1,0,0,0,.105,0), ξ̄4 = (1,0,0,0,.21,0)
+    expected = [[0, 0, 1, 0, 0, 0], [1, 0, 0, 0, 0, 0], [1, 0, 0, 0, 0.105, 0], [1, 0, 0, 0, 0.21, 0]]
+    np.testing.assert_allclose(info["screw_axes"], expected, atol=1e-12)
+    np.testing.assert_allclose(np.array(info["home"])[:3, 3], [0, 0, 0.275], atol=1e-12)
+    np.testing.assert_allclose(info["axis_points"][2], [0, 0, 0.105], atol=1e-12)
+
+
+def test_info_text_runs(capsys):
+    code, out, _ = run(capsys, "info", "pincher")
+    assert code == 0 and "joint4" in out and "screw axes" in out
+
+
+def test_fk_planar_3r_figure_5_1(capsys):
+    doc = run_json(capsys, "fk", "planar_3r", "-30", "-45", "-90", "--deg")
+    np.testing.assert_allclose(doc["planar"][:2], [5.777788, 1.522141], atol=1e-6)
+    assert np.isclose(np.degrees(doc["planar"][2]), -75.0)
+    _, data, fid, _ = pinocchio_tool("planar_3r", np.radians([-30, -45, -90]))
+    np.testing.assert_allclose(doc["pose"], data.oMf[fid].homogeneous, atol=1e-12)
+
+
+def test_fk_pincher_has_no_planar_pose(capsys):
+    doc = run_json(capsys, "fk", "pincher", "-45", "-45", "-45", "0", "--deg")
+    assert "planar" not in doc
+    s = np.sqrt(0.5)
+    reach = (0.21 * np.sin(np.pi / 4) + 0.21 + 0.13) / 2  # §10.5 formula at θ2 = θ3 = −45°, θ4 = 0
+    np.testing.assert_allclose(np.array(doc["pose"])[:3, 3], [reach * s, reach * s, 0.105 * s], atol=1e-12)
+
+
+@pytest.mark.parametrize("frame, ref", [("space", pin.WORLD), ("body", pin.LOCAL), ("world_aligned", pin.LOCAL_WORLD_ALIGNED)])
+def test_jacobian_json_matches_pinocchio(capsys, frame, ref):
+    q = [0.3, -0.4, 0.5, 0.2]
+    doc = run_json(capsys, "jacobian", "pincher", *map(str, q), "--frame", frame)
+    assert doc["frame"] == frame
+    model, data, fid, qp = pinocchio_tool("pincher", q)
+    J = pin_jacobian_to_ours(pin.computeFrameJacobian(model, data, qp, fid, ref))[:, :4]
+    np.testing.assert_allclose(doc["jacobian"], J, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["info", "no_such_robot"], "unknown robot"),
+        (["fk", "pincher", "1", "2"], "4 joint variables"),
+        (["fk", "pincher", "1", "2", "x", "4"], "not a number"),
+        (["fk", "pincher", "nan", "0", "0", "0"], "finite"),
+        (["jacobian", "pincher", "0", "0", "0", "0", "--frame", "WORLD"], "--frame"),
+        (["fk", "pincher", "0", "0", "0", "0", "--tip", "toool"], "toool"),
+        (["info", "/nonexistent/robot.urdf"], "robot.urdf"),
+        (["frobnicate"], "invalid choice"),
+        (["fk"], "required"),
+    ],
+)
+def test_bad_input_exits_2_with_one_line(capsys, argv, fragment):
+    code, out, err = run(capsys, *argv)
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("urdfkin: error: ")
+    assert fragment in lines[0]
+    assert "Traceback" not in err
+
+
+def test_unreadable_file_is_a_clean_error(capsys, tmp_path):
+    bad = tmp_path / "broken.urdf"
+    bad.write_text("<robot name='x'><link name='a'></robot>")
+    code, _, err = run(capsys, "info", str(bad))
+    assert code == 2 and err.startswith("urdfkin: error: ") and "broken.urdf" in err
