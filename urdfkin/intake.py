@@ -50,11 +50,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
 from typing import NamedTuple
-from xml.parsers import expat
 
 import numpy as np
 
 from urdfkin import errors as E
+from urdfkin.xml_safe import Node as _Node, parse_xml as _parse_xml
 
 DEFAULT_MAX_BYTES = 20 * 1024 * 1024
 """Largest file read_urdf reads (bytes); example-robot-data's largest URDF is ~0.2 MB."""
@@ -62,10 +62,6 @@ DEFAULT_MAX_LINKS = 2000
 """Most links (and joints) accepted."""
 DEFAULT_MAX_DEPTH = 1000
 """Most joints between the root and any link; Pinocchio 4.1 segfaults beyond ~4000."""
-MAX_XML_NESTING = 100
-"""Deepest element nesting accepted (URDFs nest ~7 deep)."""
-MAX_XML_ELEMENTS = 1_000_000
-"""Most XML elements accepted (URDFs average ~55 bytes per element)."""
 MIN_AXIS_NORM = 1e-9
 """A joint axis shorter than this counts as the zero vector."""
 
@@ -75,9 +71,6 @@ ONE_DOF_TYPES = frozenset({"revolute", "continuous", "prismatic"})
 AXIS_TYPES = frozenset({"revolute", "continuous", "prismatic", "planar"})
 DEFAULT_AXIS = (1.0, 0.0, 0.0)  # URDF spec default
 
-_ENCODINGS = frozenset({"utf-8", "utf8", "us-ascii", "ascii"})
-_UTF16_BOMS = (b"\xff\xfe", b"\xfe\xff")
-_TOP_LEVEL_KEPT = frozenset({"link", "joint", "material"})
 _DECIMAL = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?", re.ASCII)
 # numeric attributes checked wherever these elements appear under a link or material: name -> size
 _GEOMETRY_NUMBERS = {
@@ -204,87 +197,6 @@ def parse_urdf(data: bytes | str, *, source: str = "<string>", path: Path | None
             raise E.UrdfXmlError(source, f"text is not encodable as UTF-8: {exc.reason}") from None
     root = _parse_xml(data, source, max_links)
     return _Builder(source, max_depth, ignore_broken_mimic).build(root, path)
-
-
-# ----------------------------------------------------------------------------------------- XML
-
-
-class _Node:
-    """An XML element kept for validation: tag, attributes, children, line of its start tag."""
-
-    __slots__ = ("tag", "attrib", "children", "line")
-
-    def __init__(self, tag: str, attrib: dict[str, str], line: int):
-        self.tag, self.attrib, self.children, self.line = tag, attrib, [], line
-
-
-def _parse_xml(data: bytes, source: str, max_links: int) -> _Node:
-    """Parse with expat, refusing DTD features; keep only <robot> and its link/joint/material subtrees."""
-    if not data.strip():
-        raise E.UrdfXmlError(source, "the file is empty, not XML")
-    if data.startswith(_UTF16_BOMS):
-        raise E.UrdfXmlError(source, "UTF-16 text refused: URDF files are UTF-8 (urdfdom reads no other)", 1)
-    parser = expat.ParserCreate()
-    parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
-    stack: list[_Node | None] = []
-    root: list[_Node] = []
-    counts = {"elements": 0, "link": 0, "joint": 0}
-
-    def unsafe(problem: str):
-        raise E.UrdfUnsafeXmlError(source, problem, parser.CurrentLineNumber)
-
-    def doctype(name, system_id, public_id, has_internal_subset):
-        if has_internal_subset or system_id or public_id:
-            what = f"external DTD {system_id or public_id!r}" if (system_id or public_id) else "an internal subset"
-            unsafe(f"DOCTYPE {name!r} with {what} refused (entities and DTDs are not allowed in a URDF)")
-
-    def xml_decl(version, encoding, standalone):
-        if encoding and encoding.lower().replace("_", "-") not in _ENCODINGS:
-            raise E.UrdfXmlError(source, f"encoding {encoding!r} refused: URDF files are UTF-8 "
-                                         "(urdfdom reads no other)", parser.CurrentLineNumber)
-
-    def processing_instruction(target, _data):
-        raise E.UrdfXmlError(source, f"processing instruction <?{target} ...?> refused: urdfdom "
-                                     "(Pinocchio's reader) fails on it", parser.CurrentLineNumber)
-
-    def entity(name, *_):
-        unsafe(f"entity declaration {name!r} refused")
-
-    def start(tag, attrib):
-        counts["elements"] += 1
-        if counts["elements"] > MAX_XML_ELEMENTS:
-            unsafe(f"more than {MAX_XML_ELEMENTS} XML elements")
-        if len(stack) >= MAX_XML_NESTING:
-            unsafe(f"elements nested more than {MAX_XML_NESTING} deep")
-        parent = stack[-1] if stack else None
-        if not stack:
-            node = _Node(tag, attrib, parser.CurrentLineNumber)
-            root.append(node)
-        elif parent is None or (parent is root[0] and tag not in _TOP_LEVEL_KEPT):
-            node = None  # subtree irrelevant to kinematics (gazebo, transmission...): counted, not kept
-        else:
-            node = _Node(tag, attrib, parser.CurrentLineNumber)
-            parent.children.append(node)
-            if parent is root[0] and tag in counts:
-                counts[tag] += 1
-                if counts[tag] > max_links:
-                    raise E.TooManyLinksError(source, f"robot {root[0].attrib.get('name', '')!r}",
-                                              f"more than max_links = {max_links} {tag}s")
-        stack.append(node)
-
-    parser.XmlDeclHandler = xml_decl
-    parser.StartDoctypeDeclHandler = doctype
-    parser.EntityDeclHandler = entity
-    parser.UnparsedEntityDeclHandler = entity
-    parser.ProcessingInstructionHandler = processing_instruction
-    parser.StartElementHandler = start
-    parser.EndElementHandler = lambda tag: stack.pop()
-    try:
-        parser.Parse(data, True)
-    except expat.ExpatError as exc:
-        raise E.UrdfXmlError(source, f"not valid XML: {expat.ErrorString(exc.code)} at column "
-                                     f"{exc.offset}", exc.lineno) from None
-    return root[0]
 
 
 # ----------------------------------------------------------------------------------- structure
