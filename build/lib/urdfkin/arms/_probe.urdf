@@ -1,1 +1,0 @@
-<robot name="probe"><link name="a"/></robot>
