@@ -302,12 +302,14 @@ def chain_from_model(model: pin.Model, plan: ChainPlan, doc: UrdfDocument, chain
     T_base_world = se3.inverse(T_world_base)
     Ad_base_world = se3.adjoint(T_base_world)
 
+    # eigenpy hands a 6×1 matrix over as a 1-D vector: reshape so one-joint models work too
+    J_world = np.asarray(data.J).reshape(6, model.nv)
     axes, link_homes, link_names = [], [], []
     for name in plan.factors:
         jid = joint_id(model, plan.robot, name)
         spec = specs[name]
         _check_joint_model(model, plan, jid, spec.type)
-        column = data.J[:, model.joints[jid].idx_v]  # WORLD, Pinocchio order (v, ω)
+        column = J_world[:, model.joints[jid].idx_v]  # WORLD, Pinocchio order (v, ω)
         xi = Ad_base_world @ pin_to_twist(column)
         axes.append(_checked_axis(plan, name, xi, spec.type))
         link_names.append(spec.child)

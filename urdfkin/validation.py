@@ -125,7 +125,8 @@ def pinocchio_reference(loaded: LoadedRobot, q_pin: np.ndarray) -> dict[str, np.
     rotate[:3, :3] = rotate[3:, 3:] = R
 
     def jac(ref):
-        return pin_jacobian_to_ours(pin.computeFrameJacobian(model, data, q_pin, loaded.tip_frame_id, ref) @ G)
+        J = np.asarray(pin.computeFrameJacobian(model, data, q_pin, loaded.tip_frame_id, ref)).reshape(6, model.nv)
+        return pin_jacobian_to_ours(J @ G)
 
     return {
         "fk": T,
