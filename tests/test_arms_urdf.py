@@ -286,11 +286,15 @@ def test_resolve_file_path(tmp_path):
     assert pin.buildModelFromUrdf(str(src.urdf_path)).nq == 2
 
 
-def test_existing_file_wins_over_names(tmp_path, monkeypatch):
+def test_bare_known_name_wins_over_a_file_of_that_name(tmp_path, monkeypatch):
+    """'pincher' means the tutorial arm even beside a file called pincher; './pincher' is the file."""
     shutil.copy(tutorial_urdf_path("planar_2r"), tmp_path / "pincher")
     monkeypatch.chdir(tmp_path)
-    src = resolve_robot("pincher")
+    assert resolve_robot("pincher").kind == "tutorial"
+    src = resolve_robot("./pincher")
     assert src.kind == "file" and src.urdf_path == (tmp_path / "pincher").resolve()
+    (tmp_path / "myarm").write_text("<robot name='m'><link name='a'/></robot>")
+    assert resolve_robot("myarm").kind == "file"  # not a known name: an existing file is used
 
 
 def test_directory_named_like_a_robot_does_not_shadow_it(tmp_path, monkeypatch):
@@ -299,7 +303,10 @@ def test_directory_named_like_a_robot_does_not_shadow_it(tmp_path, monkeypatch):
     assert resolve_robot("ur5").kind == "example-robot-data"
 
 
-@pytest.mark.parametrize("typo, suggestion", [("pincer", "pincher"), ("planar3r", "planar_3r"), ("ur55", "ur5")])
+@pytest.mark.parametrize(
+    "typo, suggestion",
+    [("pincer", "pincher"), ("planar3r", "planar_3r"), ("ur55", "ur5"), ("PINCHER", "pincher"), ("falcon", "falcon_bravo7_gripper")],
+)
 def test_unknown_name_suggests_the_nearest(typo, suggestion):
     with pytest.raises(UnknownRobotError) as info:
         resolve_robot(typo)
@@ -340,3 +347,12 @@ def test_import_is_light():
         "assert not heavy, heavy"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_special_files_are_named_for_what_they_are(tmp_path):
+    with pytest.raises(UrdfReadError, match="not a regular file"):
+        resolve_robot("/dev/null")
+    link = tmp_path / "dangling.urdf"
+    link.symlink_to(tmp_path / "missing.urdf")
+    with pytest.raises(UrdfReadError, match="broken symbolic link"):
+        resolve_robot(str(link))

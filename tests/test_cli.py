@@ -105,3 +105,46 @@ def test_unreadable_file_is_a_clean_error(capsys, tmp_path):
     bad.write_text("<robot name='x'><link name='a'></robot>")
     code, _, err = run(capsys, "info", str(bad))
     assert code == 2 and err.startswith("urdfkin: error: ") and "broken.urdf" in err
+
+
+def test_joint_values_may_follow_options(capsys):
+    a = run_json(capsys, "fk", "ur5", "--tip", "tool0", "0.1", "-0.2", "0.3", "0", "0", "0")
+    b = run_json(capsys, "fk", "ur5", "0.1", "-0.2", "0.3", "0", "0", "0", "--tip", "tool0")
+    c = run_json(capsys, "fk", "ur5", "--tip", "tool0", "1e-1", "-2e-1", "0.3", "0", "0", "0")
+    np.testing.assert_allclose(a["pose"], b["pose"], atol=0)
+    np.testing.assert_allclose(a["pose"], c["pose"], atol=0)
+
+
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["analyze", "--samples", "0"], "--samples"),
+        (["validate", "pincher", "--seed", "-1"], "--seed"),
+        (["validate", "pincher", "--tol", "nan"], "--tol"),
+        (["info", "pincher", "--list-tips", "--tip", "tool"], "--list-tips"),
+        (["info", "pincher", "stray"], "unrecognized arguments"),
+    ],
+)
+def test_bad_options_exit_2(capsys, argv, fragment):
+    code, _, err = run(capsys, *argv)
+    assert code == 2 and err.startswith("urdfkin: error: ") and fragment in err
+
+
+def test_analyze_out_must_be_a_directory(capsys, tmp_path):
+    target = tmp_path / "afile"
+    target.write_text("")
+    code, _, err = run(capsys, "analyze", "--out", str(target))
+    assert code == 2 and "--out" in err and "not a directory" in err
+
+
+def test_values_outside_limits_are_computed_with_a_note(capsys):
+    code, out, err = run(capsys, "fk", "pincher", "0", "0", "0", "3", "--json")
+    assert code == 0 and json.loads(out)["pose"]
+    assert "joint4 = 3 not in" in err
+
+
+def test_robots_and_version(capsys):
+    code, out, _ = run(capsys, "robots")
+    assert code == 0 and "pincher" in out and "ur5" in out and "panda" in out
+    assert main(["--version"]) == 0
+    assert "urdfkin" in capsys.readouterr().out

@@ -13,9 +13,11 @@ import sys
 import numpy as np
 
 from . import cli_format
+from . import __version__
 from .errors import UrdfkinError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE, what a shell tool killed by `| head` returns
 
 
 class UsageError(Exception):
@@ -25,6 +27,39 @@ class UsageError(Exception):
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, no usage dump: the error contract of the CLI
         raise UsageError(message)
+
+
+JSON_HELP = "print one JSON document instead of text"
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {value}")
+    return value
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (np.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a positive finite number, got {text}")
+    return value
 
 
 def _add_robot(p, optional=False):
@@ -44,36 +79,37 @@ def _add_q(p):
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="urdfkin", description="Screw axes, POE kinematics, Jacobians and IK of robot arms in URDF.")
     parser.add_argument("--debug", action="store_true", help="show tracebacks")
+    parser.add_argument("--version", action="version", version=f"urdfkin {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     p = sub.add_parser("info", help="joints, limits, screw axes and home pose")
     _add_robot(p)
     p.add_argument("--list-tips", action="store_true", help="list the candidate tip frames (leaves) and exit")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help=JSON_HELP)
 
     p = sub.add_parser("fk", help="forward kinematics: the tip pose at q")
     _add_robot(p)
     _add_q(p)
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help=JSON_HELP)
 
     p = sub.add_parser("jacobian", help="manipulator Jacobian at q, rows (ω; v)")
     _add_robot(p)
     _add_q(p)
     p.add_argument("--frame", default="space", help="space (Pinocchio WORLD), body (LOCAL) or world_aligned (LOCAL_WORLD_ALIGNED)")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help=JSON_HELP)
 
     p = sub.add_parser("validate", help="compare FK and Jacobians with Pinocchio and yourdfpy")
     _add_robot(p)
-    p.add_argument("--samples", type=int, default=100)
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--tol", type=float, default=1e-10)
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--samples", type=_positive_int, default=100, help="random configurations within the limits (default 100)")
+    p.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
+    p.add_argument("--tol", type=_positive_float, default=1e-10, help="largest accepted absolute error (default 1e-10)")
+    p.add_argument("--json", action="store_true", help=JSON_HELP)
 
     p = sub.add_parser("analyze", help="write a Markdown + JSON report of a robot (the main job)")
     _add_robot(p, optional=True)
     p.add_argument("--out", default="urdfkin-report", help="output directory (default: ./urdfkin-report/)")
-    p.add_argument("--samples", type=int, default=1000, help="configurations sampled for manipulability and workspace")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--samples", type=_positive_int, default=1000, help="configurations sampled for manipulability and workspace (default 1000)")
+    p.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
 
     p = sub.add_parser("ik", help="inverse kinematics")
     _add_robot(p)
@@ -84,14 +120,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--q0", nargs="+", help="initial guess")
     p.add_argument("--method", default=None, help="solver name (default: closed form where one exists, else lm)")
     p.add_argument("--all", action="store_true", help="all solutions (closed forms)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=_seed, default=0, help="seed of the random restarts (default 0)")
     p.add_argument("--deg", action="store_true", help="angles (q0, planar THETA, printed q) in degrees")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help=JSON_HELP)
+
+    sub.add_parser("robots", help="list the robot names urdfkin knows (tutorial arms, example-robot-data)")
 
     p = sub.add_parser("bench", help="benchmarks against Pinocchio, measured side by side")
     p.add_argument("what", nargs="?", default="all", choices=["all", "fk", "jacobian", "ik"])
     p.add_argument("--robot", default="panda")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help=JSON_HELP)
     return parser
 
 
@@ -122,7 +160,19 @@ def _joint_values(chain, values, deg: bool) -> np.ndarray:
     if deg:
         revolute = np.array([t == "R" for t in chain.joint_types])
         q = np.where(revolute, np.radians(q), q)
+    _note_outside_limits(chain, q)
     return q
+
+
+def _note_outside_limits(chain, q) -> None:
+    """FK and Jacobians are defined outside the limits too; say so on stderr, do not refuse."""
+    outside = [
+        f"{name} = {value:g} not in [{lo:g}, {hi:g}]"
+        for name, value, lo, hi in zip(chain.joint_names, q, chain.lower, chain.upper)
+        if value < lo or value > hi
+    ]
+    if outside:
+        print("urdfkin: note: outside the joint limits: " + "; ".join(outside), file=sys.stderr)
 
 
 def _load(args):
@@ -136,6 +186,8 @@ def _print_json(obj) -> None:
 
 
 def cmd_info(args) -> int:
+    if args.list_tips and args.tip:
+        raise UsageError("--list-tips and --tip exclude each other")
     if args.list_tips:
         from .loading import list_tips
 
@@ -184,13 +236,29 @@ def cmd_validate(args) -> int:
     return EXIT_OK if data["passed"] else EXIT_FAILED
 
 
+def cmd_robots(args) -> int:
+    from .robots import TUTORIAL_ARMS, example_robot_names
+
+    print("tutorial arms: " + ", ".join(TUTORIAL_ARMS))
+    print("example-robot-data: " + ", ".join(example_robot_names()))
+    return EXIT_OK
+
+
 def cmd_analyze(args) -> int:
+    import os
+
     from .report import analyze
+
+    if os.path.exists(args.out) and not os.path.isdir(args.out):
+        raise UsageError(f"--out {args.out}: exists and is not a directory")
 
     def progress(message: str) -> None:
         print(f"urdfkin: {message}", file=sys.stderr, flush=True)
 
-    result = analyze(args.robot, tip=args.tip, base=args.base, out_dir=args.out, samples=args.samples, seed=args.seed, progress=progress)
+    try:
+        result = analyze(args.robot, tip=args.tip, base=args.base, out_dir=args.out, samples=args.samples, seed=args.seed, progress=progress)
+    except OSError as exc:
+        raise UsageError(f"--out {args.out}: cannot write the report: {exc.strerror or exc}") from None
     for path in result.get("files", []):
         print(path)
     return EXIT_OK
@@ -219,19 +287,36 @@ COMMANDS = {
     "analyze": cmd_analyze,
     "ik": cmd_ik,
     "bench": cmd_bench,
+    "robots": cmd_robots,
 }
+
+
+def _parse(argv) -> argparse.Namespace:
+    """Parse ``argv``; joint values may stand anywhere after the command (``fk ur5 --tip tool0 0 0 …``),
+    and negative values in exponent form (``-1e-3``) need no ``--``."""
+    args, extra = build_parser().parse_known_args(argv)
+    if extra:
+        values = [x for x in extra if x != "--"]
+        if hasattr(args, "q") and all(_is_number(x) for x in values):
+            args.q = list(args.q) + values
+        else:
+            raise UsageError(f"unrecognized arguments: {' '.join(extra)}")
+    return args
 
 
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     debug = "--debug" in argv
     try:
-        args = build_parser().parse_args(argv)
+        args = _parse(argv)
         return COMMANDS[args.command](args)
     except SystemExit as exc:  # --help
         return int(exc.code or 0)
+    except BrokenPipeError:  # the reader (e.g. `| head`) stopped reading: not an error of ours
+        _silence_stdout()
+        return EXIT_BROKEN_PIPE
     except (UsageError, UrdfkinError, ValueError, OSError) as exc:
-        if debug:
+        if debug and not isinstance(exc, UsageError):
             raise
         message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         print(f"urdfkin: error: {message}", file=sys.stderr)
@@ -239,6 +324,17 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("urdfkin: error: interrupted", file=sys.stderr)
         return 130
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null so the interpreter's final flush does not fail again."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
 
 
 if __name__ == "__main__":

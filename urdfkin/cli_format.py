@@ -32,7 +32,9 @@ def chain_info(chain) -> dict:
 
 
 def _fmt(x: float, width: int = 9) -> str:
-    return f"{x:{width}.4f}" if np.isfinite(x) else f"{'-' if x < 0 else ''}inf".rjust(width)
+    if not np.isfinite(x):
+        return f"{'-' if x < 0 else ''}inf".rjust(width)
+    return f"{round(float(x), 4) + 0.0:{width}.4f}"  # + 0.0 turns −0.0 into 0.0
 
 
 def _matrix(M) -> str:
@@ -40,7 +42,7 @@ def _matrix(M) -> str:
 
 
 def info_text(chain) -> str:
-    lines = [f"robot: {chain.name}", f"chain: {chain.base} -> {chain.tip}, {chain.n} joints, {chain.joint_types}", ""]
+    lines = [f"robot: {chain.name}", f"chain: {chain.base} -> {chain.tip}, {chain.n} joint{'' if chain.n == 1 else 's'}, {chain.joint_types or '(none)'}", ""]
     lines.append(f"{'joint':<24} {'type':<4} {'lower':>9} {'upper':>9}")
     for name, kind, lo, hi in zip(chain.joint_names, chain.joint_types, chain.lower, chain.upper):
         lines.append(f"{name:<24} {kind:<4} {_fmt(lo)} {_fmt(hi)}")
@@ -48,10 +50,10 @@ def info_text(chain) -> str:
     lines.append(f"{'factor':<24} {'ωx':>7} {'ωy':>7} {'ωz':>7} {'vx':>9} {'vy':>9} {'vz':>9}   axis point               pitch")
     points, pitches = screws.axis_point(chain.screw_axes), screws.pitch(chain.screw_axes)
     for name, s, p, h in zip(chain.factor_names, chain.screw_axes, points, pitches):
-        point = "(prismatic)" if np.any(np.isnan(p)) else "(" + ", ".join(f"{c:.4f}" for c in p) + ")"
+        point = "(prismatic)" if np.any(np.isnan(p)) else "(" + ", ".join(_fmt(c, 0) for c in p) + ")"
         pitch = "inf" if not np.isfinite(h) else f"{h:.4f}"
         lines.append(
-            f"{name:<24} " + " ".join(f"{c:7.4f}" for c in s[:3]) + " " + " ".join(f"{c:9.4f}" for c in s[3:])
+            f"{name:<24} " + " ".join(_fmt(c, 7) for c in s[:3]) + " " + " ".join(_fmt(c) for c in s[3:])
             + f"   {point:<24} {pitch}"
         )
     lines += ["", f"home pose T_{chain.base}_{chain.tip}(0):", _matrix(chain.home)]
@@ -62,7 +64,7 @@ def planar_pose(chain, q):
     """(x, y, θ) for planar chains, else None."""
     from .planar import PlanarView, is_planar
 
-    if not is_planar(chain):
+    if chain.n == 0 or not is_planar(chain):
         return None
     return PlanarView(chain).pose(q)
 

@@ -90,8 +90,16 @@ class ChainError(UrdfkinError):
 
 
 def nearest_names(name: str, valid: Iterable[str], n: int = 3) -> list[str]:
-    """Up to ``n`` names of ``valid`` closest to ``name`` (for 'did you mean' hints)."""
-    return difflib.get_close_matches(name, list(valid), n=n, cutoff=0.5)
+    """Up to ``n`` names of ``valid`` closest to ``name``, ignoring case, then names that start
+    with it (for 'did you mean' hints)."""
+    valid = list(valid)
+    by_lower = {}
+    for v in valid:
+        by_lower.setdefault(v.lower(), v)
+    close = difflib.get_close_matches(name.lower(), list(by_lower), n=n, cutoff=0.5)
+    prefixed = [v for v in valid if v.lower().startswith(name.lower()) and name]
+    out = list(dict.fromkeys([by_lower[c] for c in close] + prefixed))
+    return out[:n]
 
 
 # intake errors

@@ -4,8 +4,9 @@ A *robot reference* is what a user types: ``"pincher"``, ``"ur5"`` or ``"path/to
 :func:`resolve_robot` turns it into a :class:`RobotSource` (the URDF file and the folders that
 ``package://`` URIs are resolved against); it reads no XML and builds no model.
 
-Priority: an existing file path wins, then a tutorial arm name (:data:`TUTORIAL_ARMS`), then an
-example-robot-data name.  The example-robot-data table is derived from the loader *classes* of
+Priority: a bare name (no path separator, no ``.urdf``/``.xml`` suffix) that is a tutorial arm
+(:data:`TUTORIAL_ARMS`) or an example-robot-data robot means that robot; anything else is a path
+(``./pincher`` is the file even where ``pincher`` is also a robot's name).  The example-robot-data table is derived from the loader *classes* of
 ``example_robot_data.robots_loader.ROBOTS`` (their ``path``, ``urdf_subpath``, ``urdf_filename``,
 ``model_path`` attributes and ``getModelPath``), exactly as ``RobotLoader.__init__`` composes the
 file name, without building a ``RobotWrapper``.  It is computed once and cached.
@@ -117,24 +118,33 @@ def resolve_robot(robot: str | os.PathLike) -> RobotSource:
     if not os.fspath(robot).strip():
         raise InvalidInputError("robot must be a name or a path, got an empty string")
     path = Path(robot).expanduser()
-    if path.is_file():
-        return _file_source(path)
-    if isinstance(robot, str):
+    # A bare known name ("pincher", "ur5") means the robot, even if a file of that name happens to
+    # lie in the current folder; anything that reads as a path (separator, .urdf suffix) is a path.
+    if isinstance(robot, str) and not _reads_as_path(robot, path):
         if robot in TUTORIAL_ARMS:
             urdf = tutorial_urdf_path(robot)
             return RobotSource(robot, urdf, (urdf.parent,), KIND_TUTORIAL, free_flyer=False)
         table = _example_robot_table()[0]
         if robot in table:
             return table[robot]
-    if _reads_as_path(robot, path):
-        problem = "is a directory, not a URDF file" if path.is_dir() else "does not exist"
+    if path.is_file():
+        return _file_source(path)
+    if _reads_as_path(robot, path) or path.exists():
+        if path.is_dir():
+            problem = "is a directory, not a URDF file"
+        elif path.exists():
+            problem = "is not a regular file"
+        elif path.is_symlink():
+            problem = "is a broken symbolic link"
+        else:
+            problem = "does not exist"
         raise UrdfReadError(f"{os.fspath(robot)}: {problem}")
     raise UnknownRobotError(os.fspath(robot), valid=robot_names())
 
 
 def _reads_as_path(robot: str | os.PathLike, path: Path) -> bool:
     """True if an unresolved reference was meant as a path rather than a name."""
-    if isinstance(robot, os.PathLike) or path.is_dir():
+    if isinstance(robot, os.PathLike):
         return True
     text = os.fspath(robot)
     has_separator = os.sep in text or (os.altsep is not None and os.altsep in text)
