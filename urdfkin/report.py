@@ -165,9 +165,11 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
     return report
 
 
-def _num(x, digits: int = 4) -> str:
+def _num(x, digits: int = 4, unbounded: str = "∞") -> str:
+    """A number for the Markdown tables; ``None`` (JSON's stand-in for an infinite value) is ``unbounded``."""
     if x is None:
-        return "∞"
+        return unbounded
+    x = float(x) + 0.0  # no "-0.0000"
     return f"{x:.{digits}f}" if abs(x) >= 10 ** -digits or x == 0 else f"{x:.2e}"
 
 
@@ -188,7 +190,7 @@ def markdown(r: dict) -> str:
         lines.append("Locked: " + ", ".join(f"`{k}` = {val}" for k, val in r["locked"].items()) + ".")
     lines += ["", "## Joints", "", "| joint | URDF type | type | lower | upper | factors |", "| --- | --- | --- | ---: | ---: | --- |"]
     for j in r["joints"]:
-        lines.append(f"| {j['name']} | {j['urdf_type']} | {j['type']} | {_num(j['lower'])} | {_num(j['upper'])} | "
+        lines.append(f"| {j['name']} | {j['urdf_type']} | {j['type']} | {_num(j['lower'], unbounded='−∞')} | {_num(j['upper'])} | "
                      f"{', '.join(j['factors'])} |")
     lines += ["", "## Screw axes (base frame, q = 0)", "",
               "ξ = (ω, v); revolute: v = p × ω for any point p on the axis; axis point: the one nearest the base origin.", "",
