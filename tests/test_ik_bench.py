@@ -1,0 +1,38 @@
+"""urdfkin.ik.bench: the benchmark's Pinocchio side and the shape of its report (a tiny run, not a timing)."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import urdfkin
+from urdfkin.ik import bench
+
+from test_ik_robots import robot
+
+
+@pytest.mark.parametrize("name", ["panda", "kinova", "scara", "planar_3r"])
+def test_pinocchio_model_built_from_a_chain_has_its_kinematics(name):
+    chain = urdfkin.load(name) if name in ("scara", "planar_3r") else robot(name).chain
+    model, fid = bench.pinocchio_model_from_chain(chain)
+    data = model.createData()
+    assert model.nq == chain.n
+    for q in chain.sample(5, np.random.default_rng(0)):
+        pin.framesForwardKinematics(model, data, q)
+        np.testing.assert_allclose(data.oMf[fid].homogeneous, chain.fk(q), atol=1e-12)
+
+
+def test_clik_loop_converges_on_a_target_near_neutral():
+    r = robot("ur5")
+    T_d = r.pin_fk(np.full(6, 0.2))
+    q, it, stopped = bench.clik(r.model, r.frame_id, T_d)
+    assert stopped and 0 < it < bench.CLIK_IT_MAX
+    np.testing.assert_allclose(r.pin_fk(q), T_d, atol=1e-6)
+
+
+def test_bench_report_side_by_side():
+    b = bench.bench_ik(robot("panda").chain, n_targets=30, n_single=3, n_clik=3)
+    assert b["batched"]["targets"] == 30 and b["single"]["targets"] == 3 and b["clik"]["targets"] == 3
+    assert b["batched"]["success_rate"] == 1.0
+    assert 0.0 <= b["clik"]["success_rate"] <= b["clik"]["converged_rate"] <= 1.0
+    text = bench.format_bench(b)
+    assert "Pinocchio CLIK" in text and "success within limits" in text and "throughput" in text

@@ -1,0 +1,82 @@
+"""urdfkin.ik.cli_support.cli_solve: what `urdfkin ik` runs (exit codes, JSON keys, degrees, --all)."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import urdfkin
+from urdfkin.errors import InvalidInputError
+from urdfkin.ik.cli_support import cli_solve, format_text
+
+from test_ik_robots import robot
+
+KEYS = {"success", "q", "solutions", "position_error", "rotation_error", "iterations", "method"}
+
+
+def test_pose_target_from_16_numbers():
+    r = robot("ur5")
+    T = r.pin_fk(np.array([0.3, -1.0, 1.2, -0.5, 0.8, 0.2]))
+    code, payload = cli_solve(r.chain, pose=T.reshape(-1).tolist())
+    assert code == 0 and KEYS <= set(payload) and payload["success"]
+    np.testing.assert_allclose(r.pin_fk(np.array(payload["q"])), T, atol=1e-6)
+    assert payload["solutions"] is None and payload["method"] == "lm"
+    json.dumps(payload, allow_nan=False)  # valid JSON: no NaN
+    assert "success (lm)" in format_text(payload)
+
+
+def test_planar_arms_default_to_the_closed_form_with_all_solutions_in_degrees():
+    code, payload = cli_solve(urdfkin.load("planar_3r"), planar=[5, 5, 0], all_solutions=True, degrees=True)
+    assert code == 0 and payload["method"] == "closed_form" and payload["angle_unit"] == "deg"
+    np.testing.assert_allclose(payload["solutions"], [[-63.56884, 74.00758, -100.43874],
+                                                      [10.43874, -74.00758, -26.43116]], atol=1e-5)
+    assert payload["q"] in payload["solutions"]
+    code, payload = cli_solve(urdfkin.load("planar_3r"), planar=[5, 5, 90], degrees=True, q0=[0, 0, 0])
+    assert code == 0 and payload["method"] == "closed_form" and payload["solutions"] is None
+    code, payload = cli_solve(urdfkin.load("planar_3r"), planar=[5, 5, 90], degrees=True, q0=[10, 20, 30],
+                              method="lm")
+    assert code == 0 and payload["method"] == "lm"
+    assert payload["rotation_error"] < 1e-6 * 180 / math.pi
+
+
+def test_no_solution_exits_1_with_the_reason():
+    code, payload = cli_solve(urdfkin.load("planar_2r"), position=[5, 5, 0], all_solutions=True)
+    assert code == 1 and not payload["success"] and payload["solutions"] == []
+    assert "out of reach" in payload["message"]
+    json.dumps(payload, allow_nan=False)
+    assert "no solution" in format_text(payload)
+    code, payload = cli_solve(robot("panda").chain, position=[3, 0, 0])
+    assert code == 1 and payload["rotation_error"] is None and payload["iterations"] == 0
+
+
+def test_bad_input_raises_value_errors():
+    chain = robot("ur5").chain
+    with pytest.raises(InvalidInputError, match="exactly one target"):
+        cli_solve(chain)
+    with pytest.raises(InvalidInputError, match="exactly one target"):
+        cli_solve(chain, position=[1, 2, 3], planar=[1, 2, 3])
+    with pytest.raises(InvalidInputError, match="--pose: expected 16 numbers, got 15"):
+        cli_solve(chain, pose=[0.0] * 15)
+    with pytest.raises(InvalidInputError, match="--q0: expected 6 numbers"):
+        cli_solve(chain, position=[0.3, 0.1, 0.4], q0=[0, 0])
+    with pytest.raises(ValueError, match="not a rotation"):
+        cli_solve(chain, pose=np.diag([2.0, 1, 1, 1]).reshape(-1).tolist())
+    with pytest.raises(ValueError, match="NaN or inf"):
+        cli_solve(chain, position=[math.nan, 0, 0])
+
+
+def test_through_the_urdfkin_command(capsys):
+    from urdfkin.cli import main
+
+    assert main(["ik", "planar_3r", "--planar", "5", "5", "0", "--all", "--deg", "--json"]) == 0
+    payload = json.loads(capsys.readouterr().out)
+    assert payload["method"] == "closed_form" and len(payload["solutions"]) == 2
+    assert main(["ik", "planar_2r", "--position", "5", "5", "0", "--json"]) == 1
+    assert json.loads(capsys.readouterr().out)["success"] is False
+    assert main(["ik", "planar_2r", "--pose", *(["2"] * 16)]) == 2  # not a rotation
+    assert "not a rotation" in capsys.readouterr().err
+    assert main(["ik", "planar_2r", "--position", "1", "x", "0"]) == 2
+    ur5_pose = robot("ur5").pin_fk(np.full(6, 0.4)).reshape(-1)
+    assert main(["ik", "ur5", "--tip", "tool0", "--pose", *map(str, ur5_pose), "--q0", *(["20"] * 6), "--deg"]) == 0
+    assert "success (lm)" in capsys.readouterr().out

@@ -1,0 +1,103 @@
+"""Bad input to urdfkin.ik.solve: a ValueError (InvalidInputError) that names the problem."""
+
+import numpy as np
+import pytest
+
+import urdfkin
+from urdfkin import ik, so3
+from urdfkin.errors import InvalidInputError
+
+from test_ik_robots import robot
+
+
+@pytest.fixture(scope="module")
+def ur5():
+    return robot("ur5").chain
+
+
+def _pose(ur5):
+    return ur5.fk(np.full(6, 0.3))
+
+
+@pytest.mark.parametrize("bad,match", [
+    (np.full((4, 4), np.nan), "NaN or inf"),
+    (np.diag([1.0, 1.0, 1.0, np.inf]), "NaN or inf"),
+    (np.diag([1.0, 2.0, 1.0, 1.0]), "not a rotation"),
+    (np.diag([1.0, 1.0, -1.0, 1.0]), "det = -1"),
+    (np.zeros((3, 3)), "expected a 4×4 pose"),
+    (np.zeros((2, 3, 4, 4)), "expected a 4×4 pose"),
+    (np.zeros(16), "expected a 4×4 pose"),
+    ("pose", "expected a 4×4 pose"),
+    (np.zeros((0, 4, 4)), "empty batch"),
+])
+def test_bad_pose_targets(ur5, bad, match):
+    with pytest.raises(ValueError, match=match):
+        ik.solve(ur5, bad)
+
+
+def test_bad_rows_in_a_batch_are_named(ur5):
+    T = np.stack([_pose(ur5)] * 3)
+    T[2, :3, :3] = so3.exp([0.1, 0.2, 0.3]) * 1.01
+    with pytest.raises(InvalidInputError, match="target 2"):
+        ik.solve(ur5, T)
+    T[2] = _pose(ur5)
+    T[1, 3] = [0, 0, 1, 1]
+    with pytest.raises(InvalidInputError, match="last row of target 1"):
+        ik.solve(ur5, T)
+    T[1] = _pose(ur5)
+    T[0, 0, 3] = np.nan
+    with pytest.raises(InvalidInputError, match=r"NaN or inf \(target 0\)"):
+        ik.solve(ur5, T)
+
+
+def test_bad_position_and_planar_targets(ur5):
+    with pytest.raises(InvalidInputError, match=r"expected \(3,\) or \(N, 3\) for kind='position'"):
+        ik.solve(ur5, [1.0, 2.0], kind="position")
+    with pytest.raises(InvalidInputError, match="NaN or inf"):
+        ik.solve(ur5, [1.0, np.nan, 2.0], kind="position")
+    with pytest.raises(InvalidInputError, match="not planar"):
+        ik.solve(ur5, [0.1, 0.2, 0.3], kind="planar")
+    with pytest.raises(InvalidInputError, match="kind: must be one of pose, position, planar"):
+        ik.solve(ur5, [0.1, 0.2, 0.3], kind="xyz")
+
+
+def test_bad_options(ur5):
+    T = _pose(ur5)
+    with pytest.raises(InvalidInputError, match="method: must be one of"):
+        ik.solve(ur5, T, method="fabrik")
+    with pytest.raises(InvalidInputError, match="backend"):
+        ik.solve(ur5, T, backend="gpu")
+    with pytest.raises(InvalidInputError, match="q0: .*6 joint variables"):
+        ik.solve(ur5, T, q0=[0.0, 0.0])
+    with pytest.raises(InvalidInputError, match="q0: contains NaN"):
+        ik.solve(ur5, T, q0=[np.nan] * 6)
+    with pytest.raises(InvalidInputError, match=r"q0: expected \(6,\) or \(2, 6\)"):
+        ik.solve(ur5, np.stack([T, T]), q0=np.zeros((3, 6)))
+    with pytest.raises(InvalidInputError, match="damping"):
+        ik.solve(ur5, T, method="dls", damping=-1.0)
+    with pytest.raises(InvalidInputError, match="max_iterations"):
+        ik.solve(ur5, T, max_iterations=0)
+    with pytest.raises(InvalidInputError, match="seed"):
+        ik.solve(ur5, T, seed=-3)
+    with pytest.raises(InvalidInputError, match="position_tolerance"):
+        ik.solve(ur5, T, position_tolerance=float("nan"))
+
+
+def test_newton_needs_a_square_jacobian():
+    with pytest.raises(InvalidInputError, match="square Jacobian"):
+        ik.solve(robot("panda").chain, np.eye(4), method="newton")
+    with pytest.raises(InvalidInputError, match="square Jacobian"):
+        ik.solve(urdfkin.load("planar_2r"), [1.0, 0.5, 0.0], kind="planar", method="newton")
+    far = np.eye(4)
+    far[0, 3] = 50.0  # out of reach: still refused, before any iteration
+    with pytest.raises(InvalidInputError, match="square Jacobian"):
+        ik.solve(robot("panda").chain, far, method="newton")
+
+
+def test_a_pose_rounded_to_six_decimals_is_accepted_and_solved(ur5):
+    q = np.array([0.3, -1.0, 1.2, -0.5, 0.8, 0.2])
+    T = np.round(ur5.fk(q), 6)
+    assert np.max(np.abs(T[:3, :3] @ T[:3, :3].T - np.eye(3))) > 1e-7
+    res = ik.solve(ur5, T, q0=q + 0.05)
+    assert res.success
+    np.testing.assert_allclose(ur5.fk(res.q), T, atol=2e-6)

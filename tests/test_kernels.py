@@ -1,0 +1,140 @@
+"""urdfkin.kernels: the compiled FK / Jacobian / residual / step of the IK loop, against the numpy
+reference (Chain, se3, so3, urdfkin.ik.iterative) and against Pinocchio. (The whole loop is compared
+with the numpy loop in test_ik_compiled.py.)"""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from test_ik_robots import robot
+from urdfkin import kernels, screws, se3, so3
+from urdfkin.chain import Chain, Coupling
+from urdfkin.ik import iterative
+
+pytestmark = pytest.mark.skipif(not kernels.AVAILABLE, reason="numba is not installed")
+
+
+def _mixed_chain():
+    """Revolute, prismatic and a mimic factor: factor 3 follows variable 1 (θ3 = −2 q1 + 0.1)."""
+    S = np.array([
+        screws.revolute_twist([0, 0, 1], [0, 0, 0]),
+        screws.prismatic_twist([1, 0, 0]),
+        screws.revolute_twist([0, 1, 0], [0.4, 0, 0.3]),
+        screws.revolute_twist([1, 1, 0], [0.2, -0.1, 0.5]),
+    ])
+    M = se3.from_rotation_translation(so3.rotation_about("x", 0.3), [0.6, 0.1, 0.7])
+    coupling = Coupling(np.array([0, 1, 0, 2]), np.array([1.0, 1.0, -2.0, 1.0]), np.array([0.0, 0.0, 0.1, 0.0]))
+    return Chain(S, M, coupling=coupling, lower=[-3, -0.5, -3], upper=[3, 0.5, 3])
+
+
+def fk_jac(chain, q):
+    """The kernel's T_base_tip (4, 4) and world-aligned Jacobian (6, n) at q."""
+    T, P, E = np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
+    Jw = np.empty((6, chain.n))
+    kernels._fk_jac(*kernels._chain_arrays(chain), np.ascontiguousarray(q, dtype=float), T, Jw, P, E, True)
+    return T, Jw
+
+
+@pytest.mark.parametrize("name", ["panda", "ur5", "kinova", "xarm7"])
+def test_fk_and_jacobian_match_chain_and_pinocchio(name):
+    r = robot(name)
+    Q = r.chain.sample(40, np.random.default_rng(3))
+    for i, q in enumerate(Q):
+        T, Jw = fk_jac(r.chain, q)
+        np.testing.assert_allclose(T, r.chain.fk(q), atol=1e-13)
+        np.testing.assert_allclose(Jw, r.chain.jacobian(q, "world_aligned"), atol=1e-13)
+        if i < 5:
+            np.testing.assert_allclose(T, r.pin_fk(q), atol=1e-12)
+            np.testing.assert_allclose(Jw, r.pin_jacobian(q, pin.LOCAL_WORLD_ALIGNED), atol=1e-12)
+
+
+def test_mimic_and_prismatic_chain():
+    c = _mixed_chain()
+    for q in c.sample(30, np.random.default_rng(0)):
+        T, Jw = fk_jac(c, q)
+        np.testing.assert_allclose(T, c.fk(q), atol=1e-13)
+        np.testing.assert_allclose(Jw, c.jacobian(q, "world_aligned"), atol=1e-13)
+    T = np.empty((4, 4))
+    kernels._fk_jac(*kernels._chain_arrays(c), np.zeros(3), T, np.empty((6, 3)), np.empty((4, 4)), np.empty((4, 4)), False)
+    np.testing.assert_allclose(T, c.fk(np.zeros(3)), atol=1e-13)  # FK only (no Jacobian)
+
+
+def test_run_rows_splits_a_batch_without_changing_it():
+    seen = []
+
+    def kernel(scale, a, out):
+        seen.append(len(a))
+        out[:] = scale * a
+
+    a = np.arange(1000.0)
+    for threads in (1, 2, 3):
+        out = np.empty_like(a)
+        seen.clear()
+        kernels.run_rows(kernel, len(a), (a, out), (2.0,), threads=threads)
+        np.testing.assert_array_equal(out, 2 * a)
+        assert sum(seen) == 1000 and (len(seen) == 1) == (threads == 1)
+
+
+def test_twist_exp_matches_se3_exp_including_small_angles():
+    rng = np.random.default_rng(2)
+    E = np.empty((4, 4))
+    for theta in [0.0, 1e-9, 1e-4, 2e-3, 0.7, -2.5, np.pi, 7.0]:
+        xi = np.concatenate([rng.normal(size=3), rng.normal(size=3)])
+        kernels._twist_exp(xi, theta, E)
+        np.testing.assert_allclose(E, se3.exp(xi * theta), atol=1e-13)
+
+
+def test_so3_log_matches_reference_near_identity_and_pi():
+    rng = np.random.default_rng(4)
+    w = np.empty(3)
+    axes = rng.normal(size=(6, 3))
+    axes /= np.linalg.norm(axes, axis=1, keepdims=True)
+    for a in axes:
+        for angle in [0.0, 1e-8, 1e-4, 0.5, 2.0, np.pi - 5e-3, np.pi - 1e-7, np.pi]:
+            R = so3.exp(a * angle)
+            th = kernels._so3_log(R, w)
+            np.testing.assert_allclose(w, so3.log(R), atol=1e-9)
+            assert th == pytest.approx(np.linalg.norm(so3.log(R)), abs=1e-12)
+
+
+@pytest.mark.parametrize("kind", ["pose", "position"])
+def test_residual_matches_numpy_evaluate(kind):
+    c = robot("panda").chain
+    rng = np.random.default_rng(6)
+    Q = c.sample(20, rng)
+    Td = c.fk(c.sample(20, rng))
+    if kind == "position":
+        Td[:, :3, :3] = np.eye(3)
+    e_ref, J_ref, pe_ref, re_ref = iterative.evaluate(c, kind, Td, Q)
+    k = {"pose": 6, "position": 3}[kind]
+    T, P, E, W = (np.empty((4, 4)) for _ in range(4))
+    Jw, J, e = np.empty((6, c.n)), np.empty((6, c.n)), np.empty(6)
+    S, M, idx, mult, off = kernels._chain_arrays(c)
+    for i in range(len(Q)):
+        kernels._fk_jac(S, M, idx, mult, off, Q[i], T, Jw, P, E, True)
+        pe, re = kernels._residual(kernels.KIND_CODES[kind], T, Td[i], Jw, J, e, W)
+        np.testing.assert_allclose(e[:k], e_ref[i], atol=1e-12)
+        np.testing.assert_allclose(J[:k], J_ref[i], atol=1e-13)
+        assert pe == pytest.approx(pe_ref[i], abs=1e-14) and re == pytest.approx(re_ref[i], abs=1e-12)
+
+
+def test_cholesky_solve():
+    rng = np.random.default_rng(7)
+    B = rng.normal(size=(7, 7))
+    A = B @ B.T + 0.1 * np.eye(7)
+    b = rng.normal(size=7)
+    x = np.empty(7)
+    assert kernels._cholesky_solve(A.copy(), b, x)
+    np.testing.assert_allclose(x, np.linalg.solve(A, b), atol=1e-10)
+    assert not kernels._cholesky_solve(-np.eye(3), np.ones(3), np.empty(3))
+
+
+def test_restart_numbers_agree_between_numba_and_numpy():
+    u = iterative.restart_uniform(12345, np.array([0, 1, 7, 10**6]), 3, 5)
+    for a, t in enumerate([0, 1, 7, 10**6]):
+        for j in range(5):
+            assert kernels.restart_uniform(12345, t, 3, j) == u[a, j]
+    big = iterative.restart_uniform(1, np.arange(20000), 1, 2)
+    assert 0.0 <= big.min() and big.max() < 1.0
+    assert abs(big.mean() - 0.5) < 0.01 and abs(big.var() - 1 / 12) < 0.005
+    assert not np.array_equal(iterative.restart_uniform(1, [0], 1, 3), iterative.restart_uniform(2, [0], 1, 3))

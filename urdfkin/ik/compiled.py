@@ -1,0 +1,96 @@
+"""The compiled backend: :func:`solve_batch` with the signature and results of
+:func:`urdfkin.ik.iterative.solve_batch`, running the numba loop of :mod:`urdfkin.kernels`.
+
+Methods compiled: lm, dls, regularised, transpose (``COMPILED_METHODS``); pinv and newton use numpy only.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+
+import numpy as np
+
+from .iterative import sample_bounds
+from .settings import Settings
+
+# The methods urdfkin.kernels compiles (its METHOD_CODES). urdfkin.kernels, and numba with it, is
+# imported only when a compiled solve runs, so `import urdfkin.ik` stays cheap for one-off numpy solves.
+COMPILED_METHODS = ("lm", "dls", "regularised", "transpose")
+_NUMBA = {"found": None}
+
+
+def _numba_found() -> bool:
+    if _NUMBA["found"] is None:
+        _NUMBA["found"] = importlib.util.find_spec("numba") is not None
+    return _NUMBA["found"]
+
+
+
+def available(method: str) -> bool:
+    """Whether ``method`` can run compiled here (numba importable and the method compiled)."""
+    return method in COMPILED_METHODS and _numba_found()
+
+
+def solve_batch(chain, kind: str, T_d, q0, q_ref, s: Settings, index=None, threads: int | None = None) -> dict:
+    """Solve the targets T_d (N, 4, 4) of ``kind`` from q0 (N, n); see urdfkin.ik.iterative.solve_batch.
+    ``threads``: how many threads share the batch (default urdfkin.kernels.THREADS)."""
+    if not available(s.method):
+        raise ValueError(f"method {s.method!r} has no compiled kernel (compiled: {', '.join(COMPILED_METHODS)})")
+    from .. import kernels
+
+    N, n = q0.shape
+    index = np.arange(N, dtype=np.int64) if index is None else np.ascontiguousarray(index, dtype=np.int64)
+    L = s.max_iterations + 1
+    lo, hi = sample_bounds(chain)
+    prm = (
+        float(s.position_tolerance),
+        float(s.rotation_tolerance),
+        float(s.damping),
+        float(s.damping_up),
+        float(s.damping_down),
+        float(s.damping_min),
+        float(s.damping_max),
+        float(s.beta),
+        float(s.step_size) if s.step_size is not None else 0.0,
+        float(s.stall_ratio),
+        float(s.limit_eps),
+    )
+    out = {
+        "q": np.empty((N, n)),
+        "position_error": np.empty(N),
+        "rotation_error": np.empty(N),
+        "iterations": np.empty(N, dtype=np.int64),
+        "attempts": np.empty(N, dtype=np.int64),
+        "history": np.full((N, L), np.nan),
+        "path": None,
+    }
+    shared = (
+        *kernels._chain_arrays(chain),
+        np.ascontiguousarray(chain.lower, dtype=np.float64),
+        np.ascontiguousarray(chain.upper, dtype=np.float64),
+        np.ascontiguousarray(chain.continuous, dtype=np.bool_),
+        np.ascontiguousarray(lo, dtype=np.float64),
+        np.ascontiguousarray(hi, dtype=np.float64),
+        kernels.KIND_CODES[kind],
+        kernels.METHOD_CODES[s.method],
+        prm,
+        int(s.max_iterations),
+        int(s.stall_window or 0),
+        int(s.max_restarts) + 1,
+        int(s.seed),
+    )
+    rows = (
+        np.ascontiguousarray(T_d, dtype=np.float64),
+        np.ascontiguousarray(q0, dtype=np.float64),
+        np.ascontiguousarray(q_ref, dtype=np.float64),
+        index,
+        out["q"],
+        out["position_error"],
+        out["rotation_error"],
+        out["iterations"],
+        out["attempts"],
+        out["history"],
+    )
+    kernels.run_rows(kernels._ik_batch, N, rows, shared, threads)
+    out["converged"] = (out["position_error"] <= s.position_tolerance) & (out["rotation_error"] <= s.rotation_tolerance)
+    return out

@@ -1,0 +1,220 @@
+"""`solve`: inverse kinematics for a chain, one target or a batch, by any method of METHODS."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import InvalidInputError
+from . import closed_form, compiled, iterative
+from .reach import out_of_reach
+from .result import IKResult
+from .settings import (
+    BETA,
+    CHUNK_SIZE,
+    DAMPING_DOWN,
+    DAMPING_MAX,
+    DAMPING_MIN,
+    DAMPING_UP,
+    METHODS,
+    POSITION_TOLERANCE,
+    ROTATION_TOLERANCE,
+    STALL_RATIO,
+    Settings,
+)
+from .targets import check_kind, check_q0, check_targets
+
+BACKENDS = ("auto", "numpy", "compiled")
+# At most this many history entries (targets × (max_iterations + 1)) are allocated per chunk.
+HISTORY_BUDGET = 4_000_000
+
+
+def solve(
+    chain,
+    target,
+    *,
+    kind: str = "pose",
+    method: str = "lm",
+    q0=None,
+    position_tolerance: float = POSITION_TOLERANCE,
+    rotation_tolerance: float = ROTATION_TOLERANCE,
+    max_iterations: int | None = None,
+    max_restarts: int | None = None,
+    seed: int = 0,
+    damping: float | None = None,
+    damping_up: float = DAMPING_UP,
+    damping_down: float = DAMPING_DOWN,
+    damping_min: float = DAMPING_MIN,
+    damping_max: float = DAMPING_MAX,
+    beta: float = BETA,
+    q_ref=None,
+    step_size: float | None = None,
+    stall_window: int | None = None,
+    stall_ratio: float = STALL_RATIO,
+    backend: str = "auto",
+    record_path: bool = False,
+    keep_history: bool = True,
+    chunk_size: int = CHUNK_SIZE,
+) -> IKResult:
+    """Joint values q with T_base_tip(q) = target, within the joint limits.
+
+    Args:
+        chain: a :class:`urdfkin.chain.Chain`.
+        target: kind "pose": T_base_tip (4, 4) or (N, 4, 4); "position": p (3,) or (N, 3) [m];
+            "planar": (x, y, θ) (3,) or (N, 3) for planar chains. N targets are solved together.
+        kind: "pose" (default), "position" or "planar" (see urdfkin.ik.targets).
+        method: one of METHODS (urdfkin.ik.settings explains each): "lm" (default), "dls", "pinv",
+            "newton", "transpose", "regularised", or "closed_form" (planar 2R / 3R chains, every solution).
+        q0: first guess (n,) or (N, n); default the middle of the limits (0 where unbounded). Clipped into
+            the limits before the first step.
+        position_tolerance, rotation_tolerance: success needs ‖p_d − p‖ ≤ 1e-6 m and angle ≤ 1e-6 rad by default.
+        max_iterations: per attempt (default per method, settings.MAX_ITERATIONS: lm 100, transpose 5000 ...).
+        max_restarts: random restarts after the first attempt (default per method, settings.MAX_RESTARTS:
+            lm 100, transpose 5, others 20), drawn uniformly within the limits from ``seed`` (a hash of
+            seed, the target's index in the batch and the attempt: deterministic, and independent of
+            chunking and threads).
+        damping: λ of "dls" (fixed, default 0.01) and the starting λ of "lm" (default 0.3).
+        damping_up, damping_down, damping_min, damping_max: "lm"'s λ schedule (×2 on a rejected step,
+            ×0.5 on an accepted one, floor 1e-6; above 1e3 the attempt stops).
+        beta, q_ref: "regularised": penalty weight β (default 1e-4) toward q_ref (default q0).
+        step_size: "transpose": fixed α (Eq. 8.10 with α = λ⁻²); None = line-optimal α.
+        stall_window, stall_ratio: an attempt gives up when E has not fallen below 0.9 × its value
+            stall_window iterations earlier (default per method, settings.STALL_WINDOW, lm 4; 0: never).
+        backend: "auto" (compiled kernel when numba is there and the method has one), "numpy", "compiled".
+        record_path: keep q after every iteration (result.path; numpy backend).
+        keep_history: keep the per-iteration errors (result.history); False saves (N, L) floats.
+        chunk_size: targets solved at once (fewer for long attempts: HISTORY_BUDGET); bounds memory.
+
+    Returns:
+        :class:`IKResult`; ``success`` is True only within both tolerances and the joint limits.
+        Never raises for an unreachable target: it returns success=False with the reason in ``message``.
+
+    Raises:
+        InvalidInputError (a ValueError): NaN/inf, a rotation that is not orthonormal, wrong shapes,
+        unknown method/kind/backend, bad constants.
+    """
+    check_kind(kind)
+    if method not in METHODS:
+        raise InvalidInputError(f"method: must be one of {', '.join(METHODS)}, got {method!r}")
+    if backend not in BACKENDS:
+        raise InvalidInputError(f"backend: must be one of {', '.join(BACKENDS)}, got {backend!r}")
+    T_d, single = check_targets(chain, target, kind)
+    N = len(T_d)
+    Q0 = check_q0(chain, q0, N)
+    if method == "closed_form":
+        out = closed_form.solve_chain(chain, kind, T_d, Q0, position_tolerance, rotation_tolerance)
+        return _assemble(chain, kind, method, out, single, np.zeros(N, dtype=bool), None)
+    s = Settings.for_method(
+        method,
+        position_tolerance=position_tolerance,
+        rotation_tolerance=rotation_tolerance,
+        max_iterations=max_iterations,
+        max_restarts=max_restarts,
+        seed=seed,
+        damping=damping,
+        damping_up=damping_up,
+        damping_down=damping_down,
+        damping_min=damping_min,
+        damping_max=damping_max,
+        beta=beta,
+        step_size=step_size,
+        stall_window=stall_window,
+        stall_ratio=stall_ratio,
+    )
+    iterative.check_method_fits(chain, kind, method)
+    Qref = check_q0(chain, q_ref, N, "q_ref") if q_ref is not None else Q0
+    use_compiled = backend == "compiled" or (backend == "auto" and compiled.available(method) and not record_path)
+    if use_compiled and not compiled.available(method):
+        raise InvalidInputError(f"backend 'compiled': numba is missing or method {method!r} has no kernel")
+    if use_compiled and record_path:
+        raise InvalidInputError("record_path needs backend 'numpy' (the compiled kernel keeps no path)")
+    if int(chunk_size) < 1:
+        raise InvalidInputError(f"chunk_size: must be a positive integer, got {chunk_size!r}")
+
+    unreachable, dist, radius = out_of_reach(chain, kind, T_d)
+    todo = np.flatnonzero(~unreachable)
+    out = _empty(chain, kind, T_d, Q0, unreachable)
+    # each chunk's history (and path) is cut to the iterations it used before it is kept
+    chunk = max(1, min(int(chunk_size), HISTORY_BUDGET // (s.max_iterations + 1)))
+    pieces = []
+    for c in range(0, todo.size, chunk):
+        idx = todo[c : c + chunk]
+        if use_compiled:
+            part = compiled.solve_batch(chain, kind, T_d[idx], Q0[idx], Qref[idx], s, index=idx)
+        else:
+            part = iterative.solve_batch(chain, kind, T_d[idx], Q0[idx], Qref[idx], s, idx, record_path)
+        for key in ("q", "position_error", "rotation_error", "iterations", "attempts", "converged"):
+            out[key][idx] = part[key]
+        if keep_history:
+            used = int(np.max(np.sum(np.isfinite(part["history"]), axis=1)))
+            path = part["path"][:, :used] if record_path else None
+            pieces.append((idx, part["history"][:, :used], path))
+    L = max((h.shape[1] for _, h, _ in pieces), default=0)
+    out["history"] = np.full((N, L), np.nan)
+    out["path"] = np.full((N, L, chain.n), np.nan) if record_path else None
+    for idx, h, path in pieces:
+        out["history"][idx, : h.shape[1]] = h
+        if record_path:
+            out["path"][idx, : h.shape[1]] = path
+    reason = (dist, radius)
+    return _assemble(chain, kind, s.method, out, single, unreachable, reason)
+
+
+def _empty(chain, kind, T_d, Q0, unreachable) -> dict:
+    """Results before solving: q0 projected, no iterations; the errors at q0 for out-of-reach targets."""
+    q = iterative.project(chain, Q0)
+    N = len(q)
+    pe, re = np.full(N, np.nan), np.full(N, np.nan)
+    if np.any(unreachable):
+        _, _, pe[unreachable], re[unreachable] = iterative.evaluate(chain, kind, T_d[unreachable], q[unreachable])
+    return {
+        "q": q,
+        "position_error": pe,
+        "rotation_error": re,
+        "iterations": np.zeros(N, dtype=int),
+        "attempts": np.zeros(N, dtype=int),
+        "converged": np.zeros(N, dtype=bool),
+    }
+
+
+def _assemble(chain, kind, method, out, single, unreachable, reach) -> IKResult:
+    q = out["q"]
+    within = chain.within_limits(q)
+    success = out["converged"] & within & ~unreachable
+    rot = np.where(kind == "position", np.nan, out["rotation_error"]).astype(float)
+    messages = []
+    for i in range(len(q)):
+        if "reason" in out:
+            messages.append(str(out["reason"][i]))
+        elif success[i]:
+            messages.append("converged")
+        elif unreachable[i]:
+            dist, radius = reach[0][i], reach[1]
+            messages.append(
+                f"out of reach: the target is {dist:.6g} m from the first joint axis and the arm reaches at most {radius:.6g} m"
+            )
+        elif out["converged"][i]:
+            messages.append("converged outside the joint limits")
+        else:
+            messages.append(
+                f"no solution within tolerance after {int(out['attempts'][i])} attempts "
+                f"({int(out['iterations'][i])} iterations); best position error {out['position_error'][i]:.3g} m"
+                + ("" if kind == "position" else f", rotation error {out['rotation_error'][i]:.3g} rad")
+            )
+    hist = out["history"]
+    path = out.get("path")
+    sols = out.get("solutions")
+    if single:
+        h = hist[0]
+        k = int(np.sum(np.isfinite(h)))
+        return IKResult(
+            q=q[0], success=bool(success[0]), position_error=float(out["position_error"][0]),
+            rotation_error=float(rot[0]), iterations=int(out["iterations"][0]), attempts=int(out["attempts"][0]),
+            within_limits=bool(within[0]), method=method, kind=kind, history=h[:k], message=messages[0],
+            solutions=None if sols is None else sols[0][np.all(np.isfinite(sols[0]), axis=1)],
+            path=None if path is None else path[0][:k],
+        )
+    return IKResult(
+        q=q, success=success, position_error=out["position_error"], rotation_error=rot,
+        iterations=out["iterations"], attempts=out["attempts"], within_limits=within, method=method, kind=kind,
+        history=hist, message=np.array(messages), solutions=sols, path=path,
+    )

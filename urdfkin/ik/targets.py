@@ -1,0 +1,129 @@
+"""IK targets: validation, and their embedding as 4×4 transforms that the solvers share.
+
+Three kinds of target (name the kind; a (3,) array could be a position or a planar pose):
+    "pose"      T_base_tip desired, (4, 4) or (N, 4, 4); error from the SE(3) log.
+    "position"  tip origin p_d in base coordinates, (3,) or (N, 3), meters.
+    "planar"    (x, y, θ) of the tip in the base xy-plane, (3,) or (N, 3), for planar chains whose joints
+                all turn about ±z (or slide within the plane) and whose tool z-axis is base +z.
+Every kind is carried as a (N, 4, 4) transform: a position as a pure translation, a planar pose as the
+rotation Rz(θ) with translation (x, y, 0); the residual functions read back only what the kind fixes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import se3, so3
+from .._arrays import as_float_array
+from ..errors import InvalidInputError
+
+KINDS = ("pose", "position", "planar")
+
+# A target rotation must be orthonormal with det +1 within this (max |R Rᵀ − I|, |det R − 1|); it is
+# then replaced by the nearest rotation (SVD), so that poses printed to 6 decimals are accepted and
+# still solvable to the 1e-6 rad tolerance.
+RIGID_TOLERANCE = 1e-5
+EXACT_ROTATION = 1e-13  # below this max |R Rᵀ − I| a rotation is used as given
+
+# A chain is planar when its joint axes and tool z-axis are within this of base ±z / +z.
+PLANAR_TOLERANCE = 1e-9
+
+
+def is_planar(chain, tol: float = PLANAR_TOLERANCE) -> bool:
+    """Whether the chain moves in the base xy-plane: revolute axes ±z, prismatic directions in the
+    plane, and the tool's z-axis along base +z at rest (so the tool angle θ is well defined)."""
+    S = chain.screw_axes
+    revolute = np.linalg.norm(S[:, :3], axis=1) > 0.5
+    ok_rev = np.all(np.abs(S[revolute][:, :2]) <= tol) and np.all(np.abs(S[revolute][:, 5]) <= tol)
+    ok_pri = np.all(np.abs(S[~revolute][:, 5]) <= tol)
+    return bool(ok_rev and ok_pri and abs(chain.home[2, 2] - 1.0) <= tol)
+
+
+def planar_pose(T) -> np.ndarray:
+    """(x, y, θ) (..., 3) of transforms (..., 4, 4) that rotate about z: θ = atan2(R_10, R_00)."""
+    T = np.asarray(T, dtype=float)
+    return np.stack([T[..., 0, 3], T[..., 1, 3], np.arctan2(T[..., 1, 0], T[..., 0, 0])], axis=-1)
+
+
+def embed(kind: str, values) -> np.ndarray:
+    """Targets of ``kind`` (already validated) → (..., 4, 4) transforms (see the module docstring)."""
+    if kind == "pose":
+        return np.array(values, dtype=float)
+    v = np.asarray(values, dtype=float)
+    if kind == "position":
+        return se3.translation(v)
+    R = so3.rotation_about("z", v[..., 2])
+    return se3.from_rotation_translation(R, np.concatenate([v[..., :2], np.zeros(v.shape[:-1] + (1,))], axis=-1))
+
+
+def check_kind(kind) -> str:
+    if kind not in KINDS:
+        raise InvalidInputError(f"kind: must be one of {', '.join(KINDS)}, got {kind!r}")
+    return kind
+
+
+def check_targets(chain, target, kind: str) -> tuple[np.ndarray, bool]:
+    """Validate ``target`` for ``kind`` → (T_d (N, 4, 4), single) where single means one target was given.
+
+    Raises InvalidInputError (a ValueError) naming the problem: wrong shape, NaN or inf, a rotation that
+    is not orthonormal, a planar target for a chain that is not planar.
+    """
+    check_kind(kind)
+    trailing = (4, 4) if kind == "pose" else (3,)
+    shape_txt = "a 4×4 pose or (N, 4, 4) poses" if kind == "pose" else "(3,) or (N, 3)"
+    try:
+        a = as_float_array(target, trailing, "target")
+    except InvalidInputError:
+        got = np.shape(target) if not isinstance(target, str) else "a string"
+        raise InvalidInputError(f"target: expected {shape_txt} for kind={kind!r}, got {got}") from None
+    if a.ndim not in (len(trailing), len(trailing) + 1):
+        raise InvalidInputError(f"target: expected {shape_txt} for kind={kind!r}, got shape {a.shape}")
+    single = a.ndim == len(trailing)
+    batch = a.reshape((-1,) + trailing)
+    if batch.shape[0] == 0:
+        raise InvalidInputError("target: empty batch")
+    finite = np.all(np.isfinite(batch.reshape(batch.shape[0], -1)), axis=1)
+    if not np.all(finite):
+        raise InvalidInputError(f"target: contains NaN or inf (target {int(np.flatnonzero(~finite)[0])})")
+    if kind == "pose":
+        R = batch[:, :3, :3]
+        dev = np.max(np.abs(R @ np.swapaxes(R, 1, 2) - np.eye(3)), axis=(1, 2))
+        bad = (dev > RIGID_TOLERANCE) | (np.abs(np.linalg.det(R) - 1.0) > RIGID_TOLERANCE)
+        if np.any(bad):
+            i = int(np.flatnonzero(bad)[0])
+            raise InvalidInputError(
+                f"target: rotation block of target {i} is not a rotation (orthonormal, det +1): "
+                f"max |R Rᵀ − I| = {dev[i]:.3g}, det = {np.linalg.det(R[i]):.6g}"
+            )
+        last = np.max(np.abs(batch[:, 3, :] - np.array([0.0, 0.0, 0.0, 1.0])), axis=1) > RIGID_TOLERANCE
+        if np.any(last):
+            raise InvalidInputError(f"target: last row of target {int(np.flatnonzero(last)[0])} is not (0, 0, 0, 1)")
+        batch = np.array(batch)
+        fix = dev > EXACT_ROTATION
+        if np.any(fix):
+            U, _, Vt = np.linalg.svd(R[fix])
+            batch[fix, :3, :3] = U @ Vt  # the nearest rotation (det stays +1: det R ≈ 1 was checked)
+        batch[:, 3, :] = (0.0, 0.0, 0.0, 1.0)
+    if kind == "planar" and not is_planar(chain):
+        raise InvalidInputError(
+            f"target: kind='planar' needs a chain moving in the base xy-plane (joint axes ±z, tool z along +z); "
+            f"{chain.name} is not planar: give a 'pose' or 'position' target"
+        )
+    return embed(kind, batch), single
+
+
+def check_q0(chain, q0, count: int, name: str = "q0") -> np.ndarray:
+    """q0 given as None, (n,) or (count, n) → (count, n). None: the middle of the limits (0 where unbounded)."""
+    if q0 is None:
+        bounded = np.isfinite(chain.lower) & np.isfinite(chain.upper)
+        mid = np.where(bounded, 0.5 * (np.where(bounded, chain.lower, 0.0) + np.where(bounded, chain.upper, 0.0)), 0.0)
+        return np.broadcast_to(mid, (count, chain.n)).copy()
+    try:
+        q = chain.check_q(q0)
+    except InvalidInputError as exc:
+        raise InvalidInputError(str(exc).replace("q:", f"{name}:", 1)) from None
+    if q.ndim == 1:
+        return np.broadcast_to(q, (count, chain.n)).copy()
+    if q.shape != (count, chain.n):
+        raise InvalidInputError(f"{name}: expected ({chain.n},) or ({count}, {chain.n}), got {q.shape}")
+    return np.array(q)
