@@ -6,10 +6,19 @@ with ξ̄_i the unit twist (ω, v) of joint i expressed in the base frame at q =
 M = T_base_tip(0) the tip pose at rest (``home``). Usually θ_i = q_i. For mimic joints several
 factors follow one variable: θ_i = multiplier_i · q[variable_index_i] + offset_i (``coupling``), and
 the chain's variables q are the independent joints only.
+
+Two implementations of every computation: the readable numpy reference (``fk_reference``,
+``link_poses_reference``, ``jacobian_reference``) and compiled kernels (:mod:`urdfkin.kernels_batch`,
+numba), which agree to ~1e-15. ``fk``, ``link_poses`` and ``jacobian`` pick one by the backend
+(:func:`set_backend`): ``"auto"`` (default) stays with numpy until the work pays for loading numba
+(a batch of at least AUTO_COMPILE_BATCH configurations, AUTO_COMPILE_CALLS calls, or numba already
+imported), so a one-off call from the CLI never waits for numba. A Chain is immutable: its kinematic
+arrays are read-only, and the kernels' packed copy is made once.
 """
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,6 +34,76 @@ ZERO_ROTATION = 1e-9
 
 # Where a limit is infinite (continuous joints), sample() draws from [-π, π] (meters for prismatic).
 UNBOUNDED_SAMPLE_RANGE = np.pi
+
+BACKENDS = ("auto", "numpy", "compiled")
+AUTO_COMPILE_BATCH = 2000
+"""backend "auto": a batch of at least this many configurations loads the compiled kernels."""
+AUTO_COMPILE_CALLS = 100
+"""backend "auto": after this many calls (all chains together) the compiled kernels are loaded."""
+CHUNK_SIZE = 65536
+"""Configurations per chunk where inputs must be converted (not C-contiguous float64) and in fk_chunks."""
+
+_F64 = np.dtype(np.float64)
+_NO_POSES = np.empty((0, 4, 4))  # "no tip poses wanted" for the kernels
+_state = {"name": "auto", "kernels": None, "calls": 0, "failed": False}
+_fast = None  # the kernel module while the compiled path is on; the single-configuration paths read only this
+
+
+def set_backend(name: str) -> None:
+    """Choose how fk / link_poses / jacobian compute: "auto" (see the module docstring), "numpy"
+    (the reference only) or "compiled" (numba kernels always; ImportError now if numba is missing)."""
+    if name not in BACKENDS:
+        raise InvalidInputError(f"backend: must be one of {', '.join(BACKENDS)}, got {name!r}")
+    if name == "compiled":
+        _load_kernels(required=True)
+    _state["name"] = name
+    _update_fast()
+
+
+def get_backend() -> str:
+    """The backend set by :func:`set_backend` ("auto" unless changed)."""
+    return _state["name"]
+
+
+def load_kernels() -> bool:
+    """Import the compiled kernels now (numba; each kernel compiles or loads from cache on first use),
+    so "auto" uses them from the next call on. False if numba is not installed."""
+    return _load_kernels(required=False) is not None
+
+
+def _update_fast() -> None:
+    global _fast
+    _fast = _state["kernels"] if _state["name"] != "numpy" else None
+
+
+def _load_kernels(required: bool):
+    """Import urdfkin.kernels_batch (and numba); None if numba is missing and not ``required``."""
+    if _state["kernels"] is None and not _state["failed"]:
+        from . import kernels_batch
+
+        if kernels_batch.AVAILABLE:
+            _state["kernels"] = kernels_batch
+            _update_fast()
+        else:
+            _state["failed"] = True
+    if _state["kernels"] is None and required:
+        raise ImportError("the compiled backend needs numba (pip install numba); use set_backend('numpy')")
+    return _state["kernels"]
+
+
+def _kernels_for(count: int):
+    """The kernel module to use for a call on ``count`` configurations, or None for the numpy path."""
+    name = _state["name"]
+    if name == "numpy":
+        return None
+    if _state["kernels"] is not None:
+        return _state["kernels"]
+    if name == "compiled":
+        return _load_kernels(required=True)
+    _state["calls"] += 1
+    if count >= AUTO_COMPILE_BATCH or _state["calls"] >= AUTO_COMPILE_CALLS or "numba" in sys.modules:
+        return _load_kernels(required=False)
+    return None
 
 
 @dataclass(frozen=True)
@@ -86,9 +165,9 @@ class Chain:
         if coupling is None:
             coupling = Coupling(np.arange(m), np.ones(m), np.zeros(m))
         self.coupling = Coupling(
-            np.asarray(coupling.variable_index, dtype=int).reshape(m),
-            np.asarray(coupling.multiplier, dtype=float).reshape(m),
-            np.asarray(coupling.offset, dtype=float).reshape(m),
+            np.array(coupling.variable_index, dtype=int).reshape(m),
+            np.array(coupling.multiplier, dtype=float).reshape(m),
+            np.array(coupling.offset, dtype=float).reshape(m),
         )
         n = int(self.coupling.variable_index.max()) + 1 if m else 0
         self.n = n
@@ -118,6 +197,9 @@ class Chain:
             )
         if np.any(self.lower > self.upper):
             raise InvalidInputError("lower limits must not exceed upper limits")
+        for a in (self.screw_axes, self.home, self.link_homes, *vars(self.coupling).values()):
+            a.flags.writeable = False  # the compiled kernels pack these once
+        self._q_shape = (n,)
 
     # ------------------------------------------------------------------ inputs
     @property
@@ -145,6 +227,52 @@ class Chain:
         return q[..., c.variable_index] * c.multiplier + c.offset
 
     # ------------------------------------------------------------------ forward kinematics
+    def fk(self, q, out=None) -> np.ndarray:
+        """Tip pose T_base_tip(q): q (n,) → (4, 4); q (..., n) → (..., 4, 4). Meters.
+
+        out: optional C-contiguous float64 array of the result's shape, filled and returned; a batch then
+        takes no memory beyond chunk conversions of q (see also :meth:`fk_chunks`).
+        """
+        if (_fast is not None and type(q) is np.ndarray and q.shape == self._q_shape and q.dtype is _F64
+                and out is None and q.flags.c_contiguous):
+            T = np.empty((4, 4))  # the hot single-configuration path: nothing else to pay for
+            if _fast.fk_single(self._coef if self._coef is not None else self._kernel_coef(), q, T):
+                return T
+        return self._compute("fk", q, out)
+
+    def link_poses(self, q, out=None) -> np.ndarray:
+        """Poses in the base frame of every link frame on the chain (``link_names``): (..., m, 4, 4).
+
+        out: as in :meth:`fk`."""
+        return self._compute("links", q, out)
+
+    def fk_chunks(self, q, chunk_size: int = CHUNK_SIZE):
+        """Tip poses of a long batch, chunk by chunk: yields (start, T (k, 4, 4)) for rows start … start + k − 1.
+
+        q: (N, n) array, or anything with len() whose row slices are (k, n) arrays (np.memmap, h5py).
+        Memory: one chunk of q (converted if needed) and its poses (128 bytes per configuration) at a time.
+        """
+        if int(chunk_size) != chunk_size or chunk_size < 1:
+            raise InvalidInputError(f"chunk_size: must be a positive integer, got {chunk_size!r}")
+        chunk_size = int(chunk_size)
+        if not hasattr(q, "__len__") or not hasattr(q, "__getitem__"):
+            raise InvalidInputError(f"q: expected an (N, {self.n}) array, got {type(q).__name__}")
+        for start in range(0, len(q), chunk_size):
+            rows = q[start:start + chunk_size]
+            if np.ndim(rows) != 2:
+                raise InvalidInputError(f"q: expected an (N, {self.n}) array, got rows of shape {np.shape(rows)}")
+            yield start, self.fk(rows)
+
+    def fk_reference(self, q) -> np.ndarray:
+        """Numpy reference of :meth:`fk`: T = exp(ξ̄_1 θ_1) ⋯ exp(ξ̄_m θ_m) M, (..., 4, 4)."""
+        q = self.check_q(q)
+        return self._prefix_products(q)[..., -1, :, :] @ self.home
+
+    def link_poses_reference(self, q) -> np.ndarray:
+        """Numpy reference of :meth:`link_poses`: P_i · link_homes[i], (..., m, 4, 4)."""
+        q = self.check_q(q)
+        return self._prefix_products(q)[..., 1:, :, :] @ self.link_homes
+
     def _factor_exps(self, q) -> np.ndarray:
         """exp(ξ̄_i θ_i) for every factor, (..., m, 4, 4)."""
         theta = self.factor_angles(q)
@@ -159,17 +287,45 @@ class Chain:
             P[..., i + 1, :, :] = P[..., i, :, :] @ E[..., i, :, :]
         return P
 
-    def fk(self, q) -> np.ndarray:
-        """Tip pose T_base_tip(q): q (n,) → (4, 4); q (N, n) → (N, 4, 4). Meters."""
-        q = self.check_q(q)
-        return self._prefix_products(q)[..., -1, :, :] @ self.home
-
-    def link_poses(self, q) -> np.ndarray:
-        """Poses in the base frame of every link frame on the chain (``link_names``): (..., m, 4, 4)."""
-        q = self.check_q(q)
-        return self._prefix_products(q)[..., 1:, :, :] @ self.link_homes
-
     # ------------------------------------------------------------------ Jacobians
+    def jacobian(self, q, frame: str = "space", out=None) -> np.ndarray:
+        """Manipulator Jacobian (..., 6, n), rows (ω; v), for q (n,) or (..., n).
+
+        frame:
+            "space": the spatial manipulator Jacobian J^s_st of App. C (Pinocchio WORLD): column j is the
+                twist, in base coordinates, of joint j at configuration q; dT/dq_j = (J_j)^ T.
+            "body": the same twists in tip coordinates (Pinocchio LOCAL): T⁻¹ dT/dq_j = (J_j)^.
+            "world_aligned": angular velocity and velocity of the tip origin, both in base axes
+                (Pinocchio LOCAL_WORLD_ALIGNED); for planar arms rows (v_x, v_y, ω_z) give J(q) of §7.
+        out: as in :meth:`fk`.
+        """
+        if frame not in JACOBIAN_FRAMES:
+            raise InvalidInputError(f"frame: must be one of {', '.join(JACOBIAN_FRAMES)}, got {frame!r}")
+        if (_fast is not None and type(q) is np.ndarray and q.shape == self._q_shape and q.dtype is _F64
+                and out is None and q.flags.c_contiguous):
+            J = np.empty((6, self.n))
+            coef = self._coef if self._coef is not None else self._kernel_coef()
+            if _fast.jacobian_single(coef, q, _fast.FRAME_CODES[frame], J):
+                return J
+        return self._compute("jacobian", q, out, frame)
+
+    def jacobian_reference(self, q, frame: str = "space") -> np.ndarray:
+        """Numpy reference of :meth:`jacobian`: columns Ad_{P_{i-1}} ξ̄_i (App. C), then the frame change."""
+        if frame not in JACOBIAN_FRAMES:
+            raise InvalidInputError(f"frame: must be one of {', '.join(JACOBIAN_FRAMES)}, got {frame!r}")
+        q = self.check_q(q)
+        P = self._prefix_products(q)
+        Js = self._combine_factors(self._space_factor_columns(P))
+        if frame == "space":
+            return Js
+        T = P[..., -1, :, :] @ self.home
+        if frame == "body":
+            return se3.adjoint(se3.inverse(T)) @ Js
+        t = T[..., :3, 3]
+        w, v = Js[..., :3, :], Js[..., 3:, :]
+        v_tip = v - np.cross(t[..., :, None], w, axis=-2)
+        return np.concatenate([w, v_tip], axis=-2)
+
     def _space_factor_columns(self, P) -> np.ndarray:
         """ξ̄'_i = Ad_{P_{i-1}} ξ̄_i (App. C), one column per factor, (..., 6, m)."""
         Ad = se3.adjoint(P[..., :-1, :, :])  # (..., m, 6, 6)
@@ -186,35 +342,73 @@ class Chain:
             out[..., c.variable_index[i]] += c.multiplier[i] * cols[..., i]
         return out
 
-    def jacobian(self, q, frame: str = "space") -> np.ndarray:
-        """Manipulator Jacobian (..., 6, n), rows (ω; v), for q (n,) or (N, n).
-
-        frame:
-            "space": the spatial manipulator Jacobian J^s_st of App. C (Pinocchio WORLD): column j is the
-                twist, in base coordinates, of joint j at configuration q; dT/dq_j = (J_j)^ T.
-            "body": the same twists in tip coordinates (Pinocchio LOCAL): T⁻¹ dT/dq_j = (J_j)^.
-            "world_aligned": angular velocity and velocity of the tip origin, both in base axes
-                (Pinocchio LOCAL_WORLD_ALIGNED); for planar arms rows (v_x, v_y, ω_z) give J(q) of §7.
-        """
-        if frame not in JACOBIAN_FRAMES:
-            raise InvalidInputError(f"frame: must be one of {', '.join(JACOBIAN_FRAMES)}, got {frame!r}")
-        q = self.check_q(q)
-        P = self._prefix_products(q)
-        Js = self._combine_factors(self._space_factor_columns(P))
-        if frame == "space":
-            return Js
-        T = P[..., -1, :, :] @ self.home
-        if frame == "body":
-            return se3.adjoint(se3.inverse(T)) @ Js
-        t = T[..., :3, 3]
-        w, v = Js[..., :3, :], Js[..., 3:, :]
-        v_tip = v - np.cross(t[..., :, None], w, axis=-2)
-        return np.concatenate([w, v_tip], axis=-2)
-
     @property
     def body_screw_axes(self) -> np.ndarray:
         """Unit twists of the joints in the tip frame at q = 0: B_i = Ad_{M⁻¹} ξ̄_i, (m, 6)."""
         return (se3.adjoint(se3.inverse(self.home)) @ self.screw_axes.T).T
+
+    # ------------------------------------------------------------------ dispatch to numpy or kernels
+    def _compute(self, what: str, q, out, frame: str = "space") -> np.ndarray:
+        """fk / links / jacobian of q (..., n) by the backend's choice, into ``out`` if given."""
+        if isinstance(q, np.ndarray) and q.dtype.kind in "fiub" and q.ndim >= 1 and q.shape[-1] == self.n:
+            a = q  # finiteness is checked by the kernel (or by check_q on the numpy path)
+        else:
+            a = self.check_q(q)
+        lead = a.shape[:-1]
+        shape = lead + {"fk": (4, 4), "links": (self.m, 4, 4), "jacobian": (6, self.n)}[what]
+        if out is not None:
+            _check_out(out, shape)
+        count = int(np.prod(lead, dtype=np.int64))
+        kernels = _kernels_for(count)
+        if kernels is None:
+            if what == "fk":
+                result = self.fk_reference(a)
+            elif what == "links":
+                result = self.link_poses_reference(a)
+            else:
+                result = self.jacobian_reference(a, frame)
+            if out is None:
+                return result
+            out[...] = result
+            return out
+        out = np.empty(shape) if out is None else out
+        self._run_kernels(kernels, what, a.reshape(count, self.n), out.reshape((count,) + shape[len(lead):]), frame)
+        return out
+
+    def _run_kernels(self, K, what: str, Q, out, frame: str) -> None:
+        """Run the kernel of ``what`` over Q (N, n) into out (N, ...), in chunks where Q must be converted."""
+        coef = self._kernel_coef()
+        N = Q.shape[0]
+        step = N if (Q.dtype is _F64 and Q.flags.c_contiguous) else CHUNK_SIZE
+        for start in range(0, N, max(step, 1)):
+            Qc = np.ascontiguousarray(Q[start:start + step], dtype=np.float64)
+            oc = out[start:start + step]
+            parallel = Qc.shape[0] >= K.PARALLEL_MIN
+            if what == "jacobian":
+                run = K.jacobian_parallel if parallel else K.jacobian_serial
+                bad = run(coef, Qc, K.FRAME_CODES[frame], oc, _NO_POSES)
+            else:
+                run = K.fk_parallel if parallel else K.fk_serial
+                if what == "fk":
+                    bad = run(coef, Qc, oc, np.empty((0, self.m, 4, 4)))
+                else:
+                    bad = run(coef, Qc, _NO_POSES, oc)
+            unused = self._unused_variables  # the kernels never read these, so check them here
+            if bad or (unused.size and not np.all(np.isfinite(Qc[:, unused]))):
+                self.check_q(Qc)  # raises with the reference path's message
+                raise InvalidInputError("q: a joint angle multiplier · q + offset is not finite")
+
+    def _kernel_coef(self) -> np.ndarray:
+        """The chain's constants packed for urdfkin.kernels_batch, made on first use (see __setattr__)."""
+        if self._coef is None:
+            self._unused_variables = np.setdiff1d(np.arange(self.n), self.coupling.variable_index)
+            self._coef = _load_kernels(required=True).pack(self)
+        return self._coef
+
+    def __setattr__(self, name, value):
+        if name in _PACKED_ATTRIBUTES:  # replacing a kinematic array invalidates the packed copy
+            object.__setattr__(self, "_coef", None)
+        object.__setattr__(self, name, value)
 
     # ------------------------------------------------------------------ configurations
     def within_limits(self, q, tol: float = 0.0) -> np.ndarray:
@@ -231,3 +425,14 @@ class Chain:
 
     def __repr__(self) -> str:
         return f"Chain({self.name!r}: {self.base} → {self.tip}, {self.n} joints {self.joint_types})"
+
+
+_PACKED_ATTRIBUTES = frozenset({"screw_axes", "home", "link_homes", "coupling"})
+
+
+def _check_out(out, shape: tuple) -> None:
+    """``out`` must be a writable C-contiguous float64 array of ``shape``; else InvalidInputError."""
+    if not (isinstance(out, np.ndarray) and out.shape == shape and out.dtype == _F64
+            and out.flags.c_contiguous and out.flags.writeable):
+        got = f"{out.dtype} array of shape {out.shape}" if isinstance(out, np.ndarray) else type(out).__name__
+        raise InvalidInputError(f"out: expected a writable C-contiguous float64 array of shape {shape}, got {got}")
