@@ -155,3 +155,15 @@ def test_sample_within_limits():
     assert np.all(chain.within_limits(Q))
     assert Q[:, 0].min() < -3 and Q[:, 0].max() > 3
     np.testing.assert_array_equal(Q, chain.sample(1000, rng=0))
+
+
+def test_huge_finite_joint_values_give_rigid_transforms():
+    """sin/cos of 1e300 are finite, so the pose must be too (θ² would overflow without wrapping)."""
+    chain, _, _ = random_chain_and_pinocchio(2, "RRR")
+    for q in ([1e300, 0.0, 0.0], [0.0, -1e200, 3.0]):
+        T = chain.fk_reference(np.array(q))
+        assert np.all(se3.is_rigid_transform(T))
+        assert np.all(np.isfinite(chain.jacobian_reference(np.array(q), "body")))
+    # wrapping is exact up to rounding: θ and θ + 2πk give the same pose
+    q = np.array([0.3, -1.1, 2.0])
+    np.testing.assert_allclose(chain.fk_reference(q + 2 * np.pi * np.array([3, -5, 7])), chain.fk_reference(q), atol=1e-12)

@@ -295,7 +295,7 @@ def _fk_rows(chain, side) -> list[dict]:
                      note="a new (N, 4, 4) result per call"))
     buf = np.empty_like(out)
     t_ours, t_pin = _interleaved(lambda: fk(Q, out=buf), lambda: side.fk_loop(Qp, out))
-    rows.append(_row("fk", "batched", len(Q), t_ours, t_pin, _peak_mb(lambda: fk(Q, out=buf)),
+    rows.append(_row("fk", "batched out=", len(Q), t_ours, t_pin, _peak_mb(lambda: fk(Q, out=buf)),
                      note="out= a preallocated array"))
 
     big = chain.sample(CHUNKED_N, 1)  # the caller's input (560 MB for 7 joints): not counted in the peak

@@ -276,7 +276,12 @@ class Chain:
     def _factor_exps(self, q) -> np.ndarray:
         """exp(ξ̄_i θ_i) for every factor, (..., m, 4, 4)."""
         theta = self.factor_angles(q)
-        return se3.exp(self.screw_axes * theta[..., :, None])
+        # A pure rotation is 2π-periodic: wrapping its angle keeps θ² from overflowing for huge
+        # (finite) joint values, where exp would otherwise return inf/NaN.
+        S = self.screw_axes
+        pure_rotation = (np.linalg.norm(S[:, :3], axis=1) > ZERO_ROTATION) & (np.abs(np.sum(S[:, :3] * S[:, 3:], axis=1)) < 1e-12)
+        theta = np.where(pure_rotation, np.remainder(theta + np.pi, 2 * np.pi) - np.pi, theta)
+        return se3.exp(S * theta[..., :, None])
 
     def _prefix_products(self, q) -> np.ndarray:
         """P_i = exp(ξ̄_1 θ_1)…exp(ξ̄_i θ_i) for i = 0..m, (..., m + 1, 4, 4); P_0 = I."""

@@ -126,9 +126,23 @@ def build_parser() -> argparse.ArgumentParser:
 
     sub.add_parser("robots", help="list the robot names urdfkin knows (tutorial arms, example-robot-data)")
 
+    p = sub.add_parser("export-html", help="write a self-contained Meshcat page of the robot (no server, no browser)")
+    _add_robot(p)
+    p.add_argument("out", help="the .html file to write")
+    p.add_argument("--q", nargs="+", default=None, help="configuration shown (default: rest)")
+    p.add_argument("--deg", action="store_true", help="revolute joint values are in degrees")
+    p.add_argument("--trajectory", help=".npy or .csv file, one configuration per row, animated in the page")
+    p.add_argument("--package-dir", action="append", default=[], help="extra root for package:// and relative mesh paths (repeatable)")
+    p.add_argument("--link-frames", action="store_true", help="also draw every link frame")
+
+    p = sub.add_parser("figures", help="write the tutorial's figures as PNG files, computed with urdfkin")
+    p.add_argument("out", help="output directory")
+    p.add_argument("--only", nargs="+", help="figure numbers, e.g. 5.1 7.2 (default: all)")
+
     p = sub.add_parser("bench", help="benchmarks against Pinocchio, measured side by side")
     p.add_argument("what", nargs="?", default="all", choices=["all", "fk", "jacobian", "ik"])
-    p.add_argument("--robot", default="panda")
+    p.add_argument("--robot", default="panda", help="robot to measure (default: panda)")
+    p.add_argument("--tip", help="tip frame (default: the robot's first leaf)")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     return parser
 
@@ -236,6 +250,37 @@ def cmd_validate(args) -> int:
     return EXIT_OK if data["passed"] else EXIT_FAILED
 
 
+def cmd_export_html(args) -> int:
+    from .viz import export_html, load_trajectory
+
+    q = trajectory = None
+    if args.q is not None or args.trajectory is not None:
+        chain = _load(args)
+        if args.q is not None:
+            q = _joint_values(chain, args.q, args.deg)
+        if args.trajectory is not None:
+            trajectory = chain.check_q(load_trajectory(args.trajectory))
+            if trajectory.ndim != 2:
+                raise UsageError(f"--trajectory {args.trajectory}: expected one configuration per row")
+            if args.deg:
+                revolute = np.array([t == "R" for t in chain.joint_types])
+                trajectory = np.where(revolute, np.radians(trajectory), trajectory)
+    result = export_html(args.robot, args.out, tip=args.tip, base=args.base, q=q, trajectory=trajectory,
+                         package_dirs=tuple(args.package_dir), link_frames=args.link_frames)
+    for warning in result.warnings:
+        print(f"urdfkin: warning: {warning}", file=sys.stderr)
+    print(result.path)
+    return EXIT_OK
+
+
+def cmd_figures(args) -> int:
+    from .viz import write_figures
+
+    for path in write_figures(args.out, args.only):
+        print(path)
+    return EXIT_OK
+
+
 def cmd_robots(args) -> int:
     from .robots import TUTORIAL_ARMS, example_robot_names
 
@@ -274,7 +319,7 @@ def cmd_ik(args) -> int:
 def cmd_bench(args) -> int:
     from .bench import run_bench
 
-    result = run_bench(args.what, robot=args.robot, progress=lambda m: print(f"urdfkin: {m}", file=sys.stderr, flush=True))
+    result = run_bench(args.what, robot=args.robot, tip=args.tip, progress=lambda m: print(f"urdfkin: {m}", file=sys.stderr, flush=True))
     _print_json(result) if args.json else print(cli_format.bench_text(result))
     return EXIT_OK
 
@@ -288,6 +333,8 @@ COMMANDS = {
     "ik": cmd_ik,
     "bench": cmd_bench,
     "robots": cmd_robots,
+    "export-html": cmd_export_html,
+    "figures": cmd_figures,
 }
 
 

@@ -96,11 +96,34 @@ def validate_text(data: dict) -> str:
     return "\n".join(lines)
 
 
+def _seconds(x) -> str:
+    if x is None:
+        return "-"
+    for unit, scale in (("s", 1.0), ("ms", 1e-3), ("µs", 1e-6)):
+        if x >= scale:
+            return f"{x / scale:.3g} {unit}"
+    return f"{x / 1e-9:.3g} ns"
+
+
+def _rate(x) -> str:
+    return "-" if x is None else f"{x:.3g}"
+
+
 def bench_text(result: dict) -> str:
-    lines = []
+    """An aligned table of :func:`urdfkin.bench.run_bench` rows, with the machine underneath."""
+    head = ("what", "mode", "N", "median", "per s", "Pinocchio per s", "ratio", "peak MB", "goal")
+    rows = [head]
+    for r in result.get("rows", []):
+        rows.append((
+            str(r.get("what", "")), str(r.get("mode", "")), str(r.get("N", "")), _seconds(r.get("median_s")),
+            _rate(r.get("throughput_per_s")), _rate(r.get("pinocchio_throughput_per_s")),
+            "-" if r.get("ratio") is None else f"{r['ratio']:.3g}×",
+            "-" if r.get("peak_memory_mb") is None else f"{r['peak_memory_mb']:.3g}", str(r.get("goal") or ""),
+        ))
+    widths = [max(len(row[i]) for row in rows) for i in range(len(head))]
+    lines = ["  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip() for row in rows]
+    lines.append("ratio = Pinocchio's time / urdfkin's time, measured in this run (above 1: urdfkin is faster)")
     machine = result.get("machine", {})
     if machine:
         lines.append("machine: " + ", ".join(f"{k} {v}" for k, v in machine.items()))
-    for row in result.get("rows", []):
-        lines.append("  ".join(f"{k}={v}" for k, v in row.items()))
     return "\n".join(lines)
