@@ -1,0 +1,40 @@
+"""Visualisation: self-contained Meshcat pages and the tutorial's figures.
+
+    >>> from urdfkin.viz import export_html, write_figures
+    >>> export_html("pincher", "pincher.html", q=[0.1, 0.2, 0.3, 0.4])   # no server, no browser
+    >>> write_figures("figures/")                                       # figure_2_1.png ... figure_B_1.png
+
+Modules (imported on first use, so ``import urdfkin.viz`` is cheap):
+- :mod:`~urdfkin.viz.meshes`, :mod:`~urdfkin.viz.dae`: the safe mesh resolver (mesh roots) and .dae sanitiser;
+- :mod:`~urdfkin.viz.urdf_visuals`: the URDF's ``<visual>`` elements, read through intake;
+- :mod:`~urdfkin.viz.scene_parts`, :mod:`~urdfkin.viz.meshcat_scene`: scene commands (geometry, triads,
+  screw axes, animation);
+- :mod:`~urdfkin.viz.html_export`: the static page, atomic writes, trajectory files;
+- :mod:`~urdfkin.viz.limits`: size/time limits of an export;
+- :mod:`~urdfkin.viz.browser`: headless Chromium screenshots;
+- :mod:`~urdfkin.viz.figures`, ``figures_planar``, ``figures_3d``, ``plot2d``: matplotlib figures.
+"""
+
+from importlib import import_module
+
+_LAZY = {
+    "export_html": "html_export",
+    "load_trajectory": "html_export",
+    "build_scene": "meshcat_scene",
+    "write_figures": "figures",
+    "FIGURES": "figures",
+    "resolve": "meshes",
+    "mesh_roots": "meshes",
+    "ExportLimits": "limits",
+    "screenshot": "browser",
+}
+
+__all__ = list(_LAZY)
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        value = getattr(import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'urdfkin.viz' has no attribute {name!r}")

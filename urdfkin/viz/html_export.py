@@ -1,0 +1,230 @@
+"""Self-contained static HTML pages of Meshcat scenes, written atomically; no server, no browser.
+
+Design: ``meshcat.Visualizer`` starts a ZMQ/tornado server subprocess and asks it for
+``static_html()``; that server only msgpack-packs each command and base64-embeds it in a page next to
+the viewer's ``main.min.js``.  We do the same directly: :mod:`urdfkin.viz.meshcat_scene` builds the
+commands (in meshcat's wire format, :mod:`urdfkin.viz.scene_parts`) and :func:`page_parts` writes
+them into a page with the bundled ``meshcat/viewer/dist/main.min.js`` (three.js and the viewer,
+inlined).  So no server process is ever started (nothing to leak or to stop on error), no port is
+opened, no display is needed and no browser is launched; meshcat's Python code is not even imported.
+
+The page is self-contained and says so to the browser: a Content-Security-Policy allows only the
+page's two inline scripts (by SHA-256 hash), inline styles, and ``data:``/``blob:`` images; every
+other load (scripts, fetches, textures by URL, fonts, frames) is refused.  Commands are decoded
+synchronously in order (no ``fetch`` of data URIs), each in its own ``try``: a mesh the viewer cannot
+parse is logged to the console (``urdfkin_failed`` counts them) without stopping the rest.  Pages are
+written to a temporary file in the target directory, flushed to disk, then renamed over the target:
+a reader never sees half a page, and a failed export leaves no file.
+"""
+
+from __future__ import annotations
+
+import base64
+import hashlib
+import html
+import importlib.util
+import os
+import re
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from urdfkin.errors import InvalidInputError, UrdfkinError
+
+from .limits import DEFAULT_LIMITS, ExportLimits
+from .meshcat_scene import DEFAULT_FPS, Scene, build_scene
+
+TRAJECTORY_SUFFIXES = (".npy", ".csv")
+MAX_TRAJECTORY_BYTES = 64 * 1024 * 1024
+CSP_FIXED = ("default-src 'none'; style-src 'unsafe-inline'; img-src data: blob:; "
+             "connect-src data: blob:; font-src data:; base-uri 'none'; form-action 'none'")
+
+_DECODER = """function urdfkin_b64(s) {
+  const raw = atob(s); const out = new Uint8Array(raw.length);
+  for (let i = 0; i < raw.length; i++) out[i] = raw.charCodeAt(i);
+  return out;
+}
+var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
+var urdfkin_failed = 0;
+function urdfkin_run(s) {
+  try { viewer.handle_command_bytearray(urdfkin_b64(s)); }
+  catch (e) { urdfkin_failed += 1; console.error("urdfkin: a scene command failed: " + e); }
+}
+"""
+
+
+class TrajectoryFileError(UrdfkinError):
+    """A trajectory file that cannot be read: wrong suffix, too big, not a numeric table."""
+
+
+@dataclass
+class ExportResult:
+    """What :func:`export_html` wrote: ``path``, its size in ``bytes``, ``frames`` of animation
+    (0 when static), ``warnings`` (meshes or textures left out) and the wall time ``seconds``."""
+
+    path: Path
+    bytes: int
+    frames: int = 0
+    warnings: list[str] = field(default_factory=list)
+    seconds: float = 0.0
+
+
+def viewer_js_path() -> Path:
+    """The bundled Meshcat viewer ``main.min.js`` (located without importing meshcat)."""
+    spec = importlib.util.find_spec("meshcat")
+    if spec is None or not spec.submodule_search_locations:
+        raise UrdfkinError("the meshcat package is not installed (pip install meshcat)")
+    path = Path(list(spec.submodule_search_locations)[0], "viewer", "dist", "main.min.js")
+    if not path.is_file():
+        raise UrdfkinError(f"meshcat's viewer bundle {path} is missing")
+    return path
+
+
+def _command_script(scene: Scene) -> list[str]:
+    import umsgpack
+
+    pieces = [_DECODER]
+    for cmd in scene.commands:
+        packed = base64.b64encode(umsgpack.packb(cmd)).decode("ascii")
+        pieces.append(f'urdfkin_run("{packed}");\n')
+    return pieces
+
+
+def _sha256(pieces: list[str]) -> str:
+    h = hashlib.sha256()
+    for p in pieces:
+        h.update(p.encode("utf-8"))
+    return "'sha256-" + base64.b64encode(h.digest()).decode("ascii") + "'"
+
+
+def page_parts(scene: Scene, title: str | None = None) -> list[str]:
+    """The page as a list of strings (concatenate them for the HTML)."""
+    viewer = viewer_js_path().read_text(encoding="utf-8")
+    if "</script" in viewer.lower():
+        raise UrdfkinError("meshcat's main.min.js contains '</script' and cannot be inlined")
+    commands = _command_script(scene)
+    csp = f"script-src {_sha256([viewer])} {_sha256(commands)}; {CSP_FIXED}"
+    title = html.escape(title if title is not None else f"urdfkin: {scene.name}")
+    head = (f'<!DOCTYPE html>\n<html>\n<head>\n<meta charset="utf-8">\n'
+            f'<meta http-equiv="Content-Security-Policy" content="{csp}">\n<title>{title}</title>\n'
+            '<style>body { margin: 0; } #meshcat-pane { width: 100vw; height: 100vh; overflow: hidden; }</style>\n'
+            '</head>\n<body>\n<div id="meshcat-pane"></div>\n<script>')
+    return [head, viewer, "</script>\n<script>", *commands, "</script>\n</body>\n</html>\n"]
+
+
+def render_html(scene: Scene, title: str | None = None) -> str:
+    """The self-contained HTML page of ``scene``."""
+    return "".join(page_parts(scene, title))
+
+
+_COMMAND = re.compile(r'urdfkin_run\("([A-Za-z0-9+/=]*)"\);')
+
+
+def read_page_commands(page: str) -> list[dict]:
+    """The Meshcat commands embedded in a page written here, decoded (for inspection and tests)."""
+    import umsgpack
+
+    return [umsgpack.unpackb(base64.b64decode(m)) for m in _COMMAND.findall(page)]
+
+
+def write_atomic(path, pieces) -> int:
+    """Write ``pieces`` (str, written as UTF-8, or bytes) to ``path`` atomically; returns the bytes written."""
+    path = Path(path)
+    if not path.parent.is_dir():
+        raise InvalidInputError(f"{path}: the directory {path.parent} does not exist")
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    written = 0
+    try:
+        with os.fdopen(fd, "wb") as f:
+            for piece in pieces:
+                data = piece if isinstance(piece, bytes) else piece.encode("utf-8")
+                f.write(data)
+                written += len(data)
+            f.flush()
+            os.fsync(f.fileno())
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return written
+
+
+def load_trajectory(path) -> np.ndarray:
+    """Configurations (N, n) from a ``.npy`` array (no pickles) or a ``.csv`` table (one row each,
+    comma-separated, ``#`` comments), in the file's units."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in TRAJECTORY_SUFFIXES:
+        raise TrajectoryFileError(f"{path}: a trajectory is a .npy or .csv file, not {suffix or 'no suffix'!r}")
+    try:
+        size = path.stat().st_size
+    except OSError as exc:
+        raise TrajectoryFileError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    if size > MAX_TRAJECTORY_BYTES:
+        raise TrajectoryFileError(f"{path}: {size} bytes, more than the limit of {MAX_TRAJECTORY_BYTES}")
+    try:
+        if suffix == ".npy":
+            Q = np.load(path, allow_pickle=False)
+        else:
+            Q = np.loadtxt(path, delimiter=",", comments="#", ndmin=2, dtype=float)
+        Q = np.asarray(Q, dtype=float)
+    except (OSError, ValueError, TypeError) as exc:
+        raise TrajectoryFileError(f"{path}: not a numeric table: {str(exc).splitlines()[0] if str(exc) else exc}") from None
+    if Q.ndim == 1:
+        Q = Q.reshape(-1, 1)
+    if Q.ndim != 2 or Q.shape[0] == 0:
+        raise TrajectoryFileError(f"{path}: expected one configuration per row, got shape {Q.shape}")
+    if not np.all(np.isfinite(Q)):
+        raise TrajectoryFileError(f"{path}: contains NaN or inf")
+    return Q
+
+
+def _revolute_to_radians(chain, values) -> np.ndarray:
+    a = chain.check_q(values)
+    revolute = np.array([t == "R" for t in chain.joint_types])
+    return np.where(revolute, np.radians(a), a)
+
+
+def export_html(robot_or_chain, out_path, tip=None, q=None, trajectory=None, package_dirs=(), *,
+                base=None, locked=None, deg: bool = False, link_frames: bool = False,
+                fps: float = DEFAULT_FPS, on_mesh_error: str = "raise",
+                limits: ExportLimits = DEFAULT_LIMITS, title: str | None = None) -> ExportResult:
+    """Write the self-contained Meshcat page of a robot or chain to ``out_path``, atomically.
+
+    Args:
+        robot_or_chain: robot reference (name, URDF path) or :class:`~urdfkin.chain.Chain`.
+        out_path: the ``.html`` file (its directory must exist).
+        tip, base, locked: the chain (see :func:`urdfkin.load`); ignored for a Chain.
+        q: (n,) configuration shown; trajectory: (N, n) array, or a ``.npy``/``.csv`` path, animated.
+        package_dirs: extra mesh roots (``--package-dir``).
+        deg: ``q`` and ``trajectory`` give revolute joints in degrees.
+        link_frames, fps, on_mesh_error, limits: see :func:`urdfkin.viz.meshcat_scene.build_scene`.
+
+    Raises:
+        The loader's errors, InvalidInputError, TrajectoryFileError, MeshError subclasses (when
+        ``on_mesh_error="raise"``) and ExportLimitError subclasses.  On error no file is left behind
+        (an existing ``out_path`` is untouched).
+    """
+    start = time.monotonic()
+    out_path = Path(out_path)
+    if trajectory is not None and isinstance(trajectory, (str, os.PathLike)):
+        trajectory = load_trajectory(trajectory)
+    if deg and (q is not None or trajectory is not None):
+        from urdfkin.chain import Chain
+        from urdfkin.loading import load
+
+        chain = robot_or_chain if isinstance(robot_or_chain, Chain) else load(
+            robot_or_chain, tip, base=base, locked=locked)
+        q = None if q is None else _revolute_to_radians(chain, q)
+        trajectory = None if trajectory is None else _revolute_to_radians(chain, trajectory)
+    scene = build_scene(robot_or_chain, tip=tip, base=base, locked=locked, q=q, trajectory=trajectory,
+                        package_dirs=package_dirs, link_frames=link_frames, fps=fps,
+                        on_mesh_error=on_mesh_error, limits=limits)
+    written = write_atomic(out_path, page_parts(scene, title))
+    return ExportResult(out_path, written, scene.frames, list(scene.warnings), time.monotonic() - start)

@@ -1,0 +1,370 @@
+"""The safe mesh resolver: every mesh file an exported page embeds is found, and confined, here.
+
+A URDF names its meshes with ``package://pkg/path``, ``file:///abs/path``, absolute paths or paths
+relative to the URDF.  Followed blindly, these read any file on disk into a page meant to be shared
+(``package://pkg/../../../home/me/.ssh/id_rsa``, ``file:///etc/shadow``).  Here a mesh is read only
+if its canonical path (symlinks resolved) lies inside one of the **mesh roots** the user gave:
+
+- the ``package_dirs`` passed in (the CLI's ``--package-dir``);
+- the entries of ``ROS_PACKAGE_PATH``;
+- the directory of the URDF file (not the directory above it);
+- for example-robot-data robots, the package directories of its loader.
+
+``package://pkg/rest`` looks for the package ``pkg`` as ``root/pkg`` or as a root named ``pkg``, and must
+also stay inside that package directory (``package://pkg/../other/x.stl`` is refused even when ``other``
+is a root).  ``file://`` URIs are local absolute paths (percent-decoded; host empty or ``localhost``);
+other schemes (``http://``, ``model://`` ...) are refused.  Nothing outside the roots is opened, and
+whether such a file exists is never probed.
+
+Formats: ``.stl`` (binary or ASCII) and ``.obj`` (``v``/``f`` only: ``mtllib`` and its textures are
+never read), both parsed here into triangles, and ``.dae``
+(its texture references go through the same roots, see :mod:`urdfkin.viz.dae`).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import urllib.parse
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from urdfkin.errors import UrdfkinError
+
+from .limits import DEFAULT_LIMITS, Budget, ExportLimits
+
+PACKAGE_SCHEME = "package://"
+FILE_SCHEME = "file"
+LOCAL_HOSTS = ("", "localhost")
+MESH_FORMATS = {".stl": "stl", ".obj": "obj", ".dae": "dae"}
+"""File suffix (compared in lower case) → format name understood by the Meshcat viewer."""
+
+_SCHEME = re.compile(r"^([A-Za-z][A-Za-z0-9+.\-]*)://")
+
+
+# ----------------------------------------------------------------------------------------- errors
+
+
+class MeshError(UrdfkinError):
+    """A mesh (or texture) reference that cannot be used; ``filename`` as written, ``problem``."""
+
+    def __init__(self, filename: str, problem: str):
+        self.filename = filename
+        self.problem = problem
+        super().__init__(f"mesh {filename!r}: {problem}")
+
+
+class MeshUriError(MeshError):
+    """Empty, malformed, or with a scheme other than ``package://`` and local ``file://``."""
+
+
+class MeshOutsideRootsError(MeshError):
+    """Resolves (after canonicalisation) outside every mesh root, or escapes its package."""
+
+
+class MeshNotFoundError(MeshError):
+    """Inside the roots but missing or not a regular file, or its package is in no root."""
+
+
+class MeshTooLargeError(MeshError):
+    """Larger than ``ExportLimits.max_mesh_bytes``."""
+
+
+class MeshFormatError(MeshError):
+    """Not ``.stl``, ``.obj`` or ``.dae``, or content refused (unsafe or invalid ``.dae`` XML)."""
+
+
+# ----------------------------------------------------------------------------------------- roots
+
+
+@dataclass(frozen=True)
+class MeshRoots:
+    """The directories meshes may be read from (canonical, existing) and the URDF's directory.
+
+    ``base_dir`` (canonical, or None) is where relative mesh paths start; it is one of ``roots``
+    when given.
+    """
+
+    roots: tuple[Path, ...]
+    base_dir: Path | None = None
+
+    def contains(self, path: Path) -> bool:
+        """Whether the canonical ``path`` lies inside one of the roots."""
+        return any(_inside(path, root) for root in self.roots)
+
+
+def _canonical(path) -> Path:
+    return Path(os.path.realpath(os.path.expanduser(os.fspath(path))))
+
+
+def _inside(path: Path, root: Path) -> bool:
+    return path == root or path.is_relative_to(root)
+
+
+def ros_package_path(env=None) -> list[Path]:
+    """The directories of ``ROS_PACKAGE_PATH`` (``os.pathsep``-separated; empty entries dropped)."""
+    env = os.environ if env is None else env
+    return [Path(p) for p in env.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p.strip()]
+
+
+def make_roots(dirs: Iterable, base_dir=None) -> MeshRoots:
+    """MeshRoots from directories (missing ones and files are dropped, duplicates merged)."""
+    out: list[Path] = []
+    base = _canonical(base_dir) if base_dir is not None else None
+    for d in [*dirs, *([base] if base is not None else [])]:
+        c = _canonical(d)
+        if c.is_dir() and c not in out:
+            out.append(c)
+    return MeshRoots(tuple(out), base if base is not None and base.is_dir() else None)
+
+
+def mesh_roots(source=None, package_dirs: Sequence = (), *, use_ros_package_path: bool = True,
+               env=None) -> MeshRoots:
+    """The mesh roots of a robot: ``package_dirs``, ``ROS_PACKAGE_PATH``, the URDF's directory and,
+    for example-robot-data robots, the package directories of its loader.
+
+    Args:
+        source: a :class:`urdfkin.robots.RobotSource` (or None for no URDF).
+        package_dirs: directories the user gave (``--package-dir``).
+        use_ros_package_path: include ``ROS_PACKAGE_PATH`` (from ``env``, default ``os.environ``).
+    """
+    from urdfkin.robots import KIND_EXAMPLE_ROBOT_DATA
+
+    dirs = list(package_dirs)
+    if use_ros_package_path:
+        dirs += ros_package_path(env)
+    base_dir = None
+    if source is not None:
+        base_dir = Path(source.urdf_path).parent
+        if source.kind == KIND_EXAMPLE_ROBOT_DATA:
+            dirs += list(source.package_dirs)
+    return make_roots(dirs, base_dir)
+
+
+def _as_roots(roots, base_dir) -> MeshRoots:
+    if isinstance(roots, MeshRoots):
+        return roots if base_dir is None else make_roots(roots.roots, base_dir)
+    return make_roots(roots, base_dir)
+
+
+# ----------------------------------------------------------------------------------------- resolve
+
+
+def resolve(filename: str, roots, *, base_dir=None) -> Path:
+    """The canonical path of the mesh ``filename`` inside the mesh ``roots``.
+
+    Args:
+        filename: as written in the URDF (``package://``, ``file://``, absolute or relative path).
+        roots: a :class:`MeshRoots` or a sequence of directories.
+        base_dir: where relative paths start (default: ``roots.base_dir``); made a root too.
+
+    Returns:
+        The canonical path of an existing regular file inside the roots.
+
+    Raises:
+        MeshUriError, MeshOutsideRootsError, MeshNotFoundError (see the module docstring).
+    """
+    roots = _as_roots(roots, base_dir)
+    if not isinstance(filename, str) or not filename.strip():
+        raise MeshUriError(str(filename), "empty mesh filename")
+    if "\x00" in filename:
+        raise MeshUriError(filename, "NUL character in the filename")
+    if filename.startswith(PACKAGE_SCHEME):
+        return _resolve_package(filename, roots)
+    match = _SCHEME.match(filename)
+    if match:
+        candidate = _file_uri_path(filename, match.group(1).lower())
+    else:
+        candidate = Path(filename)
+        if not candidate.is_absolute():
+            if roots.base_dir is None:
+                raise MeshUriError(filename, "relative mesh path, but there is no URDF directory to start from")
+            candidate = roots.base_dir / candidate
+    return _checked(filename, _canonical(candidate), roots)
+
+
+def _file_uri_path(filename: str, scheme: str) -> Path:
+    if scheme != FILE_SCHEME:
+        raise MeshUriError(filename, f"{scheme}:// is not supported (only package://, file:// and paths); "
+                                     "nothing is fetched from the network")
+    parts = urllib.parse.urlsplit(filename)
+    if parts.netloc.lower() not in LOCAL_HOSTS:
+        raise MeshUriError(filename, f"file:// with host {parts.netloc!r}: only local files "
+                                     "(file:///absolute/path) are read")
+    path = Path(urllib.parse.unquote(parts.path))
+    if not path.is_absolute():
+        raise MeshUriError(filename, "a file:// URI needs an absolute path")
+    return path
+
+
+def _resolve_package(filename: str, roots: MeshRoots) -> Path:
+    # package:///pkg/x (an empty host, as in example-robot-data's talos_full) reads as package://pkg/x,
+    # as Pinocchio's resolver does
+    package, _, rest = filename[len(PACKAGE_SCHEME):].lstrip("/").partition("/")
+    if not package or package in (".", "..") or not rest.strip("/"):
+        raise MeshUriError(filename, "expected package://<package>/<path>")
+    candidates = []
+    for root in roots.roots:
+        for pkg_dir in (root / package, root if root.name == package else None):
+            if pkg_dir is not None and pkg_dir.is_dir() and pkg_dir not in candidates:
+                candidates.append(pkg_dir)
+    if not candidates:
+        shown = ", ".join(str(r) for r in roots.roots) or "(none)"
+        raise MeshNotFoundError(filename, f"package {package!r} is in none of the mesh roots ({shown}); "
+                                          "add its parent directory with --package-dir / package_dirs")
+    missing = None
+    for pkg_dir in candidates:
+        real_pkg = _canonical(pkg_dir)
+        target = _canonical(pkg_dir / rest)
+        if not _inside(target, real_pkg):
+            raise MeshOutsideRootsError(filename, f"escapes its package directory {real_pkg}")
+        try:
+            return _checked(filename, target, roots)
+        except MeshNotFoundError as err:
+            missing = err
+    raise missing
+
+
+def _checked(filename: str, real: Path, roots: MeshRoots) -> Path:
+    if not roots.contains(real):
+        raise MeshOutsideRootsError(filename, "resolves outside the mesh roots (the URDF's directory, "
+                                              "--package-dir, ROS_PACKAGE_PATH); refused")
+    if not real.is_file():
+        raise MeshNotFoundError(filename, f"{real} does not exist or is not a regular file")
+    return real
+
+
+# ----------------------------------------------------------------------------------------- read
+
+
+@dataclass
+class MeshFile:
+    """A mesh read for embedding.
+
+    ``format`` is ``"stl"``, ``"obj"`` or ``"dae"``; ``data`` is bytes for stl and obj (float32 vertex
+    positions, three per triangle: :func:`stl_triangles`, :func:`obj_triangles`) or the sanitised XML
+    text of a dae; ``resources`` maps the texture names left in a dae to ``data:`` URIs;
+    ``warnings`` lists what was left out (textures outside the roots, too big ...).
+    """
+
+    path: Path
+    format: str
+    data: bytes | str
+    resources: dict[str, str] = field(default_factory=dict)
+    warnings: list[str] = field(default_factory=list)
+
+
+def mesh_format(filename: str) -> str:
+    """The format of a mesh from its suffix; MeshFormatError for anything but .stl, .obj, .dae."""
+    suffix = Path(urllib.parse.urlsplit(filename).path if "://" in filename else filename).suffix.lower()
+    if suffix not in MESH_FORMATS:
+        raise MeshFormatError(filename, f"unsupported mesh format {suffix or '(no suffix)'!r} "
+                                        f"(supported: {', '.join(MESH_FORMATS)})")
+    return MESH_FORMATS[suffix]
+
+
+def read_bounded(path: Path, limit: int, filename: str, error=MeshTooLargeError) -> bytes:
+    """The bytes of ``path``, refusing (``error``) a file larger than ``limit`` bytes."""
+    try:
+        size = path.stat().st_size
+        if size > limit:
+            raise error(filename, f"{size} bytes, more than the limit of {limit}")
+        with path.open("rb") as f:
+            data = f.read(limit + 1)
+    except OSError as exc:
+        raise MeshNotFoundError(filename, f"cannot read {path}: {exc.strerror or exc}") from None
+    if len(data) > limit:
+        raise error(filename, f"grew beyond the limit of {limit} bytes while read")
+    return data
+
+
+STL_HEADER, STL_RECORD = 84, 50
+_STL_VERTEX = re.compile(rb"vertex\s+(\S+)\s+(\S+)\s+(\S+)")
+
+
+def stl_triangles(data: bytes, filename: str) -> np.ndarray:
+    """The triangles of a binary or ASCII STL as float32 vertex positions (3 N, 3), meters.
+
+    The file's facet normals are ignored (exporters often leave them zero, which renders black); the
+    viewer computes flat normals from the triangles.  MeshFormatError for anything else.
+    """
+    if len(data) >= STL_HEADER:
+        count = int(np.frombuffer(data, "<u4", 1, 80)[0])
+        if STL_HEADER + STL_RECORD * count == len(data):
+            record = np.dtype([("normal", "<f4", 3), ("v", "<f4", (3, 3)), ("attr", "<u2")])
+            v = np.frombuffer(data, record, count, STL_HEADER)["v"].reshape(-1, 3)
+            return _finite_triangles(v, filename)
+    if data.lstrip()[:5].lower() == b"solid":
+        try:
+            v = np.array(_STL_VERTEX.findall(data), dtype=np.float32).reshape(-1, 3)
+        except ValueError:
+            raise MeshFormatError(filename, "ASCII STL with a vertex that is not three numbers") from None
+        if len(v) % 3:
+            raise MeshFormatError(filename, f"ASCII STL with {len(v)} vertices, not a multiple of 3")
+        return _finite_triangles(v, filename)
+    raise MeshFormatError(filename, "neither a binary STL (size 84 + 50 n) nor an ASCII STL ('solid ...')")
+
+
+def obj_triangles(data: bytes, filename: str) -> np.ndarray:
+    """The faces of a Wavefront OBJ, fan-triangulated, as float32 vertex positions (3 N, 3).
+
+    Only ``v`` and ``f`` lines are read (indices 1-based or negative; ``v/vt/vn`` forms take the
+    first); normals, texture coordinates, groups and ``mtllib`` (hence its textures) are ignored: the
+    viewer computes flat normals, and one colour comes from the URDF.  MeshFormatError for bad data.
+    """
+    verts, faces = [], []
+    try:
+        for line in data.split(b"\n"):
+            tokens = line.split()
+            if not tokens:
+                continue
+            if tokens[0] == b"v":
+                verts.append([float(t) for t in tokens[1:4]])
+            elif tokens[0] == b"f":
+                faces.append([int(t.split(b"/")[0]) for t in tokens[1:]])
+    except ValueError:
+        raise MeshFormatError(filename, "OBJ with a 'v' or 'f' line that is not numbers") from None
+    V = np.array(verts, dtype=float).reshape(-1, 3) if verts and all(len(v) == 3 for v in verts) else None
+    if V is None and verts:
+        raise MeshFormatError(filename, "OBJ with a vertex of fewer than three coordinates")
+    count = 0 if V is None else len(V)
+    tri = []
+    for face in faces:
+        idx = [i - 1 if i > 0 else count + i for i in face]
+        if len(idx) < 3 or min(idx) < 0 or max(idx) >= count:
+            raise MeshFormatError(filename, f"OBJ face {face[:6]} refers to a missing vertex (there are {count})")
+        tri.extend((idx[0], idx[k], idx[k + 1]) for k in range(1, len(idx) - 1))
+    if not tri:
+        return np.zeros((0, 3), dtype=np.float32)
+    return _finite_triangles(V[np.array(tri).ravel()], filename)
+
+
+def _finite_triangles(v: np.ndarray, filename: str) -> np.ndarray:
+    if not np.all(np.isfinite(v)):
+        raise MeshFormatError(filename, "STL vertex coordinates are NaN or infinite")
+    return np.ascontiguousarray(v, dtype=np.float32)
+
+
+def load_mesh(filename: str, roots, *, limits: ExportLimits = DEFAULT_LIMITS,
+              budget: Budget | None = None) -> MeshFile:
+    """Resolve (:func:`resolve`), size-check and read the mesh ``filename`` for embedding.
+
+    Raises the MeshError subclasses, and ExportTooLargeError when the page's byte budget is spent.
+    """
+    budget = budget if budget is not None else Budget(limits)
+    fmt = mesh_format(filename)
+    roots = _as_roots(roots, None)
+    path = resolve(filename, roots)
+    data = read_bounded(path, limits.max_mesh_bytes, filename)
+    budget.add_bytes(len(data), f"mesh {filename!r}")
+    if fmt == "stl":
+        return MeshFile(path, fmt, stl_triangles(data, filename).tobytes())
+    if fmt == "obj":
+        return MeshFile(path, fmt, obj_triangles(data, filename).tobytes())
+    from .dae import sanitize_dae
+
+    text, resources, warnings = sanitize_dae(data, filename, path, roots, limits=limits, budget=budget)
+    return MeshFile(path, fmt, text, resources, warnings)
