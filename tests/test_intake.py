@@ -446,3 +446,20 @@ def test_fuzz_intake_returns_document_or_urdfkin_error(data):
     assert_consistent(doc)
     assert_matches_pinocchio(doc, data)
     assert_matches_yourdfpy(doc, data)
+
+
+def test_too_many_degrees_of_freedom_is_refused_before_pinocchio():
+    """Pinocchio's createData() grows ~cubically with the DOF (500 DOF: 21 s, 7.8 GB): refuse early."""
+    from urdfkin.errors import TooManyDofsError
+    from urdfkin.intake import DEFAULT_MAX_DOFS
+
+    def star(n):  # n revolute joints, each on its own branch off the root
+        links = "".join(f'<link name="l{i}"/>' for i in range(n))
+        joints = "".join(
+            f'<joint name="j{i}" type="revolute"><parent link="root"/><child link="l{i}"/>'
+            f'<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>' for i in range(n))
+        return f'<robot name="star"><link name="root"/>{links}{joints}</robot>'
+
+    assert len(parse_urdf(star(DEFAULT_MAX_DOFS)).joints) == DEFAULT_MAX_DOFS
+    with pytest.raises(TooManyDofsError, match="max_dofs"):
+        parse_urdf(star(DEFAULT_MAX_DOFS + 1))

@@ -213,6 +213,10 @@ class TooManyLinksError(ModelTooLargeError):
     """More links (or joints) than ``max_links``."""
 
 
+class TooManyDofsError(ModelTooLargeError):
+    """More joint degrees of freedom than ``max_dofs`` (Pinocchio's data grows ~cubically with them)."""
+
+
 class TreeTooDeepError(ModelTooLargeError):
     """A link more than ``max_depth`` joints below the root."""
 

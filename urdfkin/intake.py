@@ -11,7 +11,8 @@ Rules, beyond well-formed XML (URDF spec: https://wiki.ros.org/urdf/XML):
 - root ``<robot name=...>``; at least one link; unique link, joint and top-level
   material names (urdfdom refuses duplicate materials);
 - each joint names an existing parent and child link; a link has at most one parent joint; exactly
-  one root link; no loops; at most ``max_links`` links (and joints), tree depth at most ``max_depth``;
+  one root link; no loops; at most ``max_links`` links (and joints), tree depth at most ``max_depth``,
+  at most ``max_dofs`` joint degrees of freedom;
 - joint types revolute, continuous, prismatic, fixed, floating, planar;
 - every number (origins, axes, limits, dynamics, calibration, safety controller, mimic, inertial,
   geometry sizes, mesh scales, colours) is a plain decimal and finite; mass >= 0;
@@ -60,6 +61,10 @@ DEFAULT_MAX_BYTES = 20 * 1024 * 1024
 """Largest file read_urdf reads (bytes); example-robot-data's largest URDF is ~0.2 MB."""
 DEFAULT_MAX_LINKS = 2000
 """Most links (and joints) accepted."""
+DEFAULT_MAX_DOFS = 250
+"""Most joint degrees of freedom accepted: Pinocchio's createData() grows about cubically with them
+(measured here: 300 DOF 1 s and 1.8 GB, 500 DOF 21 s and 7.8 GB); example-robot-data's largest has 101."""
+JOINT_DOFS = {"revolute": 1, "continuous": 1, "prismatic": 1, "planar": 3, "floating": 6, "fixed": 0}
 DEFAULT_MAX_DEPTH = 1000
 """Most joints between the root and any link; Pinocchio 4.1 segfaults beyond ~4000."""
 MIN_AXIS_NORM = 1e-9
@@ -159,7 +164,7 @@ class UrdfDocument:
 
 def read_urdf(path: str | os.PathLike, *, max_bytes: int = DEFAULT_MAX_BYTES,
               max_links: int = DEFAULT_MAX_LINKS, max_depth: int = DEFAULT_MAX_DEPTH,
-              ignore_broken_mimic: bool = False) -> UrdfDocument:
+              max_dofs: int = DEFAULT_MAX_DOFS, ignore_broken_mimic: bool = False) -> UrdfDocument:
     """Read and validate the URDF file at ``path``; see the module docstring for the rules.
 
     Raises UrdfReadError subclasses (missing, unreadable, too big, not XML, unsafe XML) and
@@ -183,12 +188,12 @@ def read_urdf(path: str | os.PathLike, *, max_bytes: int = DEFAULT_MAX_BYTES,
     if len(data) > max_bytes:
         raise E.UrdfTooLargeError(source, f"file grew beyond the limit of {max_bytes} bytes while read")
     return parse_urdf(data, source=source, path=path, max_links=max_links, max_depth=max_depth,
-                      ignore_broken_mimic=ignore_broken_mimic)
+                      max_dofs=max_dofs, ignore_broken_mimic=ignore_broken_mimic)
 
 
 def parse_urdf(data: bytes | str, *, source: str = "<string>", path: Path | None = None,
                max_links: int = DEFAULT_MAX_LINKS, max_depth: int = DEFAULT_MAX_DEPTH,
-               ignore_broken_mimic: bool = False) -> UrdfDocument:
+               max_dofs: int = DEFAULT_MAX_DOFS, ignore_broken_mimic: bool = False) -> UrdfDocument:
     """Validate URDF text (bytes, or str encoded as UTF-8); ``source`` names it in errors."""
     if isinstance(data, str):
         try:
@@ -196,7 +201,12 @@ def parse_urdf(data: bytes | str, *, source: str = "<string>", path: Path | None
         except UnicodeEncodeError as exc:
             raise E.UrdfXmlError(source, f"text is not encodable as UTF-8: {exc.reason}") from None
     root = _parse_xml(data, source, max_links)
-    return _Builder(source, max_depth, ignore_broken_mimic).build(root, path)
+    doc = _Builder(source, max_depth, ignore_broken_mimic).build(root, path)
+    dofs = sum(JOINT_DOFS[j.type] for j in doc.joints)
+    if dofs > max_dofs:
+        raise E.TooManyDofsError(source, f"robot {doc.name!r}",
+                                 f"{dofs} joint degrees of freedom, more than max_dofs = {max_dofs}")
+    return doc
 
 
 # ----------------------------------------------------------------------------------- structure
