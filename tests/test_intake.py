@@ -248,7 +248,7 @@ def test_chain_at_default_max_depth_loads_in_pinocchio(tmp_path):
     """The depth limit is safely below Pinocchio's crash depth (it segfaults near 4000)."""
     path = tmp_path / "deep_ok.urdf"
     path.write_text(chain_urdf(DEFAULT_MAX_DEPTH))
-    doc = read_urdf(path)
+    doc = read_urdf(path, max_dofs=DEFAULT_MAX_DEPTH)  # depth alone (the DOF limit is tested separately)
     assert len(doc.path_to(f"l{DEFAULT_MAX_DEPTH}")) == DEFAULT_MAX_DEPTH
     code = f"import pinocchio as pin; m = pin.buildModelFromUrdf({str(path)!r}); assert m.nq == {DEFAULT_MAX_DEPTH}"
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, timeout=60)
