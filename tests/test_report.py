@@ -21,13 +21,16 @@ def pincher_report(tmp_path_factory):
 
 def test_files_are_written_and_json_matches(pincher_report):
     out, report, _ = pincher_report
-    assert sorted(p.name for p in out.iterdir()) == ["report.json", "report.md"]
+    assert sorted(p.name for p in out.iterdir()) == ["report.html", "report.json", "report.md"]
     data = json.loads((out / "report.json").read_text())
     assert data == report
-    assert report["files"] == [str(out / "report.md"), str(out / "report.json")]
+    assert report["files"] == [str(out / "report.md"), str(out / "report.json"), str(out / "report.html")]
     md = (out / "report.md").read_text()
-    for heading in ("## Joints", "## Screw axes", "## Home pose", "## Validation", "## Manipulability", "## Sampled workspace"):
+    for heading in ("## Joints", "## Screw axes", "## Home pose", "## Validation", "## Manipulability",
+                    "## Sampled workspace", "## Picture"):
         assert heading in md
+    page = (out / "report.html").read_text()
+    assert report["page"]["bytes"] == len(page.encode()) and "<script" in page
 
 
 def test_report_content(pincher_report):

@@ -34,6 +34,7 @@ SINGULAR_RTOL = 1e-12
 """A singular value below this fraction of the largest one counts as 0 (a singular configuration)."""
 
 REPORT_MD, REPORT_JSON = "report.md", "report.json"
+REPORT_HTML = "report.html"
 
 
 def _jsonable(x):
@@ -94,17 +95,19 @@ def _dexterity(chain, qs: np.ndarray, progress) -> dict:
 def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = None, locked=None,
             out_dir=DEFAULT_OUT_DIR, samples: int = DEFAULT_ANALYSIS_SAMPLES, seed: int = 0,
             validation_samples: int = DEFAULT_VALIDATION_SAMPLES, tol: float = DEFAULT_TOL,
-            progress=None) -> dict:
-    """Analyse the chain base → tip of ``robot`` and write ``report.md`` and ``report.json`` to ``out_dir``.
+            progress=None, html: bool = True) -> dict:
+    """Analyse the chain base → tip of ``robot`` and write ``report.md``, ``report.json`` and (with
+    ``html``) the self-contained Meshcat page ``report.html`` to ``out_dir``.
 
     Args:
         robot, tip, base, locked: as for :func:`urdfkin.load`.
         samples: random configurations (within the limits) for manipulability and workspace.
         validation_samples, tol: passed to :func:`urdfkin.validate`.
         progress: called with one-line messages on the way (or None).
+        html: also write the Meshcat page (meshes that cannot be used safely are left out, with a warning).
 
     Returns:
-        The report as a JSON-ready dict; ``files`` lists the two paths written.
+        The report as a JSON-ready dict; ``files`` lists the paths written.
     """
     say = progress if progress is not None else (lambda message: None)
     say(f"loading {robot}")
@@ -156,12 +159,19 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
     }
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    md, js = out / REPORT_MD, out / REPORT_JSON
-    report["files"] = [str(md), str(js)]
+    md, js, page = out / REPORT_MD, out / REPORT_JSON, out / REPORT_HTML
+    if html:
+        say(f"writing the Meshcat page {page}")
+        from .viz import export_html
+
+        exported = export_html(robot, page, tip=chain.tip, base=chain.base, locked=locked or None,
+                               on_mesh_error="skip", title=f"{chain.name}: {chain.base} → {chain.tip}")
+        report["page"] = {"file": str(page), "bytes": exported.bytes, "warnings": list(exported.warnings)}
+    report["files"] = [str(md), str(js)] + ([str(page)] if html else [])
     report = _jsonable(report)
     js.write_text(json.dumps(report, indent=2, allow_nan=False) + "\n", encoding="utf-8")
     md.write_text(markdown(report), encoding="utf-8")
-    say(f"wrote {md} and {js}")
+    say("wrote " + ", ".join(report["files"]))
     return report
 
 
@@ -229,4 +239,8 @@ def markdown(r: dict) -> str:
               "(base frame, m):", "", f"- x ∈ [{_num(w['min'][0])}, {_num(w['max'][0])}]",
               f"- y ∈ [{_num(w['min'][1])}, {_num(w['max'][1])}]", f"- z ∈ [{_num(w['min'][2])}, {_num(w['max'][2])}]",
               f"- largest distance from the base origin: {_num(w['max_reach'])}"] if w["min"] is not None else []
+    if r.get("page"):
+        lines += ["", "## Picture", "", "[report.html](report.html): a self-contained Meshcat page (opens offline) with the "
+                  "robot at rest, its base and tip frames and every screw axis."]
+        lines += [f"- left out: {warning}" for warning in r["page"]["warnings"]]
     return "\n".join(lines) + "\n"
