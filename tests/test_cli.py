@@ -148,3 +148,23 @@ def test_robots_and_version(capsys):
     assert code == 0 and "pincher" in out and "ur5" in out and "panda" in out
     assert main(["--version"]) == 0
     assert "urdfkin" in capsys.readouterr().out
+
+
+def test_export_html_and_bad_trajectory(capsys, tmp_path):
+    page = tmp_path / "p.html"
+    code, out, err = run(capsys, "export-html", "pincher", str(page), "--q", "-45", "-45", "-45", "0", "--deg")
+    assert code == 0, err
+    assert page.stat().st_size > 0 and str(page) in out
+    np.save(tmp_path / "traj.npy", np.zeros((5, 3)))  # wrong width for the 4-joint pincher
+    code, _, err = run(capsys, "export-html", "pincher", str(tmp_path / "t.html"), "--trajectory", str(tmp_path / "traj.npy"))
+    assert code == 2 and err.startswith("urdfkin: error: ") and "4 joint variables" in err
+    assert not (tmp_path / "t.html").exists()
+
+
+def test_figures_command_writes_pngs(capsys, tmp_path):
+    code, out, err = run(capsys, "figures", str(tmp_path), "--only", "5.1")
+    assert code == 0, err
+    png = tmp_path / "figure_5_1.png"
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    code, _, err = run(capsys, "figures", str(tmp_path), "--only", "99.9")
+    assert code == 2 and "99.9" in err
