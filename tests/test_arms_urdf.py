@@ -356,3 +356,16 @@ def test_special_files_are_named_for_what_they_are(tmp_path):
     link.symlink_to(tmp_path / "missing.urdf")
     with pytest.raises(UrdfReadError, match="broken symbolic link"):
         resolve_robot(str(link))
+
+
+def test_tutorial_arms_load_from_the_repository_root():
+    """Python started in the checkout imports the source tree, where urdfkin.arms does not exist;
+    the arms must still be found (in urdf/)."""
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parent.parent
+    code = "import urdfkin; print(urdfkin.load('pincher').n)"
+    run = subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert run.stdout.strip() == "4"

@@ -332,7 +332,8 @@ print("numba" in sys.modules, c._state["kernels"] is None)
 
 def test_auto_backend_leaves_numba_alone_for_one_off_calls():
     """The CLI's single calls must not pay for importing numba; a large batch loads the kernels."""
-    out = subprocess.run([sys.executable, "-c", AUTO_SCRIPT], capture_output=True, text=True, check=True, timeout=300)
+    out = subprocess.run([sys.executable, "-c", AUTO_SCRIPT], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-3000:]
     assert out.stdout.split() == ["False", "True", "True", "False"]
 
 

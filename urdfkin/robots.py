@@ -62,6 +62,10 @@ class RobotSource:
     free_flyer: bool = False
 
 
+SOURCE_TREE_ARMS = Path(__file__).resolve().parent.parent / "urdf"
+"""Where the tutorial arms are in a source checkout, where ``urdfkin.arms`` is not importable."""
+
+
 def tutorial_urdf_path(name: str) -> Path:
     """Path of the tutorial arm ``name`` (one of :data:`TUTORIAL_ARMS`).
 
@@ -71,7 +75,12 @@ def tutorial_urdf_path(name: str) -> Path:
     """
     if name not in TUTORIAL_ARMS:
         raise UnknownRobotError(name, valid=TUTORIAL_ARMS)
-    resource = resources.files(ARMS_PACKAGE).joinpath(name + URDF_SUFFIX)
+    try:
+        resource = resources.files(ARMS_PACKAGE).joinpath(name + URDF_SUFFIX)
+    except ModuleNotFoundError:
+        # Imported from a source checkout (e.g. Python started in the repository's root): the
+        # arms are in the top-level urdf/ folder that installs as urdfkin.arms.
+        resource = SOURCE_TREE_ARMS / (name + URDF_SUFFIX)
     if not isinstance(resource, Path) or not resource.is_file():
         raise UrdfReadError(f"tutorial arm {name!r}: {resource} is not a file in {ARMS_PACKAGE}")
     return resource
