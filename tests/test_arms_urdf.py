@@ -361,9 +361,6 @@ def test_special_files_are_named_for_what_they_are(tmp_path):
 def test_tutorial_arms_load_from_the_repository_root():
     """Python started in the checkout imports the source tree, where urdfkin.arms does not exist;
     the arms must still be found (in urdf/)."""
-    import subprocess
-    import sys
-
     root = Path(__file__).resolve().parent.parent
     code = "import urdfkin; print(urdfkin.load('pincher').n)"
     run = subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True, text=True, timeout=120)
