@@ -141,7 +141,7 @@ def test_unreachable_targets_return_quickly_without_raising():
     far[:3, 3] = [3.0, 0.0, 0.5]
     res = ik.solve(r.chain, far)
     assert not res.success and res.iterations == 0 and res.attempts == 0
-    assert res.message.startswith("out of reach: the target is") and "reaches at most" in res.message
+    assert res.message.startswith("out of reach: the target is") and "every tip position lies within" in res.message
     # inside the reach bound but not reachable: the budget bounds the work
     near = r.chain.fk(np.zeros(7))
     near[:3, 3] = [0.0, 0.0, 1.25]

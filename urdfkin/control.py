@@ -32,6 +32,7 @@ PATH_GAIN = 1.0  # K_p while tracking the moving setpoint of a straight-line pat
 TOLERANCE = 1e-6  # stop when the error (rad / m, max-norm) is below this
 MAX_STEPS = 2000
 STEPS_PER_SEGMENT = 50
+SETTLE_STEPS = 20  # steps on the last waypoint after the path, to close the tracking lag
 DAMPING = 0.01  # λ of the damped inverse
 PINV_RCOND = 1e-10
 
@@ -141,11 +142,12 @@ def _interpolate(kind: str, a, b, s: float) -> np.ndarray:
 
 def cartesian_path(chain, q_start, waypoints, *, kind: str = "pose", steps_per_segment: int = STEPS_PER_SEGMENT,
                    gain: float = PATH_GAIN, solver: str = "pinv", damping: float = DAMPING,
-                   settle_steps: int = 0) -> Trajectory:
+                   settle_steps: int = SETTLE_STEPS) -> Trajectory:
     """Straight lines from the tool's start through each waypoint of ``kind`` in turn ((K, 4, 4) poses,
     (K, 3) positions or planar poses): the setpoint ξ_d slides along each segment in
     ``steps_per_segment`` steps and q_{t+1} = q_t + K_p J⁻¹(ξ_d(t+1) − ξ(q_t)) tracks it; then
-    ``settle_steps`` more steps on the last waypoint. ``setpoints`` holds ξ_d per step (4, 4 form)."""
+    ``settle_steps`` more steps on the last waypoint (the tracking lags the moving setpoint by a
+    little; these steps close that gap). ``setpoints`` holds ξ_d per step (4, 4 form)."""
     gain = _check_gain(gain)
     if int(steps_per_segment) < 1:
         raise InvalidInputError(f"steps_per_segment: must be a positive integer, got {steps_per_segment!r}")

@@ -190,7 +190,8 @@ def _assemble(chain, kind, method, out, single, unreachable, reach) -> IKResult:
         elif unreachable[i]:
             dist, radius = reach[0][i], reach[1]
             messages.append(
-                f"out of reach: the target is {dist:.6g} m from the first joint axis and the arm reaches at most {radius:.6g} m"
+                f"out of reach: the target is {dist:.6g} m from the point o_1 on the first joint axis, and every tip position "
+                f"lies within {radius:.6g} m of it"
             )
         elif out["converged"][i]:
             messages.append("converged outside the joint limits")
