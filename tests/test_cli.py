@@ -168,3 +168,22 @@ def test_figures_command_writes_pngs(capsys, tmp_path):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     code, _, err = run(capsys, "figures", str(tmp_path), "--only", "99.9")
     assert code == 2 and "99.9" in err
+
+
+def test_trajectory_csv_header_and_exclusive_q(capsys, tmp_path):
+    csv = tmp_path / "path.csv"
+    csv.write_text("joint1,joint2,joint3,joint4\n0,0,0,0\n0.1,0.2,0.3,0.4\n")
+    code, _, err = run(capsys, "export-html", "pincher", str(tmp_path / "a.html"), "--trajectory", str(csv))
+    assert code == 0, err
+    code, _, err = run(capsys, "export-html", "pincher", str(tmp_path / "b.html"), "--trajectory", str(csv), "--q", "0", "0", "0", "0")
+    assert code == 2 and "exclude each other" in err
+
+
+@pytest.mark.parametrize(
+    "extra, fragment",
+    [(["--position", "0.3", "nan", "0.2"], "--position: values must be finite"),
+     (["--position", "0.3", "0.1", "0.2", "--q0", "0", "0"], "--q0: ur5 has 6 joint variables")],
+)
+def test_ik_errors_name_the_option(capsys, extra, fragment):
+    code, _, err = run(capsys, "ik", "ur5", "--tip", "tool0", *extra)
+    assert code == 2 and fragment in err

@@ -65,6 +65,7 @@ def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str |
     try:
         loaded = load_robot(robot, tip)
     except AmbiguousTipError as err:
+        say(f"no tip given: measuring the first leaf, {err.candidates[0]} (others: {', '.join(err.candidates[1:])})")
         loaded = load_robot(robot, err.candidates[0])
     chain = loaded.chain
     say(f"bench {what}: {chain.name} {chain.base} -> {chain.tip} ({chain.n} joints)")

@@ -252,6 +252,8 @@ def cmd_validate(args) -> int:
 def cmd_export_html(args) -> int:
     from .viz import export_html, load_trajectory
 
+    if args.q is not None and args.trajectory is not None:
+        raise UsageError("--q and --trajectory exclude each other (a page shows one configuration or one animation)")
     q = trajectory = None
     if args.q is not None or args.trajectory is not None:
         chain = _load(args)
@@ -303,6 +305,8 @@ def cmd_analyze(args) -> int:
         result = analyze(args.robot, tip=args.tip, base=args.base, out_dir=args.out, samples=args.samples, seed=args.seed, progress=progress)
     except OSError as exc:
         raise UsageError(f"--out {args.out}: cannot write the report: {exc.strerror or exc}") from None
+    for warning in result.get("page", {}).get("warnings", []):
+        print(f"urdfkin: warning: left out of the page: {warning}", file=sys.stderr)
     for path in result.get("files", []):
         print(path)
     return EXIT_OK

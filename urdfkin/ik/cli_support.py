@@ -109,8 +109,17 @@ def run_ik_command(chain, args, *, numbers, joint_values, print_json) -> int:
     pose = numbers(args.pose, "--pose") if args.pose is not None else None
     position = numbers(args.position, "--position") if args.position is not None else None
     planar = numbers(args.planar, "--planar") if args.planar is not None else None
+    for flag, values in (("--pose", pose), ("--position", position), ("--planar", planar)):
+        if values is not None and not np.all(np.isfinite(values)):
+            raise InvalidInputError(f"{flag}: values must be finite")
     q0 = None
     if args.q0 is not None:
+        q0 = numbers(args.q0, "--q0")
+        if q0.size != chain.n:
+            raise InvalidInputError(f"--q0: {chain.name} has {chain.n} joint variables "
+                                    f"({', '.join(chain.joint_names)}), got {q0.size} value(s)")
+        if not np.all(np.isfinite(q0)):
+            raise InvalidInputError("--q0: joint values must be finite")
         q0 = joint_values(chain, args.q0, False)  # cli_solve converts degrees itself
     code, payload = cli_solve(chain, pose=pose, position=position, planar=planar, q0=q0, method=args.method,
                               all_solutions=args.all, degrees=args.deg, seed=args.seed)

@@ -157,7 +157,8 @@ def write_atomic(path, pieces) -> int:
 
 def load_trajectory(path) -> np.ndarray:
     """Configurations (N, n) from a ``.npy`` array (no pickles) or a ``.csv`` table (one row each,
-    comma-separated, ``#`` comments), in the file's units."""
+    comma-separated, ``#`` comments, an optional header row of joint names), in the file's units.
+    A 1-D ``.npy`` array must be written as (N, n); it is refused rather than guessed at."""
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix not in TRAJECTORY_SUFFIXES:
@@ -172,17 +173,30 @@ def load_trajectory(path) -> np.ndarray:
         if suffix == ".npy":
             Q = np.load(path, allow_pickle=False)
         else:
-            Q = np.loadtxt(path, delimiter=",", comments="#", ndmin=2, dtype=float)
+            Q = np.loadtxt(path, delimiter=",", comments="#", ndmin=2, dtype=float, skiprows=_header_rows(path))
         Q = np.asarray(Q, dtype=float)
     except (OSError, ValueError, TypeError) as exc:
         raise TrajectoryFileError(f"{path}: not a numeric table: {str(exc).splitlines()[0] if str(exc) else exc}") from None
-    if Q.ndim == 1:
-        Q = Q.reshape(-1, 1)
     if Q.ndim != 2 or Q.shape[0] == 0:
         raise TrajectoryFileError(f"{path}: expected one configuration per row, got shape {Q.shape}")
     if not np.all(np.isfinite(Q)):
         raise TrajectoryFileError(f"{path}: contains NaN or inf")
     return Q
+
+
+def _header_rows(path: Path) -> int:
+    """1 when the first non-comment line of a CSV is a header (a cell that is not a number), else 0."""
+    with path.open("r", encoding="utf-8", errors="replace") as f:
+        for line in f:
+            text = line.split("#", 1)[0].strip()
+            if not text:
+                continue
+            try:
+                [float(cell) for cell in text.split(",")]
+            except ValueError:
+                return 1
+            return 0
+    return 0
 
 
 def _revolute_to_radians(chain, values) -> np.ndarray:
