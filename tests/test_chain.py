@@ -164,6 +164,18 @@ def test_huge_finite_joint_values_give_rigid_transforms():
         T = chain.fk_reference(np.array(q))
         assert np.all(se3.is_rigid_transform(T))
         assert np.all(np.isfinite(chain.jacobian_reference(np.array(q), "body")))
-    # wrapping is exact up to rounding: θ and θ + 2πk give the same pose
+    # θ and θ + 2πk give the same pose
     q = np.array([0.3, -1.1, 2.0])
     np.testing.assert_allclose(chain.fk_reference(q + 2 * np.pi * np.array([3, -5, 7])), chain.fk_reference(q), atol=1e-12)
+    # large angles: the reference agrees with an independent product of Pinocchio-style exponentials
+    # built from math.sin/cos of the raw angle (no angle reduction of ours on either side)
+    q = np.array([1e6 + 0.25, -3e5, 12345.678])
+    T = np.eye(4)
+    for xi, th in zip(chain.screw_axes, q):
+        w, v = xi[:3], xi[3:]
+        W = se3.hat(np.concatenate([w, np.zeros(3)]))[:3, :3]
+        R = np.eye(3) + np.sin(th) * W + (1 - np.cos(th)) * W @ W
+        E = np.eye(4)
+        E[:3, :3], E[:3, 3] = R, (np.eye(3) - R) @ np.cross(w, v) + w * (w @ v) * th
+        T = T @ E
+    np.testing.assert_allclose(chain.fk_reference(q), T @ chain.home, rtol=0, atol=1e-9)

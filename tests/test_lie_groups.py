@@ -49,8 +49,8 @@ def test_so3_exp_matches_expm_and_log_inverts(shape, seed, scale):
     w = random_rotvec(rng, shape, scale)
     R = so3.exp(w)
     assert R.shape == shape + (3, 3)
-    np.testing.assert_allclose(R, expm_batched(so3.hat(w)), atol=1e-12)
-    np.testing.assert_allclose(so3.log(R), w, atol=1e-8 if scale == "near_pi" else 1e-12)
+    np.testing.assert_allclose(R, expm_batched(so3.hat(w)), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(so3.log(R), w, rtol=0, atol=1e-8 if scale == "near_pi" else 1e-12)
     np.testing.assert_allclose(so3.exp(so3.log(R)), R, atol=1e-12)
 
 
@@ -61,11 +61,11 @@ def test_se3_exp_matches_expm_and_log_inverts(shape, seed, scale):
     xi = random_twist(rng, shape, scale)
     T = se3.exp(xi)
     assert T.shape == shape + (4, 4)
-    np.testing.assert_allclose(T, expm_batched(se3.hat(xi)), atol=1e-11)
+    np.testing.assert_allclose(T, expm_batched(se3.hat(xi)), rtol=0, atol=1e-11)
     # near π the log may return the other end of the axis only at exactly π; here θ < π
-    np.testing.assert_allclose(se3.exp(se3.log(T)), T, atol=1e-9)
+    np.testing.assert_allclose(se3.exp(se3.log(T)), T, rtol=0, atol=1e-12)
     if scale != "near_pi":
-        np.testing.assert_allclose(se3.log(T), xi, atol=1e-9)
+        np.testing.assert_allclose(se3.log(T), xi, rtol=0, atol=1e-10)
 
 
 @settings(max_examples=40, deadline=None)
@@ -124,13 +124,22 @@ def test_so3_log_exactly_pi_and_identity():
     assert np.allclose(np.abs(so3.log(R)), np.pi * np.abs(a), atol=1e-9)
 
 
-def test_se3_log_is_smooth_near_zero():
-    """The log's derivative near θ = 0 is continuous: no jump between series and closed form."""
-    v = np.array([0.3, -0.2, 0.5])
-    axis = np.array([0.0, 0.6, 0.8])
-    thetas = np.array([0.999e-3, 1.001e-3])  # either side of the series threshold
-    xis = np.concatenate([axis * thetas[:, None], np.tile(v, (2, 1))], axis=1)
-    np.testing.assert_allclose(se3.log(se3.exp(xis)), xis, atol=1e-14)
+@pytest.mark.parametrize("theta", [1e-9, 0.999e-3, 1.001e-3, 2e-3, 0.0099, 0.0101, 0.0999, 0.1001, 0.5, 3.0])
+def test_exp_and_log_are_accurate_across_the_series_thresholds(theta):
+    """No digits lost on either side of a series threshold (closed forms of 1 − cos θ, θ − sin θ and
+    1 − (θ/2)cot(θ/2) cancel for small θ): against scipy's expm, to round-off, with rtol = 0."""
+    rng = np.random.default_rng(int(theta * 1e6) % 2**32)
+    for _ in range(20):
+        axis = rng.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        xi = np.concatenate([axis * theta, rng.normal(size=3) * 5])
+        T = se3.exp(xi)
+        np.testing.assert_allclose(T, scipy.linalg.expm(se3.hat(xi)), rtol=0, atol=5e-14)
+        np.testing.assert_allclose(se3.log(T), xi, rtol=0, atol=5e-13)
+        np.testing.assert_allclose(se3.exp(se3.log(T)), T, rtol=0, atol=5e-14)
+        w2 = np.array([rng.normal() * 5, rng.normal() * 5, theta])
+        np.testing.assert_allclose(se2.exp(w2), scipy.linalg.expm(se2.hat(w2)), rtol=0, atol=5e-14)
+        np.testing.assert_allclose(se2.log(se2.exp(w2)), w2, rtol=0, atol=5e-13)
 
 
 @settings(max_examples=40, deadline=None)

@@ -19,17 +19,48 @@ def as_float_array(x, trailing: tuple[int, ...], name: str) -> np.ndarray:
     return a
 
 
-def skew_coefficients_small(theta2: np.ndarray, theta: np.ndarray, small: np.ndarray):
-    """Rodrigues coefficients A = sinθ/θ, B = (1 − cosθ)/θ², C = (θ − sinθ)/θ³, with Taylor series
-    below the small-angle threshold so they are smooth at θ = 0. All arrays share one shape."""
-    safe = np.where(small, 1.0, theta)
-    safe2 = safe * safe
-    A = np.where(small, 1.0 - theta2 / 6.0 + theta2 * theta2 / 120.0, np.sin(safe) / safe)
-    B = np.where(small, 0.5 - theta2 / 24.0 + theta2 * theta2 / 720.0, (1.0 - np.cos(safe)) / safe2)
-    C = np.where(small, 1.0 / 6.0 - theta2 / 120.0 + theta2 * theta2 / 5040.0, (safe - np.sin(safe)) / (safe2 * safe))
+def sinc(x: np.ndarray) -> np.ndarray:
+    """sin(x)/x, with its Taylor series near 0 (accurate to round-off everywhere)."""
+    x = np.asarray(x, dtype=float)
+    small = np.abs(x) < SERIES_ANGLE
+    safe = np.where(small, 1.0, x)
+    x2 = x * x
+    series = 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0)))
+    return np.where(small, series, np.sin(safe) / safe)
+
+
+def rodrigues_coefficients(theta2: np.ndarray, theta: np.ndarray):
+    """Rodrigues coefficients A = sinθ/θ, B = (1 − cosθ)/θ², C = (θ − sinθ)/θ³, accurate to round-off
+    for every θ ≥ 0 and smooth at θ = 0. All arrays share one shape.
+
+    B is computed as ½ (sin(θ/2)/(θ/2))², which never cancels; C uses its Taylor series below
+    :data:`SERIES_ANGLE`, where θ − sinθ would lose digits."""
+    A = sinc(theta)
+    half = sinc(0.5 * theta)
+    B = 0.5 * half * half
+    use_series = theta < SERIES_ANGLE
+    safe = np.where(use_series, 1.0, theta)
+    t2 = theta2
+    C_series = (1.0 / 6.0) * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0 * (1.0 - t2 / 110.0))))
+    C = np.where(use_series, C_series, (safe - np.sin(safe)) / (safe * safe * safe))
     return A, B, C
 
 
-# Below this angle (radians) the Rodrigues coefficients use their Taylor series: the error of the
-# series is O(θ^6) ≈ 1e-18 here, while the closed forms lose digits to cancellation.
+def log_coefficient(theta2: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    """D = (1 − (θ/2) cot(θ/2)) / θ², the [ω]×² coefficient of V⁻¹ in the SE(3) log, accurate for
+    θ ∈ [0, π] (series below :data:`SERIES_ANGLE`, where the closed form cancels)."""
+    use_series = theta < SERIES_ANGLE
+    safe = np.where(use_series, 1.0, theta)
+    h = 0.5 * safe
+    closed = (1.0 - h * np.cos(h) / np.sin(h)) / (safe * safe)
+    t2 = theta2
+    series = 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0 + t2**3 / 1209600.0 + t2**4 / 47900160.0
+    return np.where(use_series, series, closed)
+
+
+# Below this angle (radians) so3.log takes θ/sinθ from its series (the compiled kernels use it too).
 SMALL_ANGLE = 1e-3
+
+# Below this angle the coefficients whose closed forms cancel (θ − sinθ, 1 − (θ/2)cot(θ/2)) use
+# their Taylor series; with the terms kept, the series' error here is below 1e-19.
+SERIES_ANGLE = 0.1

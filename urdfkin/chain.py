@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import se3
+from . import se3, so3
 from ._arrays import as_float_array
 from .errors import InvalidInputError
 
@@ -274,14 +274,24 @@ class Chain:
         return self._prefix_products(q)[..., 1:, :, :] @ self.link_homes
 
     def _factor_exps(self, q) -> np.ndarray:
-        """exp(ξ̄_i θ_i) for every factor, (..., m, 4, 4)."""
+        """exp(ξ̄_i θ_i) for every factor, (..., m, 4, 4), for unit twists ξ̄ = (ω, v) (MLS Prop. 2.9):
+
+            R = I + sin θ [ω]× + (1 − cos θ) [ω]×²,   t = (I − R)(ω × v) + ω ωᵀv θ      (‖ω‖ = 1)
+            R = I,                                    t = v θ                          (ω = 0)
+
+        sin and cos of the raw θ, so huge finite joint values give rigid transforms (no θ² to overflow).
+        """
         theta = self.factor_angles(q)
-        # A pure rotation is 2π-periodic: wrapping its angle keeps θ² from overflowing for huge
-        # (finite) joint values, where exp would otherwise return inf/NaN.
         S = self.screw_axes
-        pure_rotation = (np.linalg.norm(S[:, :3], axis=1) > ZERO_ROTATION) & (np.abs(np.sum(S[:, :3] * S[:, 3:], axis=1)) < 1e-12)
-        theta = np.where(pure_rotation, np.remainder(theta + np.pi, 2 * np.pi) - np.pi, theta)
-        return se3.exp(S * theta[..., :, None])
+        w, v = S[:, :3], S[:, 3:]
+        prismatic = (np.linalg.norm(w, axis=1) < ZERO_ROTATION)[:, None]
+        W = so3.hat(w)
+        sin = np.sin(theta)[..., None, None]
+        versine = (2.0 * np.sin(0.5 * theta) ** 2)[..., None, None]  # 1 − cos θ without cancellation
+        R = np.eye(3) + sin * W + versine * (W @ W)
+        axial = np.where(prismatic, v, w * np.sum(w * v, axis=1, keepdims=True))  # translation per unit θ
+        t = np.einsum("...mij,mj->...mi", np.eye(3) - R, np.cross(w, v)) + axial * theta[..., None]
+        return se3.from_rotation_translation(R, t)
 
     def _prefix_products(self, q) -> np.ndarray:
         """P_i = exp(ξ̄_1 θ_1)…exp(ξ̄_i θ_i) for i = 0..m, (..., m + 1, 4, 4); P_0 = I."""

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import so2
-from ._arrays import SMALL_ANGLE, as_float_array
+from ._arrays import as_float_array, sinc
 
 
 def from_pose(pose) -> np.ndarray:
@@ -45,12 +45,9 @@ def vee(X) -> np.ndarray:
 
 
 def _arc_coefficients(w):
-    """sin(ω)/ω and (1 − cos ω)/ω, with series near ω = 0 (Eq. B.1 with t = 1)."""
-    small = np.abs(w) < SMALL_ANGLE
-    safe = np.where(small, 1.0, w)
-    a = np.where(small, 1.0 - w * w / 6.0, np.sin(safe) / safe)
-    b = np.where(small, w / 2.0 - w**3 / 24.0, (1.0 - np.cos(safe)) / safe)
-    return a, b
+    """sin(ω)/ω and (1 − cos ω)/ω = ω · ½ (sin(ω/2)/(ω/2))² (Eq. B.1 with t = 1), accurate for all ω."""
+    half = sinc(0.5 * w)
+    return sinc(w), 0.5 * w * half * half
 
 
 def exp(xi) -> np.ndarray:

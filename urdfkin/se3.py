@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import so3
-from ._arrays import SMALL_ANGLE, as_float_array, skew_coefficients_small
+from ._arrays import as_float_array, log_coefficient, rodrigues_coefficients
 
 
 def from_rotation_translation(R, t) -> np.ndarray:
@@ -57,7 +57,7 @@ def exp(xi) -> np.ndarray:
     w, v = xi[..., :3], xi[..., 3:]
     theta2 = np.sum(w * w, axis=-1)
     theta = np.sqrt(theta2)
-    A, B, C = skew_coefficients_small(theta2, theta, theta < SMALL_ANGLE)
+    A, B, C = rodrigues_coefficients(theta2, theta)
     W = so3.hat(w)
     W2 = W @ W
     R = np.eye(3) + A[..., None, None] * W + B[..., None, None] * W2
@@ -75,13 +75,7 @@ def log(T) -> np.ndarray:
     w = so3.log(T[..., :3, :3])
     theta2 = np.sum(w * w, axis=-1)
     theta = np.sqrt(theta2)
-    small = theta < SMALL_ANGLE
-    safe = np.where(small, 1.0, theta)
-    coeff = np.where(
-        small,
-        1.0 / 12.0 + theta2 / 720.0,
-        (1.0 - safe * np.sin(safe) / (2.0 * (1.0 - np.cos(safe)))) / (safe * safe),
-    )
+    coeff = log_coefficient(theta2, theta)
     W = so3.hat(w)
     Vinv = np.eye(3) - 0.5 * W + coeff[..., None, None] * (W @ W)
     v = np.einsum("...ij,...j->...i", Vinv, T[..., :3, 3])

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._arrays import SMALL_ANGLE, as_float_array, skew_coefficients_small
+from ._arrays import SMALL_ANGLE, as_float_array, rodrigues_coefficients
 
 # Within this distance of π, log() reads the axis from the symmetric part of R, where the
 # antisymmetric part (∝ sin θ) no longer determines it accurately.
@@ -41,7 +41,7 @@ def exp(w) -> np.ndarray:
     w = as_float_array(w, (3,), "w")
     theta2 = np.sum(w * w, axis=-1)
     theta = np.sqrt(theta2)
-    A, B, _ = skew_coefficients_small(theta2, theta, theta < SMALL_ANGLE)
+    A, B, _ = rodrigues_coefficients(theta2, theta)
     W = hat(w)
     return np.eye(3) + A[..., None, None] * W + B[..., None, None] * (W @ W)
 
@@ -60,8 +60,9 @@ def log(R) -> np.ndarray:
     theta = np.arctan2(sin_t, cos_t)
     small = theta < SMALL_ANGLE
     safe_sin = np.where(small, 1.0, sin_t)
-    # θ / sin θ, with its series 1 + θ²/6 near zero
-    factor = np.where(small, 1.0 + theta * theta / 6.0, theta / safe_sin)
+    # θ / sin θ, with its series 1 + θ²/6 + 7θ⁴/360 near zero
+    t2 = theta * theta
+    factor = np.where(small, 1.0 + t2 / 6.0 + 7.0 * t2 * t2 / 360.0, theta / safe_sin)
     w = factor[..., None] * s
 
     near_pi = theta > np.pi - NEAR_PI
