@@ -179,3 +179,29 @@ def test_huge_finite_joint_values_give_rigid_transforms():
         E[:3, :3], E[:3, 3] = R, (np.eye(3) - R) @ np.cross(w, v) + w * (w @ v) * th
         T = T @ E
     np.testing.assert_allclose(chain.fk_reference(q), T @ chain.home, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (dict(home=np.stack([np.eye(4)] * 2)), "one \\(4, 4\\) pose"),
+        (dict(joint_types="PR"), "disagrees with the screw axes"),
+        (dict(joint_types="XY"), "disagrees with the screw axes"),
+        (dict(lower=[0.0]), "lower: expected shape"),
+        (dict(lower=[np.nan, 0.0]), "NaN"),
+        (dict(continuous=[True]), "continuous: expected shape"),
+        (dict(link_homes=np.eye(4)), "link_homes: expected shape"),
+        (dict(factor_names=["a"]), "factor_names"),
+        (dict(coupling=Coupling(np.array([0, -1]), np.ones(2), np.zeros(2))), "non-negative integers"),
+        (dict(coupling=Coupling(np.array([0.0, 0.7]), np.ones(2), np.zeros(2))), "non-negative integers"),
+        (dict(coupling=Coupling(np.array([0, 0]), np.array([1.0, np.inf]), np.zeros(2))), "finite"),
+    ],
+)
+def test_construction_checks_every_argument(kwargs, message):
+    S = np.array([[0, 0, 1, 0, 0, 0], [0, 0, 1, 1, 0, 0.0]])
+    args = dict(home=np.eye(4))
+    args.update(kwargs)
+    with pytest.raises(InvalidInputError, match=message):
+        Chain(S, **args)
+    with pytest.raises(InvalidInputError, match="shape \\(m, 6\\)"):
+        Chain(np.zeros((2, 2, 6)), np.eye(4))

@@ -7,6 +7,8 @@ import numpy as np
 import pytest
 
 import urdfkin
+from urdfkin.errors import ChainError
+from urdfkin.intake import ONE_DOF_TYPES, read_urdf
 from urdfkin.validation import validate
 
 CORPUS = Path(__file__).parent / "bad_urdf"
@@ -17,7 +19,13 @@ ACCEPTED = sorted(CORPUS.glob("ok_*.urdf"))
 def test_accepted_corpus_files_convert_and_validate(path):
     tips = urdfkin.list_tips(path)
     assert tips
+    doc = read_urdf(path)
     for tip in tips:
+        moving = [j for j in doc.path_to(tip) if j.type in ONE_DOF_TYPES]
+        if not moving:  # a chain without a moving joint is refused, with that reason
+            with pytest.raises(ChainError, match="no moving joint"):
+                urdfkin.load(path, tip=tip)
+            continue
         report = validate(path, tip=tip, samples=3, seed=1)
         assert report.to_dict()["passed"], (tip, report.to_dict())
 

@@ -255,15 +255,11 @@ def test_non_finite_q_is_refused_like_the_reference(bad):
             assert str(got.value) == str(expected.value)
 
 
-def test_non_finite_variable_that_no_factor_reads_is_refused():
+def test_a_variable_that_drives_no_joint_is_refused():
+    """A coupling with a gap (variable 1 moves nothing) would make a variable whose NaN no kernel reads."""
     base, _, _ = pinocchio_chain(20, "RR")
-    chain = Chain(base.screw_axes, base.home, joint_types="RRR", coupling=Coupling(np.array([0, 2]), np.ones(2), np.zeros(2)))
-    assert chain.n == 3
-    for q in (np.array([0.1, np.nan, 0.2]), np.array([[0.1, np.inf, 0.2]] * 5)):
-        with pytest.raises(InvalidInputError, match="NaN or inf"):
-            chain.fk(q)
-        with pytest.raises(InvalidInputError, match="NaN or inf"):
-            chain.jacobian(q)
+    with pytest.raises(InvalidInputError, match="every variable"):
+        Chain(base.screw_axes, base.home, coupling=Coupling(np.array([0, 2]), np.ones(2), np.zeros(2)))
 
 
 def test_angle_overflow_from_a_huge_multiplier_is_refused():

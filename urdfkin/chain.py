@@ -29,6 +29,9 @@ from .errors import InvalidInputError
 
 JACOBIAN_FRAMES = ("space", "body", "world_aligned")
 
+# How far from 1 the norm of a screw axis' ω (or v, for prismatic joints) may be.
+UNIT_TOLERANCE = 1e-6
+
 # A joint whose |ω| is below this is prismatic.
 ZERO_ROTATION = 1e-9
 
@@ -149,39 +152,44 @@ class Chain:
         coupling: Coupling | None = None,
         factor_names=None,
     ):
-        S = np.array(as_float_array(screw_axes, (6,), "screw_axes"), dtype=float).reshape(-1, 6)
+        S = np.array(as_float_array(screw_axes, (6,), "screw_axes"), dtype=float)
+        if S.ndim != 2:
+            raise InvalidInputError(f"screw_axes: expected shape (m, 6), got {S.shape}")
         m = S.shape[0]
         if not np.all(np.isfinite(S)):
             raise InvalidInputError("screw_axes: contains NaN or inf")
         norms = np.linalg.norm(S[:, :3], axis=1)
         prismatic = norms < ZERO_ROTATION
-        if np.any(np.abs(norms[~prismatic] - 1.0) > 1e-6) or np.any(
-            np.abs(np.linalg.norm(S[prismatic, 3:], axis=1) - 1.0) > 1e-6
+        if np.any(np.abs(norms[~prismatic] - 1.0) > UNIT_TOLERANCE) or np.any(
+            np.abs(np.linalg.norm(S[prismatic, 3:], axis=1) - 1.0) > UNIT_TOLERANCE
         ):
             raise InvalidInputError("screw_axes: every row must be a unit twist (‖ω‖ = 1, or ω = 0 and ‖v‖ = 1)")
         self.screw_axes = S
-        self.home = np.array(se3.check_rigid_transform(home, "home"))
+        home = se3.check_rigid_transform(home, "home")
+        if home.shape != (4, 4):
+            raise InvalidInputError(f"home: expected one (4, 4) pose, got shape {home.shape}")
+        self.home = np.array(home)
 
-        if coupling is None:
-            coupling = Coupling(np.arange(m), np.ones(m), np.zeros(m))
-        self.coupling = Coupling(
-            np.array(coupling.variable_index, dtype=int).reshape(m),
-            np.array(coupling.multiplier, dtype=float).reshape(m),
-            np.array(coupling.offset, dtype=float).reshape(m),
-        )
+        self.coupling = _checked_coupling(coupling, m)
         n = int(self.coupling.variable_index.max()) + 1 if m else 0
         self.n = n
 
         self.joint_names = list(joint_names) if joint_names is not None else [f"joint{i + 1}" for i in range(n)]
+        leaders = [int(np.flatnonzero(self.coupling.variable_index == k)[0]) for k in range(n)]
+        derived_types = "".join("P" if prismatic[i] else "R" for i in leaders)
         if joint_types is None:
-            leaders = [int(np.flatnonzero(self.coupling.variable_index == k)[0]) for k in range(n)]
-            joint_types = "".join("P" if prismatic[i] else "R" for i in leaders)
+            joint_types = derived_types
+        elif str(joint_types) != derived_types:
+            raise InvalidInputError(
+                f"joint_types: {joint_types!r} disagrees with the screw axes, which give {derived_types!r} "
+                "(R: ‖ω‖ = 1, P: ω = 0)"
+            )
         self.joint_types = str(joint_types)
-        self.lower = np.full(n, -np.inf) if lower is None else np.asarray(lower, dtype=float).reshape(n)
-        self.upper = np.full(n, np.inf) if upper is None else np.asarray(upper, dtype=float).reshape(n)
-        self.continuous = (
-            np.zeros(n, dtype=bool) if continuous is None else np.asarray(continuous, dtype=bool).reshape(n)
-        )
+        self.lower = _vector(lower, n, -np.inf, "lower")
+        self.upper = _vector(upper, n, np.inf, "upper")
+        if np.any(np.isnan(self.lower)) or np.any(np.isnan(self.upper)):
+            raise InvalidInputError("lower, upper: contain NaN")
+        self.continuous = _vector(continuous, n, False, "continuous").astype(bool)
         self.name, self.base, self.tip = name, base, tip
         self.factor_names = list(factor_names) if factor_names is not None else (
             list(self.joint_names) if m == n else [f"factor{i + 1}" for i in range(m)]
@@ -189,11 +197,14 @@ class Chain:
         self.link_names = list(link_names) if link_names is not None else [f"link{i + 1}" for i in range(m)]
         if link_homes is None:
             link_homes = np.broadcast_to(self.home, (m, 4, 4))
-        self.link_homes = np.array(se3.check_rigid_transform(link_homes, "link_homes")).reshape(m, 4, 4)
-        if len(self.joint_names) != n or len(self.joint_types) != n or len(self.link_names) != m:
+        link_homes = se3.check_rigid_transform(link_homes, "link_homes")
+        if link_homes.shape != (m, 4, 4):
+            raise InvalidInputError(f"link_homes: expected shape ({m}, 4, 4), got {link_homes.shape}")
+        self.link_homes = np.array(link_homes)
+        if len(self.joint_names) != n or len(self.link_names) != m or len(self.factor_names) != m:
             raise InvalidInputError(
                 f"chain with {m} joints and {n} variables: joint_names ({len(self.joint_names)}), "
-                f"joint_types ({len(self.joint_types)}) and link_names ({len(self.link_names)}) disagree"
+                f"link_names ({len(self.link_names)}) and factor_names ({len(self.factor_names)}) disagree"
             )
         if np.any(self.lower > self.upper):
             raise InvalidInputError("lower limits must not exceed upper limits")
@@ -443,6 +454,35 @@ class Chain:
 
 
 _PACKED_ATTRIBUTES = frozenset({"screw_axes", "home", "link_homes", "coupling"})
+
+
+def _vector(values, n: int, default, name: str) -> np.ndarray:
+    """``values`` as an (n,) float array (``default`` everywhere when None), or InvalidInputError."""
+    if values is None:
+        return np.full(n, default, dtype=float)
+    try:
+        a = np.array(values, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name}: not an array of numbers") from None
+    if a.shape != (n,):
+        raise InvalidInputError(f"{name}: expected shape ({n},), got {a.shape}")
+    return a
+
+
+def _checked_coupling(coupling, m: int) -> Coupling:
+    """The identity coupling, or ``coupling`` checked: (m,) arrays, integer indices 0..n−1 each used."""
+    if coupling is None:
+        return Coupling(np.arange(m), np.ones(m), np.zeros(m))
+    index = np.array(coupling.variable_index)
+    if index.shape != (m,) or (m and (index.dtype.kind not in "iu" or index.min() < 0)):
+        raise InvalidInputError(f"coupling.variable_index: expected {m} non-negative integers, got {index!r}")
+    if m and set(index.tolist()) != set(range(int(index.max()) + 1)):
+        raise InvalidInputError("coupling.variable_index: every variable 0..n−1 must drive at least one joint")
+    multiplier = _vector(coupling.multiplier, m, 1.0, "coupling.multiplier")
+    offset = _vector(coupling.offset, m, 0.0, "coupling.offset")
+    if not (np.all(np.isfinite(multiplier)) and np.all(np.isfinite(offset))):
+        raise InvalidInputError("coupling: multipliers and offsets must be finite")
+    return Coupling(index.astype(int), multiplier, offset)
 
 
 def _check_out(out, shape: tuple) -> None:
