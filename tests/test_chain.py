@@ -205,3 +205,12 @@ def test_construction_checks_every_argument(kwargs, message):
         Chain(S, **args)
     with pytest.raises(InvalidInputError, match="shape \\(m, 6\\)"):
         Chain(np.zeros((2, 2, 6)), np.eye(4))
+
+
+def test_complex_q_and_bad_sample_counts_are_refused():
+    chain, _, _ = random_chain_and_pinocchio(1, "RR")
+    with pytest.raises(InvalidInputError, match="complex"):
+        chain.fk(np.array([1 + 1j, 0]))
+    for bad in (2.5, -1, True):
+        with pytest.raises(InvalidInputError, match="count"):
+            chain.sample(bad)

@@ -187,3 +187,10 @@ def test_tutorial_2d_twist_example_6_2():
 def test_shape_errors_are_value_errors(bad):
     with pytest.raises(ValueError):
         se3.exp(bad)
+
+
+def test_so2_log_range_is_half_open_at_minus_pi():
+    """(−π, π]: a rotation by π comes back as +π, whatever the sign of the zero atan2 sees."""
+    R = np.array([[-1.0, 0.0], [-0.0, -1.0]])
+    assert so2.log(R) == np.pi
+    assert se2.to_pose(se2.from_pose([0.0, 0.0, -np.pi]))[2] == np.pi

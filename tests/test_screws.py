@@ -70,3 +70,11 @@ def test_pinocchio_order_conversion():
     P = np.array([[0, 1], [1, 0]])
     swap = np.kron(P, np.eye(3))
     np.testing.assert_allclose(swap @ M.action @ swap, se3.adjoint(T), atol=1e-12)
+
+
+def test_helical_twist_broadcasts_and_refuses_nan_pitch():
+    xi = screws.helical_twist([0, 0, 1], [0, 0, 0], [0.1, 0.2])
+    assert xi.shape == (2, 6)
+    np.testing.assert_allclose(xi[:, 5], [0.1, 0.2])
+    with pytest.raises(ValueError, match="pitch"):
+        screws.helical_twist([0, 0, 1], [0, 0, 0], np.nan)

@@ -221,9 +221,12 @@ class Chain:
     def check_q(self, q) -> np.ndarray:
         """``q`` as a float array of shape (n,) or (N, n) (any leading axes), finite; else InvalidInputError."""
         try:
-            a = np.asarray(q, dtype=float)
+            raw = np.asarray(q)
+            a = None if raw.dtype.kind == "c" else raw.astype(float, copy=False)
         except (TypeError, ValueError):
             raise InvalidInputError(f"q: not an array of numbers: {q!r}") from None
+        if a is None:
+            raise InvalidInputError("q: complex joint values (the imaginary part would be dropped)")
         if a.ndim == 0 or a.shape[-1] != self.n:
             raise InvalidInputError(
                 f"q: {self.name} has {self.n} joint variables ({', '.join(self.joint_names)}), got shape {a.shape}"
@@ -444,6 +447,8 @@ class Chain:
 
     def sample(self, count: int, rng: np.random.Generator | int | None = None) -> np.ndarray:
         """``count`` configurations (count, n) drawn uniformly within the limits (±π where unbounded)."""
+        if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 0:
+            raise InvalidInputError(f"count: must be a non-negative integer, got {count!r}")
         rng = np.random.default_rng(rng)
         lo = np.where(np.isfinite(self.lower), self.lower, -UNBOUNDED_SAMPLE_RANGE)
         hi = np.where(np.isfinite(self.upper), self.upper, UNBOUNDED_SAMPLE_RANGE)

@@ -40,8 +40,12 @@ def prismatic_twist(direction) -> np.ndarray:
 def helical_twist(axis, point, pitch) -> np.ndarray:
     """Unit twist (ω̄, p × ω̄ + h ω̄) of a screw motion with ``pitch`` h (meters per radian)."""
     xi = revolute_twist(axis, point)
-    h = np.asarray(pitch, dtype=float)[..., None]
-    return np.concatenate([xi[..., :3], xi[..., 3:] + h * xi[..., :3]], axis=-1)
+    h = np.asarray(pitch, dtype=float)
+    if not np.all(np.isfinite(h)):
+        raise InvalidInputError("pitch: must be finite")
+    w = xi[..., :3]
+    w, v = np.broadcast_arrays(w * np.ones_like(h)[..., None], xi[..., 3:] + h[..., None] * w)
+    return np.concatenate([w, v], axis=-1)
 
 
 def axis_point(xi) -> np.ndarray:

@@ -34,7 +34,8 @@ def exp(theta) -> np.ndarray:
 def log(R) -> np.ndarray:
     """Rotation matrix (..., 2, 2) → angle in (−π, π]."""
     R = as_float_array(R, (2, 2), "R")
-    return np.arctan2(R[..., 1, 0] - R[..., 0, 1], R[..., 0, 0] + R[..., 1, 1])
+    theta = np.arctan2(R[..., 1, 0] - R[..., 0, 1], R[..., 0, 0] + R[..., 1, 1])
+    return np.where(theta <= -np.pi, theta + 2 * np.pi, theta)  # atan2 gives −π for (−0, −x)
 
 
 def inverse(R) -> np.ndarray:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .errors import InvalidInputError
 from ._arrays import SMALL_ANGLE, as_float_array, rodrigues_coefficients
 
 # Within this distance of π, log() reads the axis from the symmetric part of R, where the
@@ -106,13 +107,16 @@ def adjoint(R) -> np.ndarray:
 
 def is_rotation(R, tol: float = 1e-6) -> np.ndarray:
     """Whether each (..., 3, 3) matrix is orthonormal with determinant +1, within ``tol``."""
-    R = np.asarray(R, dtype=float)
+    R = as_float_array(R, (3, 3), "R")
     orth = np.max(np.abs(R @ np.swapaxes(R, -1, -2) - np.eye(3)), axis=(-2, -1)) <= tol
     return orth & (np.abs(np.linalg.det(R) - 1.0) <= tol) & np.all(np.isfinite(R), axis=(-2, -1))
 
 
 def rotation_about(axis: str, angle) -> np.ndarray:
     """Rotation about a coordinate axis ``"x"``, ``"y"`` or ``"z"`` by ``angle`` (...) radians."""
-    e = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}[axis]
+    axes = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
+    if axis not in axes:
+        raise InvalidInputError(f"axis: must be 'x', 'y' or 'z', got {axis!r}")
+    e = axes[axis]
     angle = np.asarray(angle, dtype=float)
     return exp(angle[..., None] * np.asarray(e))
