@@ -187,3 +187,17 @@ def test_trajectory_csv_header_and_exclusive_q(capsys, tmp_path):
 def test_ik_errors_name_the_option(capsys, extra, fragment):
     code, _, err = run(capsys, "ik", "ur5", "--tip", "tool0", *extra)
     assert code == 2 and fragment in err
+
+
+def test_empty_trajectory_and_huge_samples_are_one_line_errors(capsys, tmp_path):
+    empty = tmp_path / "empty.csv"
+    empty.write_text("")
+    code, _, err = run(capsys, "export-html", "pincher", str(tmp_path / "x.html"), "--trajectory", str(empty))
+    assert code == 2 and len(err.strip().splitlines()) == 1 and err.startswith("urdfkin: error: ")
+    code, _, err = run(capsys, "validate", "pincher", "--samples", "100000000000")
+    assert code == 2 and "at most" in err
+
+
+def test_debug_is_accepted_after_the_command(capsys):
+    code, out, _ = run(capsys, "fk", "pincher", "0", "0", "0", "0", "--debug")
+    assert code == 0 and "tip pose" in out

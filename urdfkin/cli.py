@@ -47,7 +47,17 @@ def _int_at_least(minimum: int, what: str):
     return parse
 
 
-_positive_int = _int_at_least(1, "at least 1")
+MAX_SAMPLES = 10_000_000  # ~2 GB of Jacobians for a 7-joint arm: beyond it, use the Python API in chunks
+
+
+def _positive_int(text: str) -> int:
+    value = _int_at_least(1, "at least 1")(text)
+    if value > MAX_SAMPLES:
+        raise argparse.ArgumentTypeError(f"must be at most {MAX_SAMPLES}, got {value}")
+    return value
+
+
+
 _seed = _int_at_least(0, "a non-negative integer")
 
 
@@ -357,6 +367,8 @@ def _parse(argv) -> argparse.Namespace:
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     debug = "--debug" in argv
+    if debug:  # accepted anywhere on the line, not only before the command
+        argv = ["--debug"] + [a for a in argv if a != "--debug"]
     try:
         args = _parse(argv)
         return COMMANDS[args.command](args)
@@ -370,6 +382,11 @@ def main(argv=None) -> int:
             raise
         message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         print(f"urdfkin: error: {message}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except MemoryError:
+        if debug:
+            raise
+        print("urdfkin: error: out of memory (ask for fewer samples or configurations)", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("urdfkin: error: interrupted", file=sys.stderr)

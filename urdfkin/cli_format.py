@@ -46,7 +46,7 @@ def info_text(chain) -> str:
     lines.append(f"{'joint':<24} {'type':<4} {'lower':>9} {'upper':>9}")
     for name, kind, lo, hi in zip(chain.joint_names, chain.joint_types, chain.lower, chain.upper):
         lines.append(f"{name:<24} {kind:<4} {_fmt(lo)} {_fmt(hi)}")
-    lines += ["", "screw axes in the base frame at q = 0, ξ = (ω, v):"]
+    lines += ["", "screw axes in the base frame with every joint value zero (θ = 0), ξ = (ω, v):"]
     lines.append(f"{'factor':<24} {'ωx':>7} {'ωy':>7} {'ωz':>7} {'vx':>9} {'vy':>9} {'vz':>9}   axis point               pitch")
     points, pitches = screws.axis_point(chain.screw_axes), screws.pitch(chain.screw_axes)
     for name, s, p, h in zip(chain.factor_names, chain.screw_axes, points, pitches):
@@ -56,7 +56,9 @@ def info_text(chain) -> str:
             f"{name:<24} " + " ".join(_fmt(c, 7) for c in s[:3]) + " " + " ".join(_fmt(c) for c in s[3:])
             + f"   {point:<24} {pitch}"
         )
-    lines += ["", f"home pose T_{chain.base}_{chain.tip}(0):", _matrix(chain.home)]
+    lines += ["", f"home pose T_{chain.base}_{chain.tip} with every joint value zero (θ = 0):", _matrix(chain.home)]
+    if np.any(chain.coupling.offset != 0):  # mimic offsets: q = 0 is not θ = 0
+        lines += ["", "pose at q = 0 (mimic offsets applied):", _matrix(chain.fk(np.zeros(chain.n)))]
     return "\n".join(lines)
 
 

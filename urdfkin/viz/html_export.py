@@ -27,6 +27,7 @@ import os
 import re
 import tempfile
 import time
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -173,7 +174,9 @@ def load_trajectory(path) -> np.ndarray:
         if suffix == ".npy":
             Q = np.load(path, allow_pickle=False)
         else:
-            Q = np.loadtxt(path, delimiter=",", comments="#", ndmin=2, dtype=float, skiprows=_header_rows(path))
+            with warnings.catch_warnings():  # an empty file is reported below, not by numpy's warning
+                warnings.simplefilter("ignore", UserWarning)
+                Q = np.loadtxt(path, delimiter=",", comments="#", ndmin=2, dtype=float, skiprows=_header_rows(path))
         Q = np.asarray(Q, dtype=float)
     except (OSError, ValueError, TypeError) as exc:
         raise TrajectoryFileError(f"{path}: not a numeric table: {str(exc).splitlines()[0] if str(exc) else exc}") from None
