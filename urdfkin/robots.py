@@ -51,8 +51,8 @@ class RobotSource:
         package_dirs: absolute folders against which ``package://`` URIs are resolved
             (``pin.buildGeomFromUrdf(..., package_dirs)``), most specific first.
         kind: ``"tutorial"``, ``"example-robot-data"`` or ``"file"``.
-        free_flyer: whether the example-robot-data loader adds a free-flyer root joint
-            (informational only; always ``False`` for tutorial arms and files).
+        free_flyer: whether the example-robot-data loader adds a free-flyer root joint; validation
+            then moves the base through that joint too (always ``False`` for tutorial arms and files).
     """
 
     name: str
