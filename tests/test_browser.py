@@ -146,17 +146,25 @@ def test_network_loads_are_refused(chromium, pages):
     assert any("Content Security Policy" in line and "x.png" in line for line in shot.console), shot.console
 
 
-def test_timeout_stops_every_browser_process(chromium, pages):
-    from urdfkin.viz.browser import BrowserError
-
-    with pytest.raises(BrowserError, match="did not finish"):
-        screenshot(pages / "ur5.html", pages / "never.png", size=SIZE, budget_ms=4000, timeout=0.2, chromium=chromium)
-    survivors = []
+def _urdfkin_browser_pids() -> set[str]:
+    pids = set()
     for pid in filter(str.isdigit, os.listdir("/proc")):
         try:
             with open(f"/proc/{pid}/cmdline", "rb") as f:
                 if b"urdfkin-chromium-" in f.read():
-                    survivors.append(pid)
+                    pids.add(pid)
         except OSError:
             pass
+    return pids
+
+
+def test_timeout_stops_every_browser_process(chromium, pages):
+    """No browser process started by a timed-out screenshot survives it (processes of other test
+    runs on the same machine are left out of the count)."""
+    from urdfkin.viz.browser import BrowserError
+
+    before = _urdfkin_browser_pids()
+    with pytest.raises(BrowserError, match="did not finish"):
+        screenshot(pages / "ur5.html", pages / "never.png", size=SIZE, budget_ms=4000, timeout=0.2, chromium=chromium)
+    survivors = _urdfkin_browser_pids() - before
     assert not survivors

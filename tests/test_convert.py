@@ -154,7 +154,7 @@ def test_locked_joint_on_the_path():
 @pytest.mark.parametrize(
     "locked, error, words",
     [
-        ({"j33": 0.1}, UnknownFrameError, "j3"),
+        ({"j33": 0.1}, UnknownFrameError, "no joint named 'j33'"),
         ({"j2": 0.1}, InvalidInputError, "lock its leader"),
         ({"j3": 0.9}, InvalidInputError, "outside its limits"),
         ({"tool_joint": 0.0}, InvalidInputError, "fixed"),
@@ -261,3 +261,92 @@ def test_plan_reads_the_urdf_tree_only():
     assert [j.name for j in plan.path] == ["j1", "j2", "j3", "j4", "tool_joint"]
     assert plan.factors == ("j1", "j2") and plan.variables == ("j1",)
     assert plan.held == pytest.approx({"j3": 0.1, "j4": 2 * 0.1 + 0.01})
+
+
+# ----------------------------------------------------------------------------------------- review fixes
+
+
+def test_fallback_mimic_with_a_continuous_leader_beyond_pi():
+    """Without Pinocchio mimic support the follower is 0.5 · q_leader + 0.3 with q_leader the chain's own
+    4 rad, not the angle read back from (cos, sin) (4 − 2π)."""
+    path = CASES / "mimic_continuous.urdf"
+    loaded = load_robot(path, "tip_follower")
+    assert loaded.robot.check_mimic is False
+    assert loaded.chain.joint_names == ["shoulder", "z_leader"]
+    q = np.array([0.1, 4.0])
+    model = pin.buildModelFromUrdf(str(path))  # every joint its own variable
+    qp = pin.neutral(model)
+    qp[model.joints[model.getJointId("shoulder")].idx_q] = 0.1
+    i = model.joints[model.getJointId("z_leader")].idx_q
+    qp[i:i + 2] = np.cos(4.0), np.sin(4.0)
+    qp[model.joints[model.getJointId("a_follower")].idx_q] = 0.5 * 4.0 + 0.3  # set by hand
+    np.testing.assert_allclose(loaded.pinocchio_q(q), qp, atol=1e-15)
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, qp)
+    T_world_tip = data.oMf[model.getFrameId("tip_follower")].homogeneous
+    np.testing.assert_allclose(loaded.chain.fk(q), T_world_tip, atol=1e-12)  # base_link is the world here
+
+
+def test_runtime_error_from_the_mimic_build_falls_back(monkeypatch):
+    real = pin.buildModelFromUrdf
+
+    def build(path, *args, mimic=False):
+        if mimic:
+            raise RuntimeError("mimic build failed\n  at some C++ frame")
+        return real(path, *args)
+
+    monkeypatch.setattr(pin, "buildModelFromUrdf", build)
+    robot = open_robot(MIMIC)
+    assert robot.check_mimic is False and "mimic build failed" in robot.check_mimic_problem
+    assert urdfkin.validate(robot.chain("tool"), samples=3).passed  # the fallback writes the followers
+
+
+@pytest.mark.parametrize(
+    "kwargs, words",
+    [
+        ({"tip": 5}, "tip"),
+        ({"tip": "tool", "base": ["base_link"]}, "base"),
+        ({"tip": "tool", "locked": "j1"}, "locked"),
+        ({"tip": "tool", "locked": 5}, "locked"),
+        ({"tip": "tool", "locked": {"j1": "0.1"}}, "not a number"),
+        ({"tip": "tool", "locked": {"j1": True}}, "not a number"),
+        ({"tip": "tool", "locked": {"j1": None}}, "not a number"),
+        ({"tip": "tool", "locked": {1: 0.1}}, "joint names"),
+    ],
+)
+def test_argument_types_are_checked(kwargs, words):
+    with pytest.raises(InvalidInputError, match=words):
+        urdfkin.load(MIMIC, **kwargs)
+
+
+@pytest.mark.parametrize("value", [0, np.float64(0.1), 0.1, np.int64(0)])
+def test_numpy_and_integer_lock_values_are_accepted(value):
+    chain = urdfkin.load(MIMIC, tip="tool", locked={"j3": value})
+    assert chain.joint_names == ["j1"] and chain.locked == {"j3": float(value)}
+
+
+def test_unknown_locked_joint_says_so():
+    with pytest.raises(UnknownFrameError, match=r"no joint named 'j33' to lock \(nearest: .*j3"):
+        urdfkin.load(MIMIC, tip="tool", locked={"j33": 0.1})
+
+
+@pytest.mark.parametrize(
+    "robot, tip, base, locked",
+    [
+        (MIMIC, "tool", "tool", None),            # base = tip
+        (MIMIC, "tool", "l4", None),              # only the fixed tool joint between them
+        (MIMIC, "l3", "l2", {"j3": 0.1}),         # the only joint is locked
+        ("ur5", "world", None, None),             # ur5's root
+    ],
+)
+def test_chain_without_moving_joint_is_refused(robot, tip, base, locked):
+    with pytest.raises(ChainError, match="has no moving joint"):
+        urdfkin.load(robot, tip, base=base, locked=locked)
+
+
+def test_floating_joint_refusal_does_not_suggest_the_tip_as_base():
+    with pytest.raises(UnsupportedJointError) as err:
+        urdfkin.load(CASES / "floating_root.urdf", "base", base="world")
+    assert "base='base'" not in str(err.value) and "no joint below it moves" in str(err.value)
+    with pytest.raises(UnsupportedJointError, match="base='base'"):  # j1, j2 below it: a real suggestion
+        urdfkin.load(CASES / "floating_root.urdf", "tool", base="world")

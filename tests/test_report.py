@@ -1,11 +1,14 @@
 """analyze(): the Markdown + JSON report of a chain."""
 
 import json
+from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 import urdfkin
+from urdfkin.loading import load_robot
 from urdfkin.report import analyze, manipulability
 
 PINCHER_LENGTH = 0.275  # m, joint 2 to the tool at rest (errata: 27.5 cm)
@@ -81,3 +84,27 @@ def test_report_of_a_robot_with_continuous_joints(tmp_path):
     r = analyze("kinova", tip="j2s6s200_end_effector", out_dir=tmp_path, samples=50, validation_samples=3)
     assert r["validation"]["passed"]
     assert [j["upper"] for j in r["joints"] if j["urdf_type"] == "continuous"] == [None] * 3
+
+
+def test_labels_say_theta_zero_and_fk_at_q_zero_is_printed_with_offsets(tmp_path):
+    """mimic.urdf's followers have offsets, so q = 0 is not θ = 0: both poses are in the report, and
+    FK(q = 0) is Pinocchio's pose at q = 0 (followers at their offsets)."""
+    path = Path(__file__).parent / "urdf_cases" / "mimic.urdf"
+    r = analyze(path, "tool", out_dir=tmp_path, samples=20, validation_samples=2, html=False)
+    md = (tmp_path / "report.md").read_text()
+    assert "## Home pose M = T_base_tip at θ = 0 (every joint value zero)" in md
+    assert "## Screw axes (base frame, at θ = 0 (every joint value zero))" in md
+    assert "T_base_tip(0)" not in md and "home (q = 0)" not in md
+    assert "## Pose at q = 0: FK(q = 0)" in md
+    loaded = load_robot(path, "tool")
+    qp = loaded.pinocchio_q(np.zeros(loaded.chain.n))
+    data = loaded.model.createData()
+    pin.framesForwardKinematics(loaded.model, data, qp)
+    T = data.oMf[loaded.base_frame_id].inverse() * data.oMf[loaded.tip_frame_id]
+    np.testing.assert_allclose(r["fk_q0"], T.homogeneous, atol=1e-12)
+    assert not np.allclose(r["fk_q0"], r["home"], atol=1e-6)  # the offsets move the tip
+
+
+def test_no_fk_at_q_zero_without_offsets(pincher_report):
+    out, r, _ = pincher_report
+    assert r["fk_q0"] is None and "FK(q = 0)" not in (out / "report.md").read_text()

@@ -5,8 +5,11 @@ from pathlib import Path
 
 import pytest
 
+import numpy as np
+
+import urdfkin.sweep as sweep_module
 from urdfkin.robots import example_robot_names, example_robot_unmapped
-from urdfkin.sweep import markdown_table, summary, sweep
+from urdfkin.sweep import main, markdown_table, summary, sweep, sweep_robot
 
 DOCS_TABLE = Path(__file__).parent.parent / "docs" / "robots.md"
 TOL = 1e-10
@@ -29,7 +32,7 @@ def test_every_chain_of_every_robot_agrees(swept):
     for r in read:
         assert r.leaves >= 1
         assert not r.refused_chains, (r.robot, r.refused_chains)
-        assert r.chains == r.leaves and r.passed == r.chains, (r.robot, r.failed_chains)
+        assert r.chains + len(r.fixed_leaves) == r.leaves and r.passed == r.chains, (r.robot, r.failed_chains)
         assert r.worst_error < TOL and r.worst_yourdfpy < TOL, r.robot
     s = summary(results)
     assert s["chains"] == s["chains_passed"] >= 280
@@ -71,3 +74,35 @@ def test_docs_table_is_generated_and_current(swept):
             assert f"| {r.robot} | {r.chains} | {r.passed} |" in docs, r.robot
         else:
             assert f"**{r.robot}**" in docs
+
+
+def test_leaves_fixed_to_the_base_are_no_chain(swept):
+    results, _ = swept
+    ur5 = {r.robot: r for r in results}["ur5"]
+    assert ur5.fixed_leaves == ["base"] and ur5.chains == ur5.leaves - 1  # base is fixed to world
+    assert any("fixed to the base" in n for n in ur5.notes)
+
+
+def test_named_robots_only(capsys):
+    results = sweep(["ur5"], samples=1)
+    assert [r.robot for r in results] == ["ur5"]  # no refused robot that was not asked for
+    assert main(["ur5", "--samples", "1"]) == 0
+    line = capsys.readouterr().out.strip()
+    assert "0 robots and 0 chains refused" in line
+    seconds = float(line.rsplit(";", 1)[1].split()[0])
+    assert seconds > 0  # three significant digits: a fast sweep is not "0.0 s"
+
+
+def test_nan_error_is_the_worst_error(monkeypatch):
+    real = sweep_module.validate
+
+    def nan_jacobian(*args, **kwargs):
+        report = real(*args, **kwargs)
+        report.jacobian_body_max_error = float("nan")
+        return report
+
+    monkeypatch.setattr(sweep_module, "validate", nan_jacobian)
+    r = sweep_robot("ur5", samples=1)
+    assert r.worst_error == np.inf and r.chains == 2 and r.passed == 0
+    assert r.failed_chains == {"ee_link": np.inf, "tool0": np.inf}
+    assert summary([r])["worst_error"] == np.inf

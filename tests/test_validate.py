@@ -2,6 +2,7 @@
 
 import json
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pinocchio as pin
@@ -12,8 +13,9 @@ from urdfkin.chain import Chain, Coupling
 from urdfkin.errors import InvalidInputError
 from urdfkin.loading import UrdfChain, load_robot
 from urdfkin.screws import pin_jacobian_to_ours
-from urdfkin.validation import pinocchio_reference, validate
-from urdfkin.yourdfpy_check import read_chain, yourdfpy_check
+from urdfkin.validation import pinocchio_reference, validate, worst_error
+from urdfkin import yourdfpy_check as yourdfpy_check_module
+from urdfkin.yourdfpy_check import _max_abs, read_chain, yourdfpy_check
 
 CASES = Path(__file__).parent / "urdf_cases"
 TOL = 1e-10
@@ -132,6 +134,97 @@ def test_bad_arguments():
         validate("pincher", samples=0)
     with pytest.raises(InvalidInputError, match="tip"):
         validate(urdfkin.load("pincher"), tip="tool")
+
+
+@pytest.mark.parametrize(
+    "kwargs, words",
+    [
+        ({"samples": "3"}, "samples"),
+        ({"samples": 2.7}, "samples"),
+        ({"samples": True}, "samples"),
+        ({"samples": -1}, "samples"),
+        ({"tol": float("nan")}, "tol"),
+        ({"tol": float("inf")}, "tol"),
+        ({"tol": 0.0}, "tol"),
+        ({"tol": "1e-10"}, "tol"),
+    ],
+)
+def test_samples_and_tol_are_checked(kwargs, words):
+    with pytest.raises(InvalidInputError, match=words):
+        validate("pincher", **kwargs)
+
+
+def test_numpy_integer_samples_are_accepted():
+    assert validate("pincher", samples=np.int64(2), tol=np.float64(1e-9)).samples == 2
+
+
+@pytest.mark.parametrize("method", ["fk", "jacobian"])
+def test_nan_errors_fail_validation(monkeypatch, method):
+    """A chain whose FK (or Jacobians) are NaN must not pass: max(0.0, nan) is 0.0 in Python."""
+    chain = urdfkin.load("pincher")
+    real = getattr(UrdfChain, method)
+
+    def nan_result(self, q, *args, **kwargs):
+        return np.full_like(real(self, q, *args, **kwargs), np.nan)
+
+    monkeypatch.setattr(UrdfChain, method, nan_result)
+    report = validate(chain, samples=3)
+    assert not report.passed
+    if method == "fk":
+        assert report.fk_position_max_error == np.inf and report.fk_rotation_max_error == np.inf
+    else:
+        assert report.jacobian_space_max_error == report.jacobian_body_max_error == np.inf
+        assert report.jacobian_world_aligned_max_error == np.inf
+    assert report.max_error == np.inf
+    data = report.to_dict()
+    assert data["passed"] is False and data["fk_max_error" if method == "fk" else "jacobian_body_max_error"] is None
+    json.dumps(data, allow_nan=False)
+
+
+def test_worst_error_keeps_nan_as_inf():
+    assert worst_error(0.0, np.nan) == np.inf and worst_error(np.array([1e-3, 2e-3])) == 2e-3
+    assert worst_error() == 0.0 and worst_error(np.zeros(0), 0.5) == 0.5
+
+
+def test_yourdfpy_nan_never_agrees():
+    assert _max_abs([np.nan], [np.nan]) == np.inf
+    assert _max_abs([np.inf, -np.inf], [np.inf, -np.inf]) == 0.0  # unbounded limits do agree
+
+
+
+def test_yourdfpy_check_fails_when_both_readings_are_nan(monkeypatch):
+    """Both home poses NaN (a Chain refuses NaN, so a stand-in object): no agreement."""
+    chain = urdfkin.load(CASES / "axes.urdf")
+    reading = read_chain(CASES / "axes.urdf", chain.base, chain.tip)
+    reading.home = np.full((4, 4), np.nan)
+    monkeypatch.setattr(yourdfpy_check_module, "read_chain", lambda *args, **kwargs: reading)
+    fields = ("base", "tip", "factor_names", "joint_names", "screw_axes", "link_homes", "coupling", "lower", "upper")
+    stand_in = SimpleNamespace(**{k: getattr(chain, k) for k in fields}, home=np.full((4, 4), np.nan))
+    check = yourdfpy_check(stand_in, CASES / "axes.urdf")
+    assert not check.passed and check.max_error == np.inf
+    assert any("home pose" in p for p in check.problems)
+
+
+def test_a_name_that_is_both_a_joint_and_a_link_is_the_link_for_yourdfpy_too():
+    """name_clash.urdf: link "l2" and joint "l2" (child l3); urdfkin's tip "l2" is the link."""
+    report = validate(CASES / "name_clash.urdf", "l2", samples=3)
+    assert report.joint_names == ["j1"]
+    assert report.passed and not report.yourdfpy_problems, report.to_dict()
+    assert read_chain(CASES / "name_clash.urdf", "base_link", "l2").factor_names == ["j1"]
+
+
+def test_pinocchio_mimic_problem_keeps_the_first_line(monkeypatch):
+    real = pin.buildModelFromUrdf
+
+    def build(path, *args, mimic=False):
+        if mimic:
+            raise ValueError("no mimic here\nIn file: some.cpp\nline 12")
+        return real(path, *args)
+
+    monkeypatch.setattr(pin, "buildModelFromUrdf", build)
+    report = validate(CASES / "mimic.urdf", "tool", samples=2)
+    assert report.passed and report.pinocchio_mimic is False
+    assert report.pinocchio_mimic_problem == "no mimic here"
 
 
 def test_yourdfpy_reading_is_its_own():

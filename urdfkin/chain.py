@@ -2,8 +2,8 @@
 
     T_base_tip(q) = exp(ξ̄_1 θ_1) · … · exp(ξ̄_m θ_m) · M            (Eq. 6.4 / 10.3)
 
-with ξ̄_i the unit twist (ω, v) of joint i expressed in the base frame at q = 0 (``screw_axes``) and
-M = T_base_tip(0) the tip pose at rest (``home``). Usually θ_i = q_i. For mimic joints several
+with ξ̄_i the unit twist (ω, v) of joint i expressed in the base frame at θ = 0 (``screw_axes``) and
+M = T_base_tip at θ = 0, the tip pose at rest (``home``). Usually θ_i = q_i. For mimic joints several
 factors follow one variable: θ_i = multiplier_i · q[variable_index_i] + offset_i (``coupling``), and
 the chain's variables q are the independent joints only.
 

@@ -20,14 +20,16 @@ Units are the URDF's: meters and radians.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from numbers import Real
 
 import numpy as np
 import pinocchio as pin
 
 from . import se3
 from .chain import Chain, Coupling
-from .errors import ChainError, InvalidInputError, UnknownFrameError, UnsupportedJointError
+from .errors import ChainError, InvalidInputError, UnknownFrameError, UnsupportedJointError, nearest_names
 from .intake import ONE_DOF_TYPES, JointSpec, UrdfDocument
 from .screws import pin_to_twist
 
@@ -121,12 +123,25 @@ def mimic_table(doc: UrdfDocument) -> dict[str, tuple[str, float, float]]:
 
 
 def check_locked(doc: UrdfDocument, robot: str, locked) -> dict[str, float]:
-    """Validate ``locked`` (joint → value): existing 1-dof, non-mimic joints, finite values within limits."""
+    """Validate ``locked`` (a mapping joint name → finite number within limits, or None): existing
+    1-dof, non-mimic joints.  InvalidInputError for a wrong type, UnknownFrameError for an unknown joint."""
+    if locked is None:
+        return {}
+    if not isinstance(locked, Mapping):
+        raise InvalidInputError(
+            f"{robot}: locked: expected a mapping joint name → value, got {type(locked).__name__} {locked!r}"
+        )
     out: dict[str, float] = {}
     specs = {j.name: j for j in doc.joints}
-    for name, value in dict(locked or {}).items():
+    for name, value in locked.items():
+        if not isinstance(name, str):
+            raise InvalidInputError(f"{robot}: locked: joint names must be strings, got {name!r}")
         if name not in specs:
-            raise UnknownFrameError(robot, name, list(specs))
+            err = UnknownFrameError(robot, name, list(specs))
+            hint = nearest_names(name, err.valid)
+            err.args = (f"{robot}: locked: no joint named {name!r} to lock"
+                        + (f" (nearest: {', '.join(hint)})" if hint else ""),)
+            raise err
         spec = specs[name]
         if spec.type not in ONE_DOF_TYPES:
             raise InvalidInputError(f"{robot}: locked: joint {name!r} is a {spec.type} joint; only 1-dof joints lock")
@@ -134,10 +149,9 @@ def check_locked(doc: UrdfDocument, robot: str, locked) -> dict[str, float]:
             raise InvalidInputError(
                 f"{robot}: locked: joint {name!r} mimics {spec.mimic.leader!r}; lock its leader instead"
             )
-        try:
-            v = float(value)
-        except (TypeError, ValueError):
-            raise InvalidInputError(f"{robot}: locked: value of {name!r} is not a number: {value!r}") from None
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, Real):
+            raise InvalidInputError(f"{robot}: locked: value of {name!r} is not a number: {value!r}")
+        v = float(value)
         if not np.isfinite(v) or v < spec.lower or v > spec.upper:
             raise InvalidInputError(
                 f"{robot}: locked: {name!r} = {v} is outside its limits [{spec.lower}, {spec.upper}]"
@@ -151,7 +165,7 @@ def plan_chain(doc: UrdfDocument, robot: str, base: str, tip: str, locked=None) 
 
     Raises:
         UnknownFrameError: ``base``, ``tip`` or a ``locked`` joint does not exist.
-        ChainError: ``base`` is not an ancestor of ``tip``, or a variable of the chain also moves a
+        ChainError: ``base`` is not an ancestor of ``tip``, the path holds no moving joint, or a variable of the chain also moves a
             joint above the base (a mimic follower there), so the base itself would move.
         UnsupportedJointError: a floating or planar joint on the path.
         InvalidInputError: a bad ``locked`` entry.
@@ -167,12 +181,14 @@ def plan_chain(doc: UrdfDocument, robot: str, base: str, tip: str, locked=None) 
     specs = {j.name: j for j in doc.joints}
 
     factors, variables, index, mults, offs = [], [], [], [], []
-    for j in path:
+    for k, j in enumerate(path):
         if j.type in MULTI_DOF_TYPES:
+            moves_below = any(b.type in ONE_DOF_TYPES and b.name not in held for b in path[k + 1:])
+            hint = (f" (start the chain below it with base={j.child!r})" if moves_below
+                    else " (no joint below it moves: no chain ends at this tip)")
             raise UnsupportedJointError(
                 robot, j.name,
-                f"a {j.type} joint inside the chain {base_link} → {tip}: a serial chain holds 1-dof joints only "
-                f"(start the chain below it with base={j.child!r})",
+                f"a {j.type} joint inside the chain {base_link} → {tip}: a serial chain holds 1-dof joints only{hint}",
             )
         if j.type not in ONE_DOF_TYPES or j.name in held:
             continue
@@ -184,6 +200,11 @@ def plan_chain(doc: UrdfDocument, robot: str, base: str, tip: str, locked=None) 
         mults.append(mult)
         offs.append(off)
 
+    if not factors:
+        raise ChainError(
+            f"{robot}: the chain from {base_link!r} to {tip!r} has no moving joint "
+            f"(every joint on the path is fixed{' or locked' if held else ''}): nothing to compute"
+        )
     above = doc.path_to(base_link)
     for j in above:
         if j.name in variables:

@@ -83,6 +83,7 @@ class RobotModel:
     def leaves(self, base: str | None = None) -> list[str]:
         """Leaf links below ``base`` (default: the root), depth first, children in file order."""
         doc = self.document
+        _check_frame_arg("base", base)
         start = doc.root if base is None else convert.resolve_frame(doc, self.name, base)
         out, todo = [], [start]
         while todo:
@@ -113,7 +114,12 @@ class RobotModel:
         raise AmbiguousTipError(self.name, leaves)
 
     def chain(self, tip: str | None = None, base: str | None = None, locked=None) -> "LoadedRobot":
-        """The chain base → tip as a :class:`LoadedRobot` (chain + the Pinocchio mapping)."""
+        """The chain base → tip as a :class:`LoadedRobot` (chain + the Pinocchio mapping).
+
+        ``tip``, ``base``: frame names (str) or None; ``locked``: a mapping joint name → finite value,
+        or None.  InvalidInputError for anything else."""
+        _check_frame_arg("tip", tip)
+        _check_frame_arg("base", base)
         doc = self.document
         tip = self.default_tip(base) if tip is None else tip
         tip_link = convert.resolve_frame(doc, self.name, tip)
@@ -124,6 +130,12 @@ class RobotModel:
         chain.locked = {name: plan.held[name] for name in dict(locked or {})}
         chain.ignore_broken_mimic = self.ignore_broken_mimic
         return LoadedRobot(self, plan, chain)
+
+
+def _check_frame_arg(what: str, name) -> None:
+    """A tip/base argument must be a frame name (str) or None (InvalidInputError otherwise)."""
+    if name is not None and not isinstance(name, str):
+        raise InvalidInputError(f"{what}: expected a link or joint name (str) or None, got {type(name).__name__} {name!r}")
 
 
 def _default_ignore_broken_mimic(source: RobotSource, flag: bool | None) -> bool:
@@ -153,7 +165,7 @@ def open_robot(robot, *, ignore_broken_mimic: bool | None = None) -> RobotModel:
         problem = None
         try:
             check_model, mimic = pin.buildModelFromUrdf(path, *root_args, mimic=True), True
-        except ValueError as err:  # e.g. "The parent joint of the mimic joint is not in the kinematic tree"
+        except (ValueError, RuntimeError) as err:  # e.g. "The parent joint of the mimic joint is not in the kinematic tree"
             check_model, mimic, problem = pin.buildModelFromUrdf(path, *root_args), False, str(err)
     except (ValueError, RuntimeError) as err:
         raise UrdfReadError(f"{path}: Pinocchio cannot build a model of it: {err}") from err
@@ -180,7 +192,8 @@ def load(robot, tip: str | None = None, *, base: str | None = None, locked=None,
     Args:
         robot: tutorial arm name (``"pincher"``), example-robot-data name (``"ur5"``) or URDF path.
         tip: any link or joint name (a joint's frame is its child link's); default: see module docstring.
-        base: a link that is an ancestor of the tip; default: the URDF root link.
+        base: a link that is an ancestor of the tip; default: the URDF root link, moved below the
+            floating/planar joints that precede the first 1-dof joint on the way to the tip.
         locked: joint name → value (radians/meters) held fixed and removed from the chain (grippers).
         ignore_broken_mimic: see module docstring.
 
@@ -191,7 +204,8 @@ def load(robot, tip: str | None = None, *, base: str | None = None, locked=None,
     Raises:
         UnknownRobotError, UrdfReadError, UrdfStructureError (bad robot or file), UnknownFrameError
         (tip/base/locked name), AmbiguousTipError (several leaves, no tip), ChainError (base is not an
-        ancestor of tip), UnsupportedJointError (floating/planar joint inside the chain).
+        ancestor of tip, or no moving joint between them), UnsupportedJointError (floating/planar joint
+        inside the chain), InvalidInputError (tip/base not a str, locked not a mapping of finite numbers).
     """
     return load_robot(robot, tip, base=base, locked=locked, ignore_broken_mimic=ignore_broken_mimic).chain
 
@@ -202,7 +216,9 @@ class LoadedRobot:
 
     ``chain.q`` (n,) ↔ ``check_model`` q (nq,): the variables are written into their joints (angles as
     (cos, sin) for continuous joints), held joints at their values; without Pinocchio mimic support the
-    followers are written as multiplier · q_leader + offset.  Joints off the chain keep the values of a
+    followers are written as multiplier · q_leader + offset, with q_leader the chain's own value (or the
+    held value) when the leader is a variable (or held) — never read back from (cos, sin), which
+    would wrap a continuous leader's angle into (−π, π].  Joints off the chain keep the values of a
     background configuration (neutral by default).
     """
 
@@ -217,11 +233,11 @@ class LoadedRobot:
         self.tip_frame_id = convert.link_frame_id(m, name, self.plan.tip_link)
         self._var_ids = [convert.joint_id(m, name, v) for v in self.plan.variables]
         self._held = [(m.getJointId(j), v) for j, v in self.plan.held.items() if m.existJointName(j)]
-        self._followers = []
+        self._followers = []  # (follower id, leader name, leader id, multiplier, offset)
         if not self.robot.check_mimic:
             for f, (leader, mult, off) in convert.mimic_table(self.robot.document).items():
                 if m.existJointName(f) and m.existJointName(leader):
-                    self._followers.append((m.getJointId(f), m.getJointId(leader), mult, off))
+                    self._followers.append((m.getJointId(f), leader, m.getJointId(leader), mult, off))
 
     @property
     def model(self) -> pin.Model:
@@ -273,8 +289,11 @@ class LoadedRobot:
             convert.set_joint_value(m, out, jid, value)
         for jid, value in zip(self._var_ids, q):
             convert.set_joint_value(m, out, jid, value)
-        for fid, lid, mult, off in self._followers:
-            convert.set_joint_value(m, out, fid, mult * convert.get_joint_value(m, out, lid) + off)
+        # joint → value as the chain knows it (unwrapped angles); the background only for leaders off the chain
+        values = {**self.plan.held, **dict(zip(self.plan.variables, q.tolist()))}
+        for fid, leader, lid, mult, off in self._followers:
+            lead = values[leader] if leader in values else convert.get_joint_value(m, out, lid)
+            convert.set_joint_value(m, out, fid, mult * lead + off)
         return out
 
     def velocity_map(self) -> np.ndarray:
@@ -283,7 +302,7 @@ class LoadedRobot:
         G = np.zeros((m.nv, self.chain.n))
         for k, jid in enumerate(self._var_ids):
             G[m.joints[jid].idx_v, k] = 1.0
-        for fid, lid, mult, _ in self._followers:
+        for fid, _, lid, mult, _ in self._followers:
             if lid in self._var_ids:
                 G[m.joints[fid].idx_v, self._var_ids.index(lid)] += mult
         return G

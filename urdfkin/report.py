@@ -1,16 +1,18 @@
 """``urdfkin analyze``: a Markdown and a JSON report of one chain of one robot.
 
 Contents: the chain (joints, types, limits, mimic coupling), the screw-axis table (ω, v, axis point,
-pitch) in the base frame at q = 0, the home pose, the validation against Pinocchio and yourdfpy, the
+pitch) in the base frame at θ = 0 (every joint value zero), the home pose M = T_base_tip at θ = 0
+and, when a mimic joint has an offset (so q = 0 is not θ = 0), the pose FK(q = 0), the validation against Pinocchio and yourdfpy, the
 manipulability and condition number at home and over sampled configurations, and the extent of the
 sampled workspace (tip positions).
 
 Manipulability is Yoshikawa's w = √det(J Jᵀ) of the world-aligned Jacobian J (6, n) (tip-origin
 velocity and angular velocity; the body Jacobian has the same singular values).  For n < 6 the
 6×6 J Jᵀ is always singular, so w is reported as the product of the min(6, n) largest singular
-values of J (= √det(J Jᵀ) for n ≥ 6, √det(Jᵀ J) for n ≤ 6).  ``position_manipulability`` is the
+values of J (= √det(J Jᵀ) for n ≥ 6, √det(Jᵀ J) for n ≤ 6).  ``position_yoshikawa`` is the
 same with the translational rows only (3, n), in m³ for n ≥ 3; it does not mix meters and radians.
-Condition number: largest / smallest of those singular values (inf at a singularity).
+Condition number: largest / smallest of those singular values (inf at a singularity).  The "home"
+manipulability row is at q = 0 (every joint variable zero).
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ import numpy as np
 from . import screws
 from .loading import load_robot
 from .validation import DEFAULT_SAMPLES as DEFAULT_VALIDATION_SAMPLES
-from .validation import DEFAULT_TOL, validate
+from .validation import DEFAULT_TOL, jsonable, validate
 
 DEFAULT_OUT_DIR = "urdfkin-report"
 DEFAULT_ROBOT = "pincher"
@@ -35,21 +37,6 @@ SINGULAR_RTOL = 1e-12
 
 REPORT_MD, REPORT_JSON = "report.md", "report.json"
 REPORT_HTML = "report.html"
-
-
-def _jsonable(x):
-    """Arrays to lists; non-finite floats to None (JSON has no inf/NaN)."""
-    if isinstance(x, np.ndarray):
-        return _jsonable(x.tolist())
-    if isinstance(x, (float, np.floating)):
-        return float(x) if np.isfinite(x) else None
-    if isinstance(x, (np.integer, np.bool_)):
-        return x.item()
-    if isinstance(x, dict):
-        return {k: _jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
-    return x
 
 
 def manipulability(J) -> tuple[np.ndarray, np.ndarray]:
@@ -141,6 +128,8 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
                                               chain.coupling.offset, S, screws.axis_point(S), screws.pitch(S))
         ],
         "home": chain.home,
+        # T_base_tip at q = 0: differs from the home pose when a mimic joint has an offset (θ = offset there)
+        "fk_q0": chain.fk(np.zeros(chain.n)) if np.any(chain.coupling.offset != 0) else None,
         "validation": check.to_dict(),
         "manipulability": {
             "jacobian": "world_aligned",
@@ -168,7 +157,7 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
                                on_mesh_error="skip", title=f"{chain.name}: {chain.base} → {chain.tip}")
         report["page"] = {"file": str(page), "bytes": exported.bytes, "warnings": list(exported.warnings)}
     report["files"] = [str(md), str(js)] + ([str(page)] if html else [])
-    report = _jsonable(report)
+    report = jsonable(report)
     js.write_text(json.dumps(report, indent=2, allow_nan=False) + "\n", encoding="utf-8")
     md.write_text(markdown(report), encoding="utf-8")
     say("wrote " + ", ".join(report["files"]))
@@ -202,16 +191,22 @@ def markdown(r: dict) -> str:
     for j in r["joints"]:
         lines.append(f"| {j['name']} | {j['urdf_type']} | {j['type']} | {_num(j['lower'], unbounded='−∞')} | {_num(j['upper'])} | "
                      f"{', '.join(j['factors'])} |")
-    lines += ["", "## Screw axes (base frame, q = 0)", "",
+    lines += ["", "## Screw axes (base frame, at θ = 0 (every joint value zero))", "",
               "ξ = (ω, v); revolute: v = p × ω for any point p on the axis; axis point: the one nearest the base origin.", "",
               "| factor | variable | θ = a·q + b | ω | v | axis point | pitch |", "| --- | --- | --- | --- | --- | --- | ---: |"]
     for s in r["screw_axes"]:
         pitch = "∞ (prismatic)" if s["pitch"] is None else _num(s["pitch"])
         lines.append(f"| {s['factor']} | {s['variable']} | {_num(s['multiplier'], 3)}·q + {_num(s['offset'], 3)} | "
                      f"{_vec(s['omega'])} | {_vec(s['v'])} | {_vec(s['axis_point'])} | {pitch} |")
-    lines += ["", "## Home pose M = T_base_tip(0)", "", "```"]
+    lines += ["", "## Home pose M = T_base_tip at θ = 0 (every joint value zero)", "", "```"]
     lines += ["  ".join(f"{c:10.6f}" for c in row) for row in r["home"]]
-    lines += ["```", "", "## Validation", "",
+    lines += ["```"]
+    if r.get("fk_q0") is not None:
+        lines += ["", "## Pose at q = 0: FK(q = 0)", "",
+                  "A mimic joint has an offset, so at q = 0 its angle is θ = offset, not 0: the pose there is", "", "```"]
+        lines += ["  ".join(f"{c:10.6f}" for c in row) for row in r["fk_q0"]]
+        lines += ["```"]
+    lines += ["", "## Validation", "",
               f"{v['samples']} random configurations (seed {v['seed']}), tolerance {v['tol']:g}: "
               f"**{'passed' if v['passed'] else 'FAILED'}**.", "",
               "| quantity | max abs error |", "| --- | ---: |",
@@ -230,7 +225,7 @@ def markdown(r: dict) -> str:
               "Yoshikawa's w (product of the min(6, n) largest singular values of the world-aligned Jacobian; "
               "= √det(J Jᵀ) for n ≥ 6) and the condition number σmax/σmin; \"position\": the 3 translational rows only.", "",
               "| | w | condition | position w | position condition |", "| --- | ---: | ---: | ---: | ---: |",
-              f"| home (q = 0) | {_num(h['yoshikawa'])} | {_num(h['condition'], 2)} | {_num(h['position_yoshikawa'])} | "
+              f"| q = 0 (every joint variable zero) | {_num(h['yoshikawa'])} | {_num(h['condition'], 2)} | {_num(h['position_yoshikawa'])} | "
               f"{_num(h['position_condition'], 2)} |"]
     for stat in ("min", "median", "mean", "max"):
         lines.append(f"| {stat} over {s['samples']} samples | {_num(s['yoshikawa'][stat])} | {_num(s['condition'][stat], 2)} | "

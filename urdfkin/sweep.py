@@ -2,9 +2,12 @@
 
 For each robot of :func:`urdfkin.robots.example_robot_names` the URDF is read once (intake), the
 Pinocchio models are built once (``pin.buildModelFromUrdf``: no meshes, no geometry) and every leaf
-link becomes the tip of one chain from the default base (the root link).  Each chain is compared with
-Pinocchio over a few random configurations and with yourdfpy (:func:`urdfkin.validate.validate`).
-Robots that cannot be read and chains that cannot be converted are recorded with the reason.
+link becomes the tip of one chain from the default base (the root link, moved below floating/planar
+joints that precede the first 1-dof joint: see :meth:`urdfkin.loading.RobotModel.default_base`).
+Leaves that only fixed joints separate from that base are no chain (``fixed_leaves``).  Each chain
+is compared with Pinocchio over a few random configurations and with yourdfpy
+(:func:`urdfkin.validation.validate`).  Robots that cannot be read and chains that cannot be
+converted are recorded with the reason.
 
     python -m urdfkin.sweep --markdown docs/robots.md      # regenerate the docs table
     python -m urdfkin.sweep --json                          # the figures as JSON
@@ -18,12 +21,13 @@ import sys
 import time
 from dataclasses import asdict, dataclass, field
 
-import numpy as np
 
+from . import convert
 from .errors import UrdfkinError
-from .loading import open_robot
+from .intake import ONE_DOF_TYPES
+from .loading import RobotModel, open_robot
 from .robots import example_robot_names, example_robot_unmapped
-from .validation import DEFAULT_TOL, validate
+from .validation import DEFAULT_TOL, first_line, jsonable, validate, worst_error
 from .yourdfpy_check import open_urdf
 
 DEFAULT_SWEEP_SAMPLES = 3
@@ -36,7 +40,8 @@ class RobotSweep:
     ``chains``: chains converted and compared; ``passed``: of those, how many agreed within ``tol``;
     ``worst_error``: largest FK/Jacobian error against Pinocchio over all chains; ``worst_yourdfpy``:
     largest difference from yourdfpy; ``max_dof``: most joint variables in one chain;
-    ``refused_chains``: tip → reason; ``failed_chains``: tip → worst error for chains over ``tol``;
+    ``refused_chains``: tip → reason; ``failed_chains``: tip → worst error for chains over ``tol``
+    (inf for a NaN); ``fixed_leaves``: leaves with no moving joint between them and the base (no chain);
     ``reason``: why the whole robot was refused (None if it was read); ``notes``: facts worth knowing.
     """
 
@@ -50,6 +55,7 @@ class RobotSweep:
     seconds: float = 0.0
     refused_chains: dict[str, str] = field(default_factory=dict)
     failed_chains: dict[str, float] = field(default_factory=dict)
+    fixed_leaves: list[str] = field(default_factory=list)
     reason: str | None = None
     notes: list[str] = field(default_factory=list)
 
@@ -69,12 +75,15 @@ def sweep_robot(name: str, *, samples: int = DEFAULT_SWEEP_SAMPLES, seed: int = 
         result.notes.append(f"{len(robot.document.ignored_mimics)} `<mimic>` ignored (e.g. "
                             f"{robot.document.ignored_mimics[0][0]}: {robot.document.ignored_mimics[0][1]})")
     if robot.check_mimic_problem:
-        result.notes.append(f"compared with Pinocchio without mimic support ({robot.check_mimic_problem})")
+        result.notes.append(f"compared with Pinocchio without mimic support ({first_line(robot.check_mimic_problem)})")
     if robot.source.free_flyer:
         result.notes.append("free-flyer root")
     leaves = robot.leaves()
     result.leaves = len(leaves)
     for tip in leaves:
+        if not _has_moving_joint(robot, tip):
+            result.fixed_leaves.append(tip)
+            continue
         try:
             loaded = robot.chain(tip)
         except UrdfkinError as err:
@@ -83,28 +92,39 @@ def sweep_robot(name: str, *, samples: int = DEFAULT_SWEEP_SAMPLES, seed: int = 
         report = validate(loaded, samples=samples, seed=seed, tol=tol, yourdfpy_urdf=urdf)
         result.chains += 1
         result.max_dof = max(result.max_dof, report.n)
-        result.worst_error = max(result.worst_error, report.pinocchio_max_error)
-        result.worst_yourdfpy = max(result.worst_yourdfpy, report.yourdfpy_max_error)
+        result.worst_error = worst_error(result.worst_error, report.pinocchio_max_error)  # NaN → inf
+        result.worst_yourdfpy = worst_error(result.worst_yourdfpy, report.yourdfpy_max_error)
         if report.passed:
             result.passed += 1
         else:
             result.failed_chains[tip] = report.max_error
+    if result.fixed_leaves:
+        result.notes.append(f"{len(result.fixed_leaves)} leaves fixed to the base (no chain)")
     result.seconds = time.perf_counter() - start
     return result
 
 
+def _has_moving_joint(robot: RobotModel, tip: str) -> bool:
+    """Whether a 1-dof joint lies between the default base of ``tip`` and the leaf link ``tip``."""
+    base = robot.default_base(tip)
+    path = convert.path_between(robot.document, robot.name, base, tip)
+    return any(j.type in ONE_DOF_TYPES for j in path)
+
+
 def sweep(names=None, *, samples: int = DEFAULT_SWEEP_SAMPLES, seed: int = 0, tol: float = DEFAULT_TOL,
           progress=None) -> list[RobotSweep]:
-    """:func:`sweep_robot` for each name (default: every example-robot-data URDF robot), then one
-    refused entry per example-robot-data name that has no URDF (SDF-only loaders)."""
-    names = example_robot_names() if names is None else list(names)
+    """:func:`sweep_robot` for each name; without names: every example-robot-data URDF robot, then
+    one refused entry per example-robot-data name that has no URDF (SDF-only loaders)."""
+    everything = names is None
+    names = example_robot_names() if everything else list(names)
     results = []
     for k, name in enumerate(names):
         if progress is not None:
             progress(f"[{k + 1}/{len(names)}] {name}")
         results.append(sweep_robot(name, samples=samples, seed=seed, tol=tol))
-    for name, reason in sorted(example_robot_unmapped().items()):
-        results.append(RobotSweep(name, reason=reason))
+    if everything:
+        for name, reason in sorted(example_robot_unmapped().items()):
+            results.append(RobotSweep(name, reason=reason))
     return results
 
 
@@ -117,11 +137,16 @@ def summary(results: list[RobotSweep]) -> dict:
         "chains": sum(r.chains for r in read),
         "chains_passed": sum(r.passed for r in read),
         "chains_refused": sum(len(r.refused_chains) for r in read),
-        "worst_error": max((r.worst_error for r in read), default=0.0),
-        "worst_yourdfpy": max((r.worst_yourdfpy for r in read), default=0.0),
+        "worst_error": worst_error(*(r.worst_error for r in read)),
+        "worst_yourdfpy": worst_error(*(r.worst_yourdfpy for r in read)),
         "refused_robots": {r.robot: r.reason for r in results if r.reason is not None},
         "seconds": sum(r.seconds for r in results),
     }
+
+
+def _seconds(x: float) -> str:
+    """A duration for the summary line: three significant digits (0.0412 s, 12.3 s)."""
+    return f"{x:.3g} s"
 
 
 def _fmt(x: float) -> str:
@@ -136,7 +161,8 @@ def markdown_table(results: list[RobotSweep], *, samples: int, seed: int, tol: f
         "",
         "Generated by `python -m urdfkin.sweep --markdown docs/robots.md`; do not edit by hand.",
         "",
-        f"Every base → leaf chain (base: the URDF root link; tip: each leaf link) of every example-robot-data "
+        f"Every base → leaf chain (base: the URDF root link, or the link below a floating root joint; tip: "
+        f"each leaf link with a moving joint between it and the base) of every example-robot-data "
         f"robot, converted by `urdfkin.load` and compared with Pinocchio (FK, space/body/world-aligned "
         f"Jacobians) at {samples} random configurations per chain (seed {seed}; every other joint, free flyer "
         f"included, random too) and with an independent yourdfpy reading. Tolerance {tol:g}.",
@@ -163,16 +189,6 @@ def markdown_table(results: list[RobotSweep], *, samples: int, seed: int, tol: f
     return "\n".join(lines) + "\n"
 
 
-def _jsonable(x):
-    if isinstance(x, float) and not np.isfinite(x):
-        return None
-    if isinstance(x, dict):
-        return {k: _jsonable(v) for k, v in x.items()}
-    if isinstance(x, list):
-        return [_jsonable(v) for v in x]
-    return x
-
-
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m urdfkin.sweep", description=__doc__.splitlines()[0])
     parser.add_argument("robots", nargs="*", help="example-robot-data names (default: all)")
@@ -189,11 +205,11 @@ def main(argv=None) -> int:
             f.write(markdown_table(results, samples=args.samples, seed=args.seed, tol=args.tol))
     s = summary(results)
     if args.json:
-        print(json.dumps(_jsonable({"summary": s, "robots": [asdict(r) for r in results]}), indent=2))
+        print(json.dumps(jsonable({"summary": s, "robots": [asdict(r) for r in results]}), indent=2))
     else:
         print(f"{s['robots_read']} robots, {s['chains']} chains, {s['chains_passed']} agree; worst error "
               f"{s['worst_error']:.2e} (Pinocchio), {s['worst_yourdfpy']:.2e} (yourdfpy); "
-              f"{len(s['refused_robots'])} robots and {s['chains_refused']} chains refused; {s['seconds']:.1f} s")
+              f"{len(s['refused_robots'])} robots and {s['chains_refused']} chains refused; {_seconds(s['seconds'])}")
     return 0 if s["chains"] == s["chains_passed"] else 1
 
 

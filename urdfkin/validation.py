@@ -16,12 +16,14 @@ gathered with the velocity map G (nv, n) of :class:`~urdfkin.loading.LoadedRobot
 mimic support (``pin.buildModelFromUrdf(..., mimic=True)``) Pinocchio itself sums the mimic joints
 into their leader's column; when Pinocchio cannot build the model with mimic support (e.g.
 example-robot-data's romeo), the followers are written into q and their columns summed with their
-multipliers, and the report says so (``pinocchio_mimic``).  Errors are max absolute differences.
+multipliers, and the report says so (``pinocchio_mimic``).  Errors are max absolute differences;
+a non-finite difference (NaN or inf anywhere) makes the error inf, and the report fails.
 """
 
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
+from numbers import Integral, Real
 
 import numpy as np
 import pinocchio as pin
@@ -37,12 +39,53 @@ DEFAULT_TOL = 1e-10
 DEFAULT_SAMPLES = 100
 
 
+def worst_error(*errors) -> float:
+    """The largest of ``errors`` (numbers or arrays of absolute errors), inf if any is NaN or infinite
+    (Python's ``max`` would drop a NaN: ``max(0.0, nan) == 0.0``); 0.0 when there is nothing."""
+    parts = [np.ravel(np.asarray(e, dtype=float)) for e in errors]
+    a = np.concatenate(parts) if parts else np.zeros(0)
+    if a.size == 0:
+        return 0.0
+    if not np.all(np.isfinite(a)):
+        return float(np.inf)
+    return float(np.max(a))
+
+
+def jsonable(x):
+    """``x`` made JSON-ready: arrays and tuples to lists, numpy scalars to Python ones, non-finite
+    floats to None (JSON has no inf/NaN), recursively through dicts and lists."""
+    if isinstance(x, np.ndarray):
+        return jsonable(x.tolist())
+    if isinstance(x, (float, np.floating)):
+        return float(x) if np.isfinite(x) else None
+    if isinstance(x, (np.integer, np.bool_)):
+        return x.item()
+    if isinstance(x, dict):
+        return {k: jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [jsonable(v) for v in x]
+    return x
+
+
+def _check_samples(samples) -> int:
+    if isinstance(samples, (bool, np.bool_)) or not isinstance(samples, Integral) or samples < 1:
+        raise InvalidInputError(f"samples: must be an integer of at least 1, got {samples!r}")
+    return int(samples)
+
+
+def _check_tol(tol) -> float:
+    if isinstance(tol, (bool, np.bool_)) or not isinstance(tol, Real) or not np.isfinite(tol) or tol <= 0:
+        raise InvalidInputError(f"tol: must be a finite number > 0, got {tol!r}")
+    return float(tol)
+
+
 @dataclass
 class ValidationReport:
     """Maximum absolute errors of the chain against Pinocchio and yourdfpy (meters, radians, unitless).
 
     ``pinocchio_mimic``: None if the chain's robot has no mimic joint, else whether Pinocchio was built
-    with mimic support.  ``passed``: every error within ``tol`` and yourdfpy agrees.
+    with mimic support; ``pinocchio_mimic_problem``: the first line of Pinocchio's message why not.
+    ``passed``: every error finite and within ``tol``, and yourdfpy agrees (a NaN error fails).
     """
 
     robot: str
@@ -65,21 +108,22 @@ class ValidationReport:
 
     @property
     def fk_max_error(self) -> float:
-        return max(self.fk_position_max_error, self.fk_rotation_max_error)
+        return worst_error(self.fk_position_max_error, self.fk_rotation_max_error)
 
     @property
     def pinocchio_max_error(self) -> float:
-        """Worst of the FK and Jacobian errors."""
-        return max(self.fk_max_error, self.jacobian_space_max_error, self.jacobian_body_max_error,
-                   self.jacobian_world_aligned_max_error)
+        """Worst of the FK and Jacobian errors (inf if any is NaN or inf)."""
+        return worst_error(self.fk_max_error, self.jacobian_space_max_error, self.jacobian_body_max_error,
+                           self.jacobian_world_aligned_max_error)
 
     @property
     def max_error(self) -> float:
-        return max(self.pinocchio_max_error, self.yourdfpy_max_error)
+        return worst_error(self.pinocchio_max_error, self.yourdfpy_max_error)
 
     @property
     def passed(self) -> bool:
-        return bool(self.max_error <= self.tol and not self.yourdfpy_problems)
+        err = self.max_error
+        return bool(np.isfinite(err) and err <= self.tol and not self.yourdfpy_problems)
 
     def to_dict(self) -> dict:
         """JSON-ready dict: the CLI's keys (robot, tip, samples, fk_max_error, jacobian_*_max_error,
@@ -87,10 +131,15 @@ class ValidationReport:
         d = asdict(self)
         d["fk_max_error"] = self.fk_max_error
         d["passed"] = self.passed
-        for k, v in d.items():
-            if isinstance(v, float) and not np.isfinite(v):
-                d[k] = None
-        return d
+        return jsonable(d)
+
+
+def first_line(message: str | None) -> str | None:
+    """The first non-empty line of a (possibly multi-line C++) message."""
+    if message is None:
+        return None
+    lines = [line.strip() for line in str(message).splitlines() if line.strip()]
+    return lines[0] if lines else ""
 
 
 def _as_loaded(robot_or_chain, tip, base, locked) -> LoadedRobot:
@@ -149,38 +198,38 @@ def validate(robot_or_chain, tip: str | None = None, *, base: str | None = None,
         tol: tolerance for ``passed``.
         yourdfpy_urdf: an already parsed ``yourdfpy.URDF`` of the same file (saves re-reading it).
     """
-    if int(samples) < 1:
-        raise InvalidInputError(f"samples: must be at least 1, got {samples}")
+    samples, tol = _check_samples(samples), _check_tol(tol)
     loaded = _as_loaded(robot_or_chain, tip, base, locked)
     chain = loaded.chain
     rng = np.random.default_rng(seed)
-    qs = chain.sample(int(samples), rng)
+    qs = chain.sample(samples, rng)
     ours = {"fk": chain.fk(qs)}
     for frame in ("space", "body", "world_aligned"):
         ours[frame] = chain.jacobian(qs, frame)
-    worst = {k: 0.0 for k in ("position", "rotation", "space", "body", "world_aligned")}
+    diffs = {k: [] for k in ("position", "rotation", "space", "body", "world_aligned")}
     for k, q in enumerate(qs):
         ref = pinocchio_reference(loaded, loaded.pinocchio_q(q, loaded.random_background(rng)))
-        worst["position"] = max(worst["position"], float(np.max(np.abs(ours["fk"][k, :3, 3] - ref["fk"][:3, 3]))))
-        worst["rotation"] = max(worst["rotation"], float(np.max(np.abs(ours["fk"][k, :3, :3] - ref["fk"][:3, :3]))))
+        diffs["position"].append(np.abs(ours["fk"][k, :3, 3] - ref["fk"][:3, 3]))
+        diffs["rotation"].append(np.abs(ours["fk"][k, :3, :3] - ref["fk"][:3, :3]))
         for frame in ("space", "body", "world_aligned"):
-            diff = np.abs(ours[frame][k] - ref[frame])
-            worst[frame] = max(worst[frame], float(np.max(diff)) if diff.size else 0.0)
+            diffs[frame].append(np.abs(ours[frame][k] - ref[frame]))
+    worst = {k: worst_error(*v) for k, v in diffs.items()}  # NaN anywhere → inf
 
     robot = loaded.robot
     check: YourdfpyCheck = yourdfpy_check(
         chain, yourdfpy_urdf if yourdfpy_urdf is not None else robot.source.urdf_path,
         locked=chain.locked,
         ignore_broken_mimic=robot.ignore_broken_mimic, tol=tol,
+        base=loaded.plan.base, tip=loaded.plan.tip_link,  # the links urdfkin resolved the names to
     )
     has_mimic = any(j.mimic is not None for j in robot.document.joints)
     return ValidationReport(
         robot=robot.name, base=chain.base, tip=chain.tip, n=chain.n, joint_names=list(chain.joint_names),
-        samples=int(samples), seed=int(seed), tol=float(tol),
+        samples=samples, seed=int(seed), tol=tol,
         fk_position_max_error=worst["position"], fk_rotation_max_error=worst["rotation"],
         jacobian_space_max_error=worst["space"], jacobian_body_max_error=worst["body"],
         jacobian_world_aligned_max_error=worst["world_aligned"],
         yourdfpy_max_error=check.max_error, yourdfpy_problems=list(check.problems),
         pinocchio_mimic=robot.check_mimic if has_mimic else None,
-        pinocchio_mimic_problem=robot.check_mimic_problem if has_mimic else None,
+        pinocchio_mimic_problem=first_line(robot.check_mimic_problem) if has_mimic else None,
     )

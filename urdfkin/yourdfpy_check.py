@@ -55,7 +55,7 @@ class YourdfpyCheck:
 
     @property
     def passed(self) -> bool:
-        return not self.problems and self.max_error <= self.tol
+        return bool(not self.problems and np.isfinite(self.max_error) and self.max_error <= self.tol)
 
 
 def open_urdf(path) -> yourdfpy.URDF:
@@ -85,12 +85,16 @@ def _motion(joint, value: float) -> np.ndarray:
 
 
 def read_chain(urdf, base: str, tip: str, locked=None, *, ignore_broken_mimic: bool = False) -> YourdfpyReading:
-    """Read the chain ``base`` → ``tip`` (link or joint names) from ``urdf`` (a path or a yourdfpy.URDF)."""
+    """Read the chain ``base`` → ``tip`` (link or joint names) from ``urdf`` (a path or a yourdfpy.URDF).
+
+    A name is a link if there is a link of that name (even when a joint has it too), else a joint
+    standing for its child link — the same rule as :func:`urdfkin.convert.resolve_frame`."""
     urdf = urdf if isinstance(urdf, yourdfpy.URDF) else open_urdf(urdf)
     joints = {j.name: j for j in urdf.robot.joints}
+    links = {link.name for link in urdf.robot.links}
     by_child = {j.child: j for j in urdf.robot.joints}
-    base = joints[base].child if base in joints else base
-    tip = joints[tip].child if tip in joints else tip
+    base = joints[base].child if base not in links and base in joints else base
+    tip = joints[tip].child if tip not in links and tip in joints else tip
 
     def mimic_of(j):
         mm = j.mimic
@@ -154,19 +158,23 @@ def _max_abs(a, b) -> float:
         return np.inf
     if a.size == 0:
         return 0.0
-    same = (a == b) | (np.isnan(a) & np.isnan(b))  # equal infinities count as agreement
+    same = a == b  # equal infinities (unbounded limits) agree; a NaN never does
     with np.errstate(invalid="ignore"):
         diff = np.where(same, 0.0, np.abs(a - b))
     return float(np.max(np.where(np.isnan(diff), np.inf, diff)))
 
 
-def yourdfpy_check(chain, urdf, *, locked=None, ignore_broken_mimic: bool = False, tol: float = DEFAULT_TOL) -> YourdfpyCheck:
-    """Compare ``chain`` with yourdfpy's reading of ``urdf`` (path or yourdfpy.URDF) from ``chain.base``
-    to ``chain.tip`` with the same ``locked`` joints.  Returns a :class:`YourdfpyCheck`."""
+def yourdfpy_check(chain, urdf, *, locked=None, ignore_broken_mimic: bool = False, tol: float = DEFAULT_TOL,
+                   base: str | None = None, tip: str | None = None) -> YourdfpyCheck:
+    """Compare ``chain`` with yourdfpy's reading of ``urdf`` (path or yourdfpy.URDF) from ``base`` to
+    ``tip`` (default ``chain.base`` and ``chain.tip``; pass the links urdfkin resolved them to) with the
+    same ``locked`` joints.  Returns a :class:`YourdfpyCheck`."""
+    base = chain.base if base is None else base
+    tip = chain.tip if tip is None else tip
     try:
-        r = read_chain(urdf, chain.base, chain.tip, locked, ignore_broken_mimic=ignore_broken_mimic)
+        r = read_chain(urdf, base, tip, locked, ignore_broken_mimic=ignore_broken_mimic)
     except (KeyError, ValueError) as err:
-        return YourdfpyCheck(np.inf, [f"yourdfpy cannot read the chain {chain.base} → {chain.tip}: {err}"], tol)
+        return YourdfpyCheck(np.inf, [f"yourdfpy cannot read the chain {base} → {tip}: {err}"], tol)
     problems = []
     if list(r.factor_names) != list(chain.factor_names):
         problems.append(f"joints on the chain: yourdfpy {r.factor_names}, urdfkin {chain.factor_names}")
@@ -186,4 +194,6 @@ def yourdfpy_check(chain, urdf, *, locked=None, ignore_broken_mimic: bool = Fals
     for what, err in errors.items():
         if not err <= tol:
             problems.append(f"{what}: yourdfpy and urdfkin differ by {err:.3g} (tolerance {tol:g})")
-    return YourdfpyCheck(max(errors.values(), default=0.0), problems, tol)
+    values = np.array(list(errors.values()), dtype=float)
+    worst = float(np.max(values)) if values.size else 0.0  # np.max keeps a NaN (max() would drop it)
+    return YourdfpyCheck(worst if np.isfinite(worst) else np.inf, problems, tol)
