@@ -105,3 +105,41 @@ def test_joint_path_and_bad_arguments(arm3):
         control.cartesian_control(arm3, np.zeros(3), [[5, 5, 0], [4, 4, 0]], kind="planar")
     with pytest.raises(ValueError, match="q: "):
         control.joint_control(arm3, np.zeros(2), np.ones(3))
+
+
+def test_joint_control_turns_continuous_joints_the_short_way():
+    """A continuous joint from 3.0 to −3.0 rad is 2π − 6 ≈ 0.28 rad away through ±π: every step moves it
+    a fraction K_p of the wrapped error, so it never passes through 0 (the 6 rad long way)."""
+    from urdfkin import screws, se3
+    from urdfkin.chain import Chain
+
+    S = np.array([screws.revolute_twist([0, 0, 1], [0, 0, 0]), screws.revolute_twist([0, 0, 1], [1, 0, 0])])
+    chain = Chain(S, se3.translation([2.0, 0.0, 0.0]), lower=[-np.inf, -1.0], upper=[np.inf, 1.0],
+                  continuous=[True, False])
+    traj = control.joint_control(chain, [3.0, 0.5], [-3.0, -0.5])
+    assert traj.converged
+    assert np.all(traj.q[:, 0] >= 3.0 - 1e-12)  # heads up through π, never down through 0
+    short = 2 * math.pi - 6.0
+    assert traj.q[-1, 0] == pytest.approx(3.0 + short, abs=1e-5)
+    assert traj.q[-1, 1] == pytest.approx(-0.5, abs=1e-5)
+    # the wrapped geometric error after step 1 is (1 − K_p) of the short distance
+    assert traj.q[1, 0] - 3.0 == pytest.approx(control.JOINT_GAIN * short, rel=1e-12)
+    np.testing.assert_allclose(traj.poses[-1], chain.fk(np.array([-3.0, -0.5])), atol=1e-5)
+
+
+def test_trajectory_setpoints_are_4x4_for_every_kind_as_documented(arm3):
+    doc = control.Trajectory.__doc__
+    assert "(T + 1, 4, 4)" in doc and "pure translation" in doc and "Rz(θ)" in doc
+    q0 = np.array([0.3, 0.4, 0.2])
+    T_goal = arm3.fk(q0 + 0.2)
+    from urdfkin.ik.targets import planar_pose
+
+    for kind, wp in (("position", T_goal[:3, 3]), ("planar", planar_pose(T_goal))):
+        traj = control.cartesian_path(arm3, q0, wp[None], kind=kind, steps_per_segment=5, settle_steps=2)
+        assert traj.setpoints.shape == (len(traj.q), 4, 4)
+        last = traj.setpoints[-1]
+        if kind == "position":
+            np.testing.assert_allclose(last[:3, 3], wp)
+            np.testing.assert_allclose(last[:3, :3], np.eye(3))
+        else:
+            np.testing.assert_allclose(planar_pose(last), wp, atol=1e-12)

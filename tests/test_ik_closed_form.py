@@ -171,3 +171,45 @@ def test_two_link_function_directly():
     theta, ok, why = closed_form.two_link(np.array([1.0, 3.0]), np.array([1.0, 0.0]), 1.0, 1.0)
     assert ok.tolist() == [True, False] and why[1].startswith("the point is beyond")
     np.testing.assert_allclose(theta[0], [[0.0, np.pi / 2], [np.pi / 2, -np.pi / 2]], atol=1e-12)
+
+
+def two_r_fk(q, L=1.0):
+    """Independent FK of the equal-link 2R arm along +x at rest: (x, y, tool angle)."""
+    return np.array([L * math.cos(q[0]) + L * math.cos(q[0] + q[1]),
+                     L * math.sin(q[0]) + L * math.sin(q[0] + q[1]), q[0] + q[1]])
+
+
+@pytest.mark.parametrize("theta", [0.7, -2.5, math.pi - 1e-3, 0.0])
+def test_equal_link_2r_at_the_origin_takes_theta1_from_the_tool_angle(theta):
+    """With l1 = l2 the origin is reached with θ2 = π and any θ1: a planar target (0, 0, θ) is solved by
+    θ1 = θ − π, and the message says the solutions are infinitely many (it used to be refused)."""
+    chain = planar_chain([(0, 0), (1, 0)], (2, 0))
+    res = solve(chain, [0.0, 0.0, theta], kind="planar", method="closed_form")
+    assert res.success and "infinitely many solutions" in res.message
+    x, y, th = two_r_fk(res.q)
+    assert math.hypot(x, y) <= 1e-9 and abs(wrap(th - theta)) <= 1e-9
+    near = solve(chain, [3e-7, -2e-7, theta], kind="planar", method="closed_form")  # within the 1e-6 m tolerance
+    assert near.success and "infinitely many" in near.message
+    assert np.hypot(*(two_r_fk(near.q)[:2] - [3e-7, -2e-7])) <= 1e-6
+
+
+def test_equal_link_2r_position_at_the_origin_keeps_theta1_of_q0():
+    chain = planar_chain([(0, 0), (1, 0)], (2, 0))
+    res = solve(chain, [0.0, 0.0, 0.0], kind="position", method="closed_form", q0=[0.4, 0.0])
+    assert res.success and "infinitely many solutions" in res.message
+    assert res.q[0] == pytest.approx(0.4, abs=1e-12) and abs(wrap(res.q[1] - math.pi)) <= 1e-12
+    assert np.hypot(*two_r_fk(res.q)[:2]) <= 1e-12
+
+
+@pytest.mark.parametrize("b", [0.0, 1.0, -2.0])
+def test_tutorial_3r_with_the_wrist_on_joint_1_is_solved_and_called_infinite(b):
+    """The tutorial arm has l1 = l2 = 3.5: a pose whose wrist (joint-3 axis) lies on joint 1 is
+    (x, y, θ) = (−2.5 sin b, 2.5 cos b, b + π/2) (errata FK with θ2 = π); θ1 is free (kept at q0)."""
+    chain = planar_chain(**TUTORIAL_3R)
+    target = [-2.5 * math.sin(b), 2.5 * math.cos(b), b + math.pi / 2]
+    res = solve(chain, target, kind="planar", method="closed_form", q0=[0.3, 0.0, 0.0])
+    assert res.success and "infinitely many solutions" in res.message
+    assert res.q[0] == pytest.approx(0.3, abs=1e-12)
+    got = errata_3r_fk(res.q)
+    np.testing.assert_allclose(got[:2], target[:2], atol=1e-9)
+    assert abs(wrap(got[2] - target[2])) <= 1e-9

@@ -101,3 +101,59 @@ def test_a_pose_rounded_to_six_decimals_is_accepted_and_solved(ur5):
     res = ik.solve(ur5, T, q0=q + 0.05)
     assert res.success
     np.testing.assert_allclose(ur5.fk(res.q), T, atol=2e-6)
+
+
+@pytest.mark.parametrize("kw,match", [
+    (dict(seed=True), "seed: must be"),
+    (dict(seed=2**64), "seed: must be a non-negative integer below 2\\*\\*64"),
+    (dict(seed=1.5), "seed: must be"),
+    (dict(seed="3"), "seed: must be"),
+    (dict(max_iterations=2.5), "max_iterations"),
+    (dict(max_iterations=True), "max_iterations"),
+    (dict(max_iterations=float("inf")), "max_iterations"),
+    (dict(max_restarts=float("nan")), "max_restarts"),
+    (dict(stall_window=1.5), "stall_window"),
+    (dict(method="transpose", step_size=float("inf")), "step_size: must be a positive finite"),
+    (dict(method="transpose", step_size=float("nan")), "step_size"),
+    (dict(method="dls", damping=float("inf")), "damping"),
+    (dict(method="regularised", beta=float("inf")), "beta"),
+    (dict(damping_up=float("inf")), "damping_up"),
+    (dict(stall_ratio=float("nan")), "stall_ratio"),
+])
+def test_bad_integer_and_non_finite_settings_raise_invalid_input(ur5, kw, match):
+    with pytest.raises(InvalidInputError, match=match):
+        ik.solve(ur5, _pose(ur5), max_restarts=kw.pop("max_restarts", 0), **kw)
+
+
+def test_whole_floats_and_the_largest_seed_are_accepted(ur5):
+    """max_iterations=2.0 works like 2 (it used to raise TypeError); seeds span the whole uint64 range
+    on both backends (2**64 − 1 used to overflow the compiled kernel's int64)."""
+    q = np.full(6, 0.3)
+    T = ur5.fk(q)
+    a = ik.solve(ur5, T, q0=q + 0.05, max_iterations=2.0, max_restarts=0)
+    b = ik.solve(ur5, T, q0=q + 0.05, max_iterations=2, max_restarts=0)
+    np.testing.assert_array_equal(a.q, b.q)
+    assert a.iterations == 2
+    far = ur5.fk(np.array([2.5, -2.0, 2.5, 1.0, -2.0, 1.0]))  # from q0 = 0 with 3 iterations: restarts are used
+    res = [ik.solve(ur5, far, seed=2**64 - 1, max_iterations=3, max_restarts=2, backend=be)
+           for be in ("numpy", "compiled")]
+    assert res[0].attempts == res[1].attempts == 3
+    np.testing.assert_allclose(res[0].q, res[1].q, atol=1e-9)
+
+
+def test_a_near_rotation_is_solved_against_its_projection_as_documented(ur5):
+    """Fix of the silent projection: solve's docstring states the acceptance tolerance and that the
+    rotation error is measured against the SVD projection; the reported error is exactly that."""
+    doc = ik.solve.__doc__
+    assert "RIGID_TOLERANCE = 1e-5" in doc and "projection" in doc
+    q = np.array([0.3, -1.0, 1.2, -0.5, 0.8, 0.2])
+    T = ur5.fk(q)
+    T[:3, :3] += 2e-6 * np.array([[0.0, 1.0, -1.0], [1.0, 0.0, 1.0], [1.0, -1.0, 0.0]])  # not orthonormal
+    res = ik.solve(ur5, T, q0=q + 0.05, backend="numpy")
+    assert res.success
+    U, _, Vt = np.linalg.svd(T[:3, :3])
+    R_hat = U @ Vt  # the nearest rotation, derived here independently
+    Rq = ur5.fk(res.q)[:3, :3]
+    angle_to_projection = np.arccos(np.clip((np.trace(Rq.T @ R_hat) - 1) / 2, -1, 1))
+    assert res.rotation_error <= 1e-6 and abs(res.rotation_error - angle_to_projection) < 1e-7
+    assert np.max(np.abs(T[:3, :3] - R_hat)) > 1e-6  # the matrix as given is farther than the tolerance

@@ -221,3 +221,106 @@ def test_without_numba_auto_uses_the_numpy_path(monkeypatch):
     without = ik.solve(r.chain, T)
     assert without.success.all()
     np.testing.assert_allclose(without.q, with_numba.q, atol=1e-9)
+
+
+@pytest.mark.parametrize("target,tol", [([0.0, 9.5005, np.pi / 2], 1e-3), ([0.0, 9.5000001, np.pi / 2], None)])
+def test_a_target_within_tolerance_of_the_reach_is_not_out_of_reach(target, tol):
+    """planar_3r reaches 3.5 + 3.5 + 2.5 = 9.5 m along +y (tutorial §8.2; at q = 0 the tool is at (0, 9.5)
+    pointing along +y). A target that far plus less than the position tolerance is met by q = 0."""
+    arm = urdfkin.load("planar_3r")
+    kw = {} if tol is None else {"position_tolerance": tol}
+    res = ik.solve(arm, target, kind="planar", **kw)
+    tol = TOL if tol is None else tol
+    assert res.success and "out of reach" not in res.message
+    assert res.position_error <= tol
+    T = arm.fk_reference(res.q)
+    assert np.hypot(T[0, 3] - target[0], T[1, 3] - target[1]) <= tol
+    far = ik.solve(arm, [0.0, 9.5 + 2 * tol, np.pi / 2], kind="planar", **kw)
+    assert not far.success and far.message.startswith("out of reach")
+
+
+def test_regularised_step_leaves_joints_frozen_at_a_limit_where_they_are():
+    """(JᵀJ + β²I) δq = Jᵀe − β² free·(q − q_ref): a joint taken out of J (at a limit) gets δq = 0; the
+    free joints get the regularised step of the reduced problem, derived here directly."""
+    rng = np.random.default_rng(5)
+    J, e = rng.normal(size=(1, 3, 4)), rng.normal(size=(1, 3))
+    q, q_ref = rng.normal(size=(1, 4)), rng.normal(size=(1, 4))
+    free = np.array([[True, False, True, True]])
+    beta = 0.3
+    from urdfkin.ik.settings import Settings
+
+    s = Settings.for_method("regularised", beta=beta)
+    dq = iterative.step(s, J, e, q, q_ref, np.ones(1), free)
+    f = free[0]
+    Jf = J[0][:, f]
+    want = np.linalg.solve(Jf.T @ Jf + beta**2 * np.eye(3), Jf.T @ e[0] - beta**2 * (q[0, f] - q_ref[0, f]))
+    assert dq[0, 1] == 0.0
+    np.testing.assert_allclose(dq[0, f], want, rtol=1e-12)
+    from urdfkin import kernels
+    if kernels.AVAILABLE:
+        n = 4
+        A, b, g, dqk = np.empty((n, n)), np.empty(n), np.empty(n), np.empty(n)
+        kernels._step(2, np.ascontiguousarray(J[0]), np.ascontiguousarray(e[0]), 3, 0.0, beta, 0.0,
+                      np.ascontiguousarray(q[0]), np.ascontiguousarray(q_ref[0]), f.copy(), A, b, g, dqk)
+        assert dqk[1] == 0.0
+        np.testing.assert_allclose(dqk[f], want, rtol=1e-10)
+
+
+def test_regularised_solve_keeps_a_joint_at_its_limit_instead_of_jumping_to_q_ref():
+    """End to end: a planar 2R arm whose joint 2 starts at its upper limit, pushed outward by the target,
+    with q_ref far inside: joint 2 must stay at the limit on the first iteration (it used to jump to q_ref)."""
+    arm = urdfkin.load("planar_2r")
+    limited = type(arm)(arm.screw_axes, arm.home, lower=[-np.pi, -0.5], upper=[np.pi, 0.5])
+    target = arm.fk_reference(np.array([0.0, 1.0]))[:3, 3]  # needs q2 = 1 > 0.5
+    q0 = np.array([0.0, 0.5])
+    res = ik.solve(limited, target, kind="position", method="regularised", q0=q0, q_ref=[0.0, -0.5],
+                   backend="numpy", record_path=True, max_restarts=0, max_iterations=5)
+    assert np.all(res.path[:, 1] == 0.5)
+    comp = ik.solve(limited, target, kind="position", method="regularised", q0=q0, q_ref=[0.0, -0.5],
+                    backend="compiled", max_restarts=0, max_iterations=5) if ik.compiled.available("regularised") else res
+    assert comp.q[1] == 0.5
+
+
+def test_the_numpy_path_never_uses_the_backend_switching_fk(monkeypatch):
+    """chain.fk / chain.jacobian switch to compiled kernels after AUTO_COMPILE_CALLS calls, so identical
+    numpy-path solves could differ; the numpy IK path must use fk_reference / jacobian_reference."""
+    r = robot("ur5")
+    chain = r.chain
+    q = np.full(6, 0.3)
+    T = chain.fk(q)
+
+    def forbidden(*args, **kwargs):
+        raise AssertionError("the numpy IK path called chain.fk / chain.jacobian")
+
+    before = ik.solve(chain, T, q0=q + 0.1, backend="numpy")
+    monkeypatch.setattr(chain, "fk", forbidden)
+    monkeypatch.setattr(chain, "jacobian", forbidden)
+    for kind, tgt in (("pose", T), ("position", T[:3, 3])):
+        res = ik.solve(chain, tgt, kind=kind, q0=q + 0.1, backend="numpy")
+        assert res.success
+    again = ik.solve(chain, T, q0=q + 0.1, backend="numpy")
+    np.testing.assert_array_equal(before.q, again.q)
+    assert pin_reaches(r, again.q, T)
+
+
+def test_check_method_fits_runs_once_per_solve_not_per_chunk(monkeypatch):
+    calls = []
+    real = iterative.check_method_fits
+    monkeypatch.setattr(iterative, "check_method_fits", lambda *a: (calls.append(a), real(*a))[1])
+    arm = urdfkin.load("planar_3r")
+    T = arm.fk(arm.sample(6, np.random.default_rng(0)))
+    res = ik.solve(arm, T[:, :3, 3], kind="position", method="pinv", chunk_size=2)
+    assert res.success.all() and len(calls) == 1
+
+
+def test_transpose_gives_up_on_a_stalled_attempt():
+    """Inside the reach bound but unreachable (panda, 1.25 m straight up from the base): transpose used
+    to spend all 5000 iterations of each of its 6 attempts; now an attempt stops once E has not fallen
+    by 10% in 200 iterations."""
+    r = robot("panda")
+    target = np.array([0.0, 0.0, 1.25])
+    res = ik.solve(r.chain, target, kind="position", method="transpose")
+    assert not res.success and res.attempts == 6
+    assert res.iterations <= 6 * 1000
+    never = ik.solve(r.chain, target, kind="position", method="transpose", stall_window=0, max_restarts=0)
+    assert never.iterations == 5000  # stall_window=0 still means never stop early

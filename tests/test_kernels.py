@@ -138,3 +138,77 @@ def test_restart_numbers_agree_between_numba_and_numpy():
     assert 0.0 <= big.min() and big.max() < 1.0
     assert abs(big.mean() - 0.5) < 0.01 and abs(big.var() - 1 / 12) < 0.005
     assert not np.array_equal(iterative.restart_uniform(1, [0], 1, 3), iterative.restart_uniform(2, [0], 1, 3))
+
+
+def _log_coefficient_exact(theta: float, terms: int = 60) -> float:
+    """(1 − (θ/2) cot(θ/2)) / θ² from its power series Σ_{k≥1} (−1)^{k+1} B_2k θ^{2k−2} / (2k)!, summed in
+    exact rationals (Bernoulli numbers by the recurrence Σ_{j<m+1} C(m+1, j) B_j = 0); converges for θ < 2π."""
+    from fractions import Fraction
+    from math import comb, factorial
+
+    B = [Fraction(1)]
+    for m in range(1, 2 * terms + 1):
+        B.append(-sum(comb(m + 1, j) * B[j] for j in range(m)) / (m + 1))
+    t2 = Fraction(theta) ** 2
+    total = sum((-1) ** (k + 1) * B[2 * k] * t2 ** (k - 1) / factorial(2 * k) for k in range(1, terms + 1))
+    return float(total)
+
+
+@pytest.mark.parametrize("theta", [0.0, 1e-8, 9.9e-4, 1.001e-3, 1.1e-3, 3e-3, 0.01, 0.05, 0.0999, 0.1, 0.1001, 0.5, 1.5, 2.5])
+def test_se3_log_coefficient_is_accurate_on_both_sides_of_the_series_switch(theta):
+    """The residual's SE(3) log uses (1 − h cot h)/θ², h = θ/2. Its old form lost ~5 digits just above
+    1e-3; now: the 5-term series below LOG_SERIES_ANGLE = 0.1, the cot form above."""
+    assert kernels.LOG_SERIES_ANGLE == 0.1
+    want = _log_coefficient_exact(theta)
+    got = kernels._log_coefficient(theta)
+    assert got == pytest.approx(want, rel=1e-15 if theta < 0.1 else 1e-12, abs=0)
+
+
+def test_pose_residual_matches_the_se3_log_just_above_the_small_angle():
+    """e = log(T⁻¹ T_d) of the kernel's residual against an independent closed-form V⁻¹ (Rodrigues' V
+    inverted numerically) for rotation angles near the old SMALL_ANGLE switch."""
+    rng = np.random.default_rng(2)
+    for theta in (1.01e-3, 2e-3, 0.05, 0.2, 1.0):
+        w = rng.normal(size=3)
+        w *= theta / np.linalg.norm(w)
+        v = rng.normal(size=3)
+        W = so3.hat(w)
+        V = np.eye(3) + (1 - np.cos(theta)) / theta**2 * W + (theta - np.sin(theta)) / theta**3 * W @ W
+        Td = np.eye(4)
+        Td[:3, :3] = so3.exp(w)
+        Td[:3, 3] = V @ v  # exp of the twist (w, v)
+        T = np.eye(4)
+        Jw, J, e, Wk = np.zeros((6, 1)), np.zeros((6, 1)), np.empty(6), np.empty((3, 3))
+        kernels._residual(0, T, Td, Jw, J, e, Wk)
+        np.testing.assert_allclose(e[:3], w, rtol=1e-12, atol=1e-16)
+        np.testing.assert_allclose(e[3:], np.linalg.solve(V, Td[:3, 3]), rtol=1e-12, atol=1e-15)
+
+
+def test_ik_kernel_writes_every_output_row_even_without_a_finite_error(monkeypatch):
+    """With step_size = inf (solve() now refuses it; Settings is built here without validation) the
+    continuous joints turn NaN and no attempt has a finite error: the kernel must still write each row
+    (the first attempt's result) rather than leave whatever memory the outputs held."""
+    from urdfkin.ik import compiled
+    from urdfkin.ik.settings import Settings
+
+    S = np.array([screws.revolute_twist([0, 0, 1], [0, 0, 0]), screws.revolute_twist([0, 0, 1], [1, 0, 0])])
+    M = se3.translation([2.0, 0.0, 0.0])
+    chain = Chain(S, M, lower=[-np.inf] * 2, upper=[np.inf] * 2, continuous=[True, True])
+    SENTINEL = 12345.0
+    real_run_rows = kernels.run_rows
+
+    def run_rows_on_dirty_outputs(kernel, count, rows, shared, threads=None):
+        for a in rows[4:7]:  # q_out, pe_out, re_out: as np.empty might have left them
+            a[...] = SENTINEL
+        real_run_rows(kernel, count, rows, shared, threads)
+
+    monkeypatch.setattr(kernels, "run_rows", run_rows_on_dirty_outputs)
+    s = Settings(method="transpose", step_size=np.inf, max_iterations=3, max_restarts=2, stall_window=None)
+    T_d = np.stack([se3.translation([1.0, 1.0, 0.0])] * 3)
+    q0 = np.array([[0.1, 0.2], [0.3, -0.4], [1.0, 1.0]])
+    out = compiled.solve_batch(chain, "position", T_d, q0, q0, s)
+    for key in ("q", "position_error", "rotation_error"):
+        assert not np.any(out[key] == SENTINEL), key
+    assert np.all(out["attempts"] == 3) and not np.any(out["converged"])
+    with pytest.raises(ValueError, match="step_size"):
+        Settings.for_method("transpose", step_size=np.inf)

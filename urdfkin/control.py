@@ -39,8 +39,11 @@ PINV_RCOND = 1e-10
 
 @dataclass
 class Trajectory:
-    """q (T + 1, n) and tool poses (T + 1, 4, 4) from the start; setpoints (T + 1, ...) for Cartesian paths
-    (the target each step chased, in the target kind's form); converged: the last error met the tolerance."""
+    """q (T + 1, n) and tool poses (T + 1, 4, 4) from the start; converged: the last error met the tolerance.
+
+    setpoints: Cartesian paths only (else None): (T + 1, 4, 4), the target each step chased as a 4×4
+    transform for every kind (urdfkin.ik.targets.embed): a "position" setpoint is a pure translation,
+    a "planar" one (x, y, θ) is Rz(θ) with translation (x, y, 0) (read it back with targets.planar_pose)."""
 
     q: np.ndarray
     poses: np.ndarray
@@ -60,19 +63,28 @@ def _trajectory(chain, qs, converged, setpoints=None) -> Trajectory:
     return Trajectory(q, chain.fk(q), chain.within_limits(q), bool(converged), setpoints)
 
 
+def _joint_error(chain, qd, q) -> np.ndarray:
+    """q_d − q (n,), wrapped into [−π, π) for continuous joints (they take the short way round)."""
+    d = qd - q
+    return np.where(chain.continuous, wrap_angle(d), d)
+
+
 def joint_control(chain, q_start, q_goal, *, gain: float = JOINT_GAIN, tolerance: float = TOLERANCE,
                   max_steps: int = MAX_STEPS) -> Trajectory:
-    """q_{t+1} = q_t + K_p (q_d − q_t) from q_start (n,) until max|q_d − q| ≤ tolerance or max_steps."""
+    """q_{t+1} = q_t + K_p (q_d − q_t) from q_start (n,) until max|q_d − q| ≤ tolerance or max_steps.
+
+    For continuous joints q_d − q is wrapped into [−π, π): they turn the short way (and q is not
+    wrapped, so the trajectory stays continuous; it ends at q_d up to a multiple of 2π)."""
     gain = _check_gain(gain)
     q = chain.check_q(q_start).astype(float).reshape(chain.n)
     qd = chain.check_q(q_goal).astype(float).reshape(chain.n)
     qs = [q.copy()]
     for _ in range(int(max_steps)):
-        if np.max(np.abs(qd - q)) <= tolerance:
+        if np.max(np.abs(_joint_error(chain, qd, q))) <= tolerance:
             break
-        q = q + gain * (qd - q)
+        q = q + gain * _joint_error(chain, qd, q)
         qs.append(q.copy())
-    return _trajectory(chain, qs, np.max(np.abs(qd - q)) <= tolerance)
+    return _trajectory(chain, qs, np.max(np.abs(_joint_error(chain, qd, q))) <= tolerance)
 
 
 def joint_path(chain, q_start, waypoints, **kwargs) -> Trajectory:

@@ -232,6 +232,21 @@ def _so3_log(R, w):
     return th
 
 
+# Below this angle [rad] the SE(3) log's coefficient (1 − (θ/2) cot(θ/2)) / θ² is summed as its Taylor
+# series (5 terms: error < 1e-17 there); above it the closed form loses at most ~1e-14 relative.
+LOG_SERIES_ANGLE = 0.1
+
+
+@njit(cache=True)
+def _log_coefficient(th):
+    """(1 − h cot h) / θ² with h = θ/2: the coefficient of ω×(ω×t) in the SE(3) log's V⁻¹ (θ ≥ 0)."""
+    if th < LOG_SERIES_ANGLE:
+        t2 = th * th
+        return 1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)))
+    h = 0.5 * th
+    return (1.0 - h * math.cos(h) / math.sin(h)) / (th * th)
+
+
 @njit(cache=True)
 def _residual(kind, T, Td, Jw, J, e, W):
     """Residual e and its Jacobian J (e(q + δq) ≈ e − J δq) at the pose T with world-aligned Jacobian Jw.
@@ -261,10 +276,7 @@ def _residual(kind, T, Td, Jw, J, e, W):
             J[r, j] = T[0, r] * Jw[0, j] + T[1, r] * Jw[1, j] + T[2, r] * Jw[2, j]
             J[3 + r, j] = T[0, r] * Jw[3, j] + T[1, r] * Jw[4, j] + T[2, r] * Jw[5, j]
     th = _so3_log(W, e)
-    if th < SMALL_ANGLE:
-        coeff = 1.0 / 12.0 + th * th / 720.0
-    else:
-        coeff = (1.0 - th * math.sin(th) / (2.0 * (1.0 - math.cos(th)))) / (th * th)
+    coeff = _log_coefficient(th)
     wx, wy, wz, tx, ty, tz = e[0], e[1], e[2], e[3], e[4], e[5]
     cx, cy, cz = wy * tz - wz * ty, wz * tx - wx * tz, wx * ty - wy * tx  # ω × t_e
     ccx, ccy, ccz = wy * cz - wz * cy, wz * cx - wx * cz, wx * cy - wy * cx  # ω × (ω × t_e)
@@ -305,7 +317,8 @@ def _cholesky_solve(A, b, x):
 def _step(method, J, e, k, lam, beta, step_size, q, qref, free, A, b, g, dq):
     """dq ← the method's step from J (k, n) and e (k,), using only the columns where ``free``.
 
-    lm / dls: (JᵀJ + λ²I) dq = Jᵀe; regularised: (JᵀJ + β²I) dq = Jᵀe − β²(q − q_ref) (§9);
+    lm / dls: (JᵀJ + λ²I) dq = Jᵀe; regularised: (JᵀJ + β²I) dq = Jᵀe − β² free·(q − q_ref) (§9; a
+    joint frozen at a limit gets no pull toward q_ref, so dq = 0 for it);
     transpose: dq = α Jᵀe with α = step_size, or if step_size ≤ 0 the line-optimal α = eᵀJJᵀe / ‖JJᵀe‖².
     """
     n = J.shape[1]
@@ -331,7 +344,7 @@ def _step(method, J, e, k, lam, beta, step_size, q, qref, free, A, b, g, dq):
         return
     mu = beta * beta if method == 2 else lam * lam
     for a in range(n):
-        b[a] = g[a] - (mu * (q[a] - qref[a]) if method == 2 else 0.0)
+        b[a] = g[a] - (mu * (q[a] - qref[a]) if method == 2 and free[a] else 0.0)  # frozen joints stay put
         for c in range(a + 1):
             s = 0.0
             if free[a] and free[c]:
@@ -432,7 +445,7 @@ def _ik_one(bi, S, M, idx, mult, off, lo, hi, cont, sample_lo, sample_hi, kind, 
         it, pe, re, err, ok = _attempt(S, M, idx, mult, off, lo, hi, cont, kind, Td[bi], q, Qref[bi],
                                        method, prm, max_iter, stall_window, hist, wk)
         total += it
-        if ok or err < best:
+        if a == 0 or ok or err < best:  # the first attempt is always kept (its err may be inf or NaN)
             best = err
             q_out[bi, :] = q
             pe_out[bi], re_out[bi] = pe, re

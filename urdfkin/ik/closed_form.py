@@ -13,6 +13,12 @@ joint axis, ±z), and joint angles are measured from rest: θ1 = a − φ1, θ2 
 A 3R arm with a tool pose (x, y, θ) first backs off from the tool to the joint-3 axis (§8.2, x_d = x'_d
 + 2.5 sin β ... for the tutorial arm), solves the 2R problem for that point, then θ3 = θ − θ1 − θ2 − θ_tool(0).
 Each elbow sign gives one solution; at the edge of the workspace the two coincide (one solution).
+
+The degenerate origin: when l1 = l2 and the point (the 2R tool, or the 3R wrist on the joint-3 axis)
+lies on the joint-1 axis (r ≤ the position tolerance), b = π folds link 2 back onto link 1 and *every* a
+is a solution: the solution set is infinite (a circle of θ1). One member is returned: for a 2R "planar"
+target the θ1 that gives the tool angle θ; otherwise (2R "position", 3R "planar", where θ3 absorbs the
+tool angle) the θ1 of q0. The message says "infinitely many solutions".
 """
 
 from __future__ import annotations
@@ -29,15 +35,34 @@ from .targets import is_planar, planar_pose
 MAX_SOLUTIONS = 2
 # Two solutions closer than this (radians, max over joints) are the same solution.
 SAME_SOLUTION = 1e-9
+# Links whose lengths differ by less than this (relative) are equal: the origin is then reachable with
+# θ1 free. A point within DEGENERATE_RADIUS (m; plus the position tolerance) of it counts as on it.
+EQUAL_LINKS = 1e-12
+DEGENERATE_RADIUS = 1e-12
+INFINITE_MESSAGE = (
+    "closed form: infinitely many solutions (equal links and the point on the joint-1 axis: θ1 is free; "
+    "one is returned)"
+)
 
 
-def two_link(x, y, l1: float, l2: float, tol: float = 0.0):
+def degenerate_origin(x, y, l1: float, l2: float, tol: float = 0.0):
+    """(...) bool: the point (x, y) [m] lies on the joint-1 axis of an arm with equal links, where θ1 is
+    free and the solutions form a circle (see the module docstring)."""
+    r = np.hypot(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+    equal = abs(l1 - l2) <= EQUAL_LINKS * max(l1, l2)
+    return equal & (r <= tol + DEGENERATE_RADIUS)
+
+
+def two_link(x, y, l1: float, l2: float, tol: float = 0.0, direction=None):
     """Both elbow solutions of a 2-link arm at the origin whose links lie along +x at rest (Eq. 8.1).
 
-    Args: target x, y (...) [m]; link lengths l1, l2 > 0; tol [m] of slack at the workspace edges.
+    Args: target x, y (...) [m]; link lengths l1, l2 > 0; tol [m] of slack at the workspace edges;
+    direction (...) [rad]: the link-1 angle θ1 to use where the point is the degenerate origin (l1 = l2,
+    r ≤ tol: :func:`degenerate_origin`), where every θ1 solves it with θ2 = π (default 0 there).
     Returns (theta (..., 2, 2) with [..., k, :] = (θ1, θ2) for elbow sign k = +, −; reachable (...) bool;
     why (...) str: "" when reachable, else "beyond l1 + l2 = ..." or "inside |l1 − l2| = ..."). Angles
-    wrapped into [−π, π); unreachable entries are NaN.
+    wrapped into [−π, π); unreachable entries are NaN. At the degenerate origin both rows hold the one
+    returned member (θ1 = direction, θ2 = π) of the infinite solution set.
     """
     x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
     r2 = x * x + y * y
@@ -50,6 +75,11 @@ def two_link(x, y, l1: float, l2: float, tol: float = 0.0):
     half = np.where(den > 0, np.arctan(np.sqrt(num / np.where(den > 0, den, 1.0))), np.pi / 2)
     b = np.stack([2 * half, -2 * half], axis=-1)  # elbow +, −
     a = np.arctan2(y, x)[..., None] - np.arctan2(l2 * np.sin(b), l1 + l2 * np.cos(b))
+    free = degenerate_origin(x, y, l1, l2, tol)
+    if np.any(free):  # θ1 is free: the given direction, θ2 = π for both elbows (one member of a circle)
+        d = np.broadcast_to(np.zeros(x.shape) if direction is None else np.asarray(direction, dtype=float), x.shape)
+        a = np.where(free[..., None], d[..., None], a)
+        b = np.where(free[..., None], np.pi, b)
     theta = wrap_angle(np.stack([a, b], axis=-1))
     reachable = ~(too_far | too_near)
     theta = np.where(reachable[..., None, None], theta, np.nan)
@@ -94,22 +124,32 @@ def planar_arm(chain) -> PlanarArm:
     )
 
 
-def planar_solutions(arm: PlanarArm, x, y, theta=None, tol: float = 0.0):
-    """All solutions (..., 2, n) for tool (x, y) [2R] or tool pose (x, y, θ) [3R]; plus reachable, why."""
+def planar_solutions(arm: PlanarArm, x, y, theta=None, tol: float = 0.0, q1=None):
+    """All solutions (..., 2, n) for tool (x, y) [2R] or tool pose (x, y, θ) [3R]; plus reachable, why,
+    and free (...) bool: the point is the degenerate origin (module docstring), where the solutions are
+    infinitely many and the one returned has θ1 from the tool angle θ (2R, θ given) or θ1 = q1 (default 0)."""
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    phi1, phi2 = arm.rest
+    q1 = np.zeros(np.shape(x)) if q1 is None else np.asarray(q1, dtype=float)
     if arm.n == 3:
         turn = np.asarray(theta, dtype=float) - arm.tool_angle  # total joint rotation s·q summed
         c, s = np.cos(turn), np.sin(turn)
         ox, oy = arm.tool_offset
         x, y = x - (c * ox - s * oy), y - (s * ox + c * oy)  # back off to the joint-3 axis
-    ab, reachable, why = two_link(x - arm.origin[0], y - arm.origin[1], *arm.lengths, tol=tol)
-    phi1, phi2 = arm.rest
+        direction = phi1 + arm.signs[0] * q1
+    elif theta is not None:  # 2R tool angle θ = tool_angle + a + b − φ2 with b = π at the origin
+        direction = np.asarray(theta, dtype=float) - arm.tool_angle + phi2 - np.pi
+    else:
+        direction = phi1 + arm.signs[0] * q1
+    xl, yl = x - arm.origin[0], y - arm.origin[1]
+    ab, reachable, why = two_link(xl, yl, *arm.lengths, tol=tol, direction=direction)
+    free = degenerate_origin(xl, yl, *arm.lengths, tol)
     t1 = (ab[..., 0] - phi1) * arm.signs[0]
     t2 = (ab[..., 1] - (phi2 - phi1)) * arm.signs[1]
     cols = [t1, t2]
     if arm.n == 3:
         cols.append((turn[..., None] - arm.signs[0] * t1 - arm.signs[1] * t2) * arm.signs[2])
-    return wrap_angle(np.stack(cols, axis=-1)), reachable, why
+    return wrap_angle(np.stack(cols, axis=-1)), reachable, why, free
 
 
 def _into_limits(chain, q, q0):
@@ -140,7 +180,9 @@ def solve_chain(chain, kind: str, T_d, Q0, position_tolerance: float, rotation_t
         )
     N = len(T_d)
     xyt = planar_pose(T_d)
-    sols, reachable, why = planar_solutions(arm, xyt[:, 0], xyt[:, 1], xyt[:, 2], tol=position_tolerance)
+    theta = xyt[:, 2] if kind == "planar" else None  # a 2R "position" target fixes no tool angle
+    sols, reachable, why, free = planar_solutions(arm, xyt[:, 0], xyt[:, 1], theta, tol=position_tolerance,
+                                                  q1=Q0[:, 0])
     why = why.astype(object)
     sols = _into_limits(chain, sols, Q0[:, None, :])
     same = np.all(np.abs(sols[:, 0] - sols[:, 1]) <= SAME_SOLUTION, axis=1)
@@ -180,9 +222,12 @@ def solve_chain(chain, kind: str, T_d, Q0, position_tolerance: float, rotation_t
     count = np.sum(meets, axis=1)
     reason = np.array(
         [
-            (f"closed form: {c} solution{'s' if c != 1 else ''}" + ("" if ins else ", none within the joint limits"))
+            (
+                (INFINITE_MESSAGE if f else f"closed form: {c} solution{'s' if c != 1 else ''}")
+                + ("" if ins else ", none within the joint limits")
+            )
             if c else ("out of reach: " + str(w) if w else "no exact solution within the tolerances")
-            for c, ins, w in zip(count, any_inside, why)
+            for c, ins, w, f in zip(count, any_inside, why, free)
         ],
         dtype=object,
     )

@@ -10,7 +10,7 @@ import importlib.util
 
 import numpy as np
 
-from .iterative import sample_bounds
+from .iterative import project, sample_bounds
 from .settings import Settings
 
 # The methods urdfkin.kernels compiles (its METHOD_CODES). urdfkin.kernels, and numba with it, is
@@ -55,12 +55,14 @@ def solve_batch(chain, kind: str, T_d, q0, q_ref, s: Settings, index=None, threa
         float(s.stall_ratio),
         float(s.limit_eps),
     )
+    # Initialised (the kernel overwrites every row, but nothing here may ever be uninitialised memory):
+    # q0 projected into the limits, errors inf.
     out = {
-        "q": np.empty((N, n)),
-        "position_error": np.empty(N),
-        "rotation_error": np.empty(N),
-        "iterations": np.empty(N, dtype=np.int64),
-        "attempts": np.empty(N, dtype=np.int64),
+        "q": np.ascontiguousarray(project(chain, np.asarray(q0, dtype=float)), dtype=np.float64),
+        "position_error": np.full(N, np.inf),
+        "rotation_error": np.full(N, np.inf),
+        "iterations": np.zeros(N, dtype=np.int64),
+        "attempts": np.zeros(N, dtype=np.int64),
         "history": np.full((N, L), np.nan),
         "path": None,
     }
@@ -77,7 +79,7 @@ def solve_batch(chain, kind: str, T_d, q0, q_ref, s: Settings, index=None, threa
         int(s.max_iterations),
         int(s.stall_window or 0),
         int(s.max_restarts) + 1,
-        int(s.seed),
+        np.uint64(s.seed),  # seeds span [0, 2**64): int64 would overflow
     )
     rows = (
         np.ascontiguousarray(T_d, dtype=np.float64),

@@ -68,12 +68,14 @@ def project(chain, q: np.ndarray) -> np.ndarray:
 
 def evaluate(chain, kind: str, T_d: np.ndarray, q: np.ndarray):
     """Residual e (N, k), its Jacobian J (N, k, n), position error (N,) [m], rotation error (N,) [rad]."""
-    T = chain.fk(q)
+    # The numpy references, never chain.fk / chain.jacobian: their "auto" backend switches to compiled
+    # kernels after some calls, which would make identical solves differ in the last bits.
+    T = chain.fk_reference(q)
     d = T_d[:, :3, 3] - T[:, :3, 3]
     if kind == "pose":
         e = se3.log(se3.inverse(T) @ T_d)
-        return e, chain.jacobian(q, "body"), np.linalg.norm(d, axis=1), np.linalg.norm(e[:, :3], axis=1)
-    Jw = chain.jacobian(q, "world_aligned")
+        return e, chain.jacobian_reference(q, "body"), np.linalg.norm(d, axis=1), np.linalg.norm(e[:, :3], axis=1)
+    Jw = chain.jacobian_reference(q, "world_aligned")
     if kind == "position":
         return d, Jw[:, 3:, :], np.linalg.norm(d, axis=1), np.zeros(len(q))
     dth = wrap_angle(np.arctan2(T_d[:, 1, 0], T_d[:, 0, 0]) - np.arctan2(T[:, 1, 0], T[:, 0, 0]))
@@ -106,7 +108,8 @@ def step(s: Settings, J, e, q, q_ref, lam, free) -> np.ndarray:
         return np.einsum("bnk,bk->bn", np.linalg.pinv(Jm, rcond=s.pinv_rcond), e)
     mu = (np.full(len(q), s.beta**2) if s.method == "regularised" else lam**2)[:, None, None] * np.eye(n)
     A = np.einsum("bkn,bkm->bnm", Jm, Jm) + mu
-    b = g - (s.beta**2) * (q - q_ref) if s.method == "regularised" else g
+    # regularised: only free joints feel the pull toward q_ref (a joint frozen at a limit stays put)
+    b = g - (s.beta**2) * free * (q - q_ref) if s.method == "regularised" else g
     return np.linalg.solve(A, b[..., None])[..., 0]
 
 
@@ -189,8 +192,8 @@ def check_method_fits(chain, kind: str, method: str) -> None:
 def solve_batch(chain, kind: str, T_d, q0, q_ref, s: Settings, index=None, record_path: bool = False) -> dict:
     """Attempt 0 from q0, then up to ``s.max_restarts`` restarts from seeded samples within the limits,
     for the targets not yet solved. Returns arrays: q, position_error, rotation_error, iterations,
-    attempts, converged, history (N, L) and path (N, L, n) or None."""
-    check_method_fits(chain, kind, s.method)
+    attempts, converged, history (N, L) and path (N, L, n) or None. The caller checks that the method
+    fits the chain and kind (:func:`check_method_fits`; urdfkin.ik.solve does, once per call)."""
     N, n = q0.shape
     index = np.arange(N) if index is None else np.asarray(index)
     L = s.max_iterations + 1

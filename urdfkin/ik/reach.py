@@ -73,13 +73,17 @@ def _reach_bound(chain) -> tuple[np.ndarray, float]:
     return center, radius
 
 
-def out_of_reach(chain, kind: str, T_d) -> tuple[np.ndarray, np.ndarray, float]:
+def out_of_reach(chain, kind: str, T_d, position_tolerance: float = 0.0) -> tuple[np.ndarray, np.ndarray, float]:
     """For targets T_d (N, 4, 4): (unreachable (N,) bool, distance of each target from o_1, the radius).
 
-    Planar targets are measured in the xy-plane (a planar chain keeps its tip at one height)."""
+    A target counts as unreachable only when it lies farther than radius + position_tolerance [m] (plus
+    the rounding slack) from o_1: a point within the tolerance of the reach can still be met to that
+    tolerance by a tip on the boundary. Planar targets are measured in the xy-plane (a planar chain keeps
+    its tip at one height)."""
     center, radius = reach_bound(chain)
     d = T_d[:, :3, 3] - center
     if kind == "planar":
         d = d[:, :2]
     dist = np.linalg.norm(d, axis=1)
-    return dist > radius * (1 + REACH_SLACK_REL) + REACH_SLACK_ABS, dist, radius
+    limit = radius * (1 + REACH_SLACK_REL) + REACH_SLACK_ABS + float(position_tolerance)
+    return dist > limit, dist, radius

@@ -21,6 +21,7 @@ class IKResult:
         success: True only when the answer meets both tolerances **and** lies within the joint limits.
         position_error: ‖p_d − p(q)‖ in meters (for planar targets the distance in the xy-plane).
         rotation_error: angle in radians of R(q)ᵀ R_d (planar: |θ_d − θ| wrapped); NaN for position-only targets.
+            R_d is the target rotation projected onto SO(3) (nearest rotation; see urdfkin.ik.solve).
         iterations: solver iterations spent, summed over all attempts (restarts included).
         attempts: starts used: 1 for the first (from q0), +1 for each random restart.
         within_limits: whether q lies within the chain's joint limits.

@@ -15,7 +15,11 @@ step points outward are taken out of J for that step (an active set), so limits 
 
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass
+
+import numpy as np
 
 from ..errors import InvalidInputError
 
@@ -39,11 +43,15 @@ BETA = 1e-4
 # An attempt stops (and a restart follows) when E = ½‖e‖² fails to fall below STALL_RATIO times its
 # value STALL_WINDOW iterations earlier (None: never for that method). The lm values (and its λ
 # schedule above) were tuned for the fewest iterations per solved target on panda, ur5 and xarm7.
-STALL_WINDOW = {"lm": 4, "dls": 5, "pinv": 10, "newton": 10, "transpose": None, "regularised": 20}
+# transpose's 200 (it used to be None: an unreachable target idled 5000 iterations × 6 attempts): on
+# 200 random nearby targets each of panda, ur5, kinova, xarm7 (pose and position, 1 restart) it solved
+# exactly as many as never stalling did, with ~40% fewer pose iterations; a window of 100 lost ~1-2%.
+STALL_WINDOW = {"lm": 4, "dls": 5, "pinv": 10, "newton": 10, "transpose": 200, "regularised": 20}
 STALL_RATIO = 0.9
 PINV_RCOND = 1e-10  # singular values below this (relative to the largest) count as zero in J†
 LIMIT_EPS = 1e-12  # a joint within this of a limit counts as at the limit
 CHUNK_SIZE = 4096  # targets solved together at once (bounds memory)
+SEED_LIMIT = 2**64  # seeds are hashed as unsigned 64-bit integers
 
 
 @dataclass(frozen=True)
@@ -87,6 +95,9 @@ class Settings:
         return s
 
     def validate(self) -> None:
+        """InvalidInputError naming the first bad constant. Integers (max_iterations, max_restarts, seed,
+        stall_window) must be whole numbers (2.0 is accepted, booleans are not); seed must fit 64 bits;
+        every real constant must be finite (inf or NaN would let the iteration leave no finite answer)."""
         positive = {
             "position_tolerance": self.position_tolerance,
             "rotation_tolerance": self.rotation_tolerance,
@@ -96,19 +107,47 @@ class Settings:
             "damping_max": self.damping_max,
         }
         for name, v in positive.items():
+            _check_real(name, v)
             if not (v > 0 and v < float("inf")):
                 raise InvalidInputError(f"{name}: must be a positive finite number, got {v!r}")
-        if not (self.damping_up > 1.0 and 0.0 < self.damping_down < 1.0):
-            raise InvalidInputError("damping_up must exceed 1 and damping_down must lie in (0, 1)")
-        if int(self.max_iterations) != self.max_iterations or self.max_iterations < 1:
-            raise InvalidInputError(f"max_iterations: must be a positive integer, got {self.max_iterations!r}")
-        if int(self.max_restarts) != self.max_restarts or self.max_restarts < 0:
-            raise InvalidInputError(f"max_restarts: must be a non-negative integer, got {self.max_restarts!r}")
-        if int(self.seed) != self.seed or self.seed < 0:
-            raise InvalidInputError(f"seed: must be a non-negative integer, got {self.seed!r}")
-        if self.step_size is not None and not self.step_size > 0:
-            raise InvalidInputError(f"step_size: must be positive (or None for the line-optimal step), got {self.step_size!r}")
-        if self.stall_window is not None and (int(self.stall_window) != self.stall_window or self.stall_window < 1):
-            raise InvalidInputError(f"stall_window: must be a positive integer or None, got {self.stall_window!r}")
+        _check_real("damping_up", self.damping_up)
+        _check_real("damping_down", self.damping_down)
+        if not (1.0 < self.damping_up < float("inf") and 0.0 < self.damping_down < 1.0):
+            raise InvalidInputError("damping_up must be a finite number above 1 and damping_down must lie in (0, 1)")
+        object.__setattr__(self, "max_iterations", _whole("max_iterations", self.max_iterations, 1))
+        object.__setattr__(self, "max_restarts", _whole("max_restarts", self.max_restarts, 0))
+        object.__setattr__(self, "seed", _whole("seed", self.seed, 0, SEED_LIMIT))
+        if self.step_size is not None:
+            _check_real("step_size", self.step_size)
+            if not (0 < self.step_size < float("inf")):
+                raise InvalidInputError(
+                    f"step_size: must be a positive finite number (or None for the line-optimal step), got {self.step_size!r}"
+                )
+        if self.stall_window is not None:
+            object.__setattr__(self, "stall_window", _whole("stall_window", self.stall_window, 1, none_hint=True))
+        _check_real("stall_ratio", self.stall_ratio)
         if not 0.0 < self.stall_ratio <= 1.0:
             raise InvalidInputError(f"stall_ratio: must lie in (0, 1], got {self.stall_ratio!r}")
+
+
+def _check_real(name: str, v) -> None:
+    """InvalidInputError unless v is a real number (not a bool, a string or an array)."""
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (numbers.Real, np.floating, np.integer)):
+        raise InvalidInputError(f"{name}: must be a number, got {v!r}")
+
+
+def _whole(name: str, v, low: int, high: int | None = None, none_hint: bool = False) -> int:
+    """v as a Python int in [low, high), or InvalidInputError (bools, fractions, inf, NaN, strings)."""
+    kind = "a positive integer" if low == 1 else "a non-negative integer"
+    if high is not None:
+        kind += f" below 2**{high.bit_length() - 1}"
+    if none_hint:
+        kind += " or None"
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (numbers.Real, np.floating, np.integer)):
+        raise InvalidInputError(f"{name}: must be {kind}, got {v!r}")
+    if isinstance(v, (float, np.floating)) and not (math.isfinite(v) and float(v).is_integer()):
+        raise InvalidInputError(f"{name}: must be {kind}, got {v!r}")
+    i = int(v)
+    if i != v or i < low or (high is not None and i >= high):
+        raise InvalidInputError(f"{name}: must be {kind}, got {v!r}")
+    return i

@@ -61,12 +61,19 @@ def solve(
         chain: a :class:`urdfkin.chain.Chain`.
         target: kind "pose": T_base_tip (4, 4) or (N, 4, 4); "position": p (3,) or (N, 3) [m];
             "planar": (x, y, θ) (3,) or (N, 3) for planar chains. N targets are solved together.
+            A pose's rotation block R is accepted when max |R Rᵀ − I| and |det R − 1| are at most
+            targets.RIGID_TOLERANCE = 1e-5 (so poses printed to 6 decimals pass) and is then replaced by
+            the nearest rotation (SVD: U Vᵀ). The solve, ``rotation_error`` and ``success`` all refer to
+            that projection R̂, not to R itself: R and R̂ may differ by up to ~1e-5 (max |R − R̂|), more than
+            the default rotation_tolerance. Give an exactly orthonormal R when that matters.
         kind: "pose" (default), "position" or "planar" (see urdfkin.ik.targets).
         method: one of METHODS (urdfkin.ik.settings explains each): "lm" (default), "dls", "pinv",
             "newton", "transpose", "regularised", or "closed_form" (planar 2R / 3R chains, every solution).
         q0: first guess (n,) or (N, n); default the middle of the limits (0 where unbounded). Clipped into
             the limits before the first step.
-        position_tolerance, rotation_tolerance: success needs ‖p_d − p‖ ≤ 1e-6 m and angle ≤ 1e-6 rad by default.
+        position_tolerance, rotation_tolerance: success needs ‖p_d − p‖ ≤ 1e-6 m and angle ≤ 1e-6 rad by default
+            (the angle of R(q)ᵀ R̂_d, R̂_d the projected target rotation, see ``target``). A target farther
+            than the reach bound (urdfkin.ik.reach) plus position_tolerance is reported out of reach.
         max_iterations: per attempt (default per method, settings.MAX_ITERATIONS: lm 100, transpose 5000 ...).
         max_restarts: random restarts after the first attempt (default per method, settings.MAX_RESTARTS:
             lm 100, transpose 5, others 20), drawn uniformly within the limits from ``seed`` (a hash of
@@ -130,7 +137,7 @@ def solve(
     if int(chunk_size) < 1:
         raise InvalidInputError(f"chunk_size: must be a positive integer, got {chunk_size!r}")
 
-    unreachable, dist, radius = out_of_reach(chain, kind, T_d)
+    unreachable, dist, radius = out_of_reach(chain, kind, T_d, s.position_tolerance)
     todo = np.flatnonzero(~unreachable)
     out = _empty(chain, kind, T_d, Q0, unreachable)
     # each chunk's history (and path) is cut to the iterations it used before it is kept

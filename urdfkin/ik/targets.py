@@ -21,7 +21,8 @@ KINDS = ("pose", "position", "planar")
 
 # A target rotation must be orthonormal with det +1 within this (max |R Rᵀ − I|, |det R − 1|); it is
 # then replaced by the nearest rotation (SVD), so that poses printed to 6 decimals are accepted and
-# still solvable to the 1e-6 rad tolerance.
+# still solvable to the 1e-6 rad tolerance. Solving and the reported rotation error then refer to that
+# projection (documented in urdfkin.ik.solve), not to the matrix as given.
 RIGID_TOLERANCE = 1e-5
 EXACT_ROTATION = 1e-13  # below this max |R Rᵀ − I| a rotation is used as given
 
