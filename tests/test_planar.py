@@ -404,3 +404,16 @@ def test_pincher_urdf_agrees_via_pinocchio():
         q[idx] = q4
         pin.framesForwardKinematics(model, data, q)
         np.testing.assert_allclose(data.oMf[fid].homogeneous, chain.fk(q4), atol=1e-12)
+
+
+def test_joint_points_of_a_mimic_chain_are_per_joint():
+    """Two revolute joints driven by one variable (θ2 = −q): each factor's own axis point, not v⊥/ω of
+    the summed Jacobian column (which has ω = 0 here)."""
+    from urdfkin.chain import Coupling
+
+    S = np.array([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -1.0, 0]])  # axes through (0, 0) and (1, 0)
+    chain = Chain(S, np.eye(4), coupling=Coupling(np.array([0, 0]), np.array([1.0, -1.0]), np.zeros(2)))
+    view = PlanarView(chain)
+    q = np.array([0.4])
+    # joint 2's axis point (1, 0) turned by joint 1 through 0.4 rad about the origin
+    np.testing.assert_allclose(view.joint_points(q), [[0, 0], [np.cos(0.4), np.sin(0.4)]], atol=1e-14)

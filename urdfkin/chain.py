@@ -12,8 +12,9 @@ Two implementations of every computation: the readable numpy reference (``fk_ref
 numba), which agree to ~1e-15. ``fk``, ``link_poses`` and ``jacobian`` pick one by the backend
 (:func:`set_backend`): ``"auto"`` (default) stays with numpy until the work pays for loading numba
 (a batch of at least AUTO_COMPILE_BATCH configurations, AUTO_COMPILE_CALLS calls, or numba already
-imported), so a one-off call from the CLI never waits for numba. A Chain is immutable: its kinematic
-arrays are read-only, and the kernels' packed copy is made once.
+imported), so a one-off call from the CLI never waits for numba. The kinematic arrays (screw
+axes, home, link frames, coupling) are read-only, so the kernels' packed copy is made once; limits
+and names are plain attributes.
 """
 
 from __future__ import annotations
@@ -244,8 +245,9 @@ class Chain:
     def fk(self, q, out=None) -> np.ndarray:
         """Tip pose T_base_tip(q): q (n,) → (4, 4); q (..., n) → (..., 4, 4). Meters.
 
-        out: optional C-contiguous float64 array of the result's shape, filled and returned; a batch then
-        takes no memory beyond chunk conversions of q (see also :meth:`fk_chunks`).
+        out: optional C-contiguous float64 array of the result's shape, filled and returned; on the
+        compiled backend a batch then takes no memory beyond chunk conversions of q (the numpy
+        reference builds its result and copies it in); see also :meth:`fk_chunks`.
         """
         if (_fast is not None and type(q) is np.ndarray and q.shape == self._q_shape and q.dtype is _F64
                 and out is None and q.flags.c_contiguous):

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import se2, so2
+from . import screws, se3, so2
 from ._arrays import as_float_array
 from .chain import Chain
 from .errors import InvalidInputError
@@ -153,21 +153,22 @@ class PlanarView:
         return np.swapaxes(Js[..., list(PLANAR_ROWS), :], -1, -2)
 
     def joint_points(self, q) -> np.ndarray:
-        """Where each joint is at configuration q, (..., n, 2), meters, base xy.
+        """Where each joint on the chain is at configuration q, (..., m, 2), meters, base xy; one row per
+        factor (mimic joints included; m = n without them).
 
-        A revolute joint: the point its axis pierces the plane, p = (−v_y, v_x)/ω of ξ̄'_j (App. B.1).
-        A prismatic joint has no axis point: the origin of its link frame (``chain.link_poses``) is used.
+        A revolute joint: its rest axis point moved by the joints before it, P_{i−1}(q) p_i (App. C);
+        a prismatic joint has no axis point: the origin of its link frame (``chain.link_poses``) is used.
         """
-        xi = self.unit_twists_at(q)
-        revolute = np.array([t == "R" for t in self.chain.joint_types])
-        out = np.empty(xi.shape[:-1] + (2,))
-        if np.any(revolute):
-            out[..., revolute, :] = se2.rotation_point(xi[..., revolute, :])
+        q = self.chain.check_q(q)
+        S = self.chain.screw_axes
+        revolute = np.linalg.norm(S[:, :3], axis=1) > 0.5
+        rest = np.where(revolute[:, None], screws.axis_point(np.where(revolute[:, None], S, [0, 0, 1, 0, 0, 0])), 0.0)
+        before = self.chain._prefix_products(q)[..., :-1, :, :]  # P_0 … P_{m−1}
+        points = se3.act(before, rest)[..., :2]
         if not np.all(revolute):
-            leaders = [int(np.flatnonzero(self.chain.coupling.variable_index == k)[0]) for k in range(self.n)]
-            origins = self.chain.link_poses(q)[..., leaders, :2, 3]
-            out[..., ~revolute, :] = origins[..., ~revolute, :]
-        return out
+            origins = self.chain.link_poses(q)[..., :2, 3]
+            points = np.where(revolute[:, None], points, origins)
+        return points
 
     def __repr__(self) -> str:
         return f"PlanarView({self.chain!r}, plane z = {self.height:g})"
