@@ -12,8 +12,7 @@ import sys
 
 import numpy as np
 
-from . import cli_format
-from . import __version__
+from . import __version__, cli_format
 from .errors import UrdfkinError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
@@ -32,8 +31,11 @@ class _Parser(argparse.ArgumentParser):
 JSON_HELP = "print one JSON document instead of text"
 
 
-def _int_at_least(minimum: int, what: str):
-    """An argparse type: an integer ≥ ``minimum``, else a message saying ``what`` it must be."""
+MAX_SAMPLES = 10_000_000  # ~2 GB of Jacobians for a 7-joint arm: beyond it, use the Python API in chunks
+
+
+def _int_between(minimum: int, maximum: int | None = None):
+    """An argparse type: an integer in [minimum, maximum] (no upper bound when maximum is None)."""
 
     def parse(text: str) -> int:
         try:
@@ -41,24 +43,16 @@ def _int_at_least(minimum: int, what: str):
         except ValueError:
             raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
         if value < minimum:
-            raise argparse.ArgumentTypeError(f"must be {what}, got {value}")
+            raise argparse.ArgumentTypeError(f"must be at least {minimum}, got {value}")
+        if maximum is not None and value > maximum:
+            raise argparse.ArgumentTypeError(f"must be at most {maximum}, got {value}")
         return value
 
     return parse
 
 
-MAX_SAMPLES = 10_000_000  # ~2 GB of Jacobians for a 7-joint arm: beyond it, use the Python API in chunks
-
-
-def _positive_int(text: str) -> int:
-    value = _int_at_least(1, "at least 1")(text)
-    if value > MAX_SAMPLES:
-        raise argparse.ArgumentTypeError(f"must be at most {MAX_SAMPLES}, got {value}")
-    return value
-
-
-
-_seed = _int_at_least(0, "a non-negative integer")
+_positive_int = _int_between(1, MAX_SAMPLES)
+_seed = _int_between(0)
 
 
 def _positive_float(text: str) -> float:
