@@ -108,7 +108,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tol", type=_positive_float, default=1e-10, help="largest accepted absolute error (default 1e-10)")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
 
-    p = sub.add_parser("analyze", help="write a Markdown + JSON report of a robot (the main job)")
+    p = sub.add_parser("analyze", help="write a report of a robot: Markdown, JSON and a Meshcat page (the main job)")
     _add_robot(p, optional=True)
     p.add_argument("--out", default="urdfkin-report", help="output directory (default: ./urdfkin-report/)")
     p.add_argument("--samples", type=_positive_int, default=1000, help="configurations sampled for manipulability and workspace (default 1000)")
@@ -175,10 +175,15 @@ def _joint_values(chain, values, deg: bool) -> np.ndarray:
     if not np.all(np.isfinite(q)):
         raise UsageError("q: joint values must be finite")
     if deg:
-        revolute = np.array([t == "R" for t in chain.joint_types])
-        q = np.where(revolute, np.radians(q), q)
+        q = _revolute_degrees_to_radians(chain, q)
     _note_outside_limits(chain, q)
     return q
+
+
+def _revolute_degrees_to_radians(chain, values) -> np.ndarray:
+    """Joint values (..., n) with the revolute ones converted from degrees (prismatic ones stay meters)."""
+    revolute = np.array([t == "R" for t in chain.joint_types])
+    return np.where(revolute, np.radians(values), values)
 
 
 def _note_outside_limits(chain, q) -> None:
@@ -268,8 +273,7 @@ def cmd_export_html(args) -> int:
             if trajectory.ndim != 2:
                 raise UsageError(f"--trajectory {args.trajectory}: expected one configuration per row")
             if args.deg:
-                revolute = np.array([t == "R" for t in chain.joint_types])
-                trajectory = np.where(revolute, np.radians(trajectory), trajectory)
+                trajectory = _revolute_degrees_to_radians(chain, trajectory)
     result = export_html(args.robot, args.out, tip=args.tip, base=args.base, q=q, trajectory=trajectory,
                          package_dirs=tuple(args.package_dir), link_frames=args.link_frames)
     for warning in result.warnings:
