@@ -108,3 +108,32 @@ def test_labels_say_theta_zero_and_fk_at_q_zero_is_printed_with_offsets(tmp_path
 def test_no_fk_at_q_zero_without_offsets(pincher_report):
     out, r, _ = pincher_report
     assert r["fk_q0"] is None and "FK(q = 0)" not in (out / "report.md").read_text()
+
+
+HOSTILE_NAMES = """<robot name="x&lt;/script&gt;|y"><link name="base"/><link name="tip|&lt;b&gt;"/>
+<joint name="j`|&lt;i&gt;" type="revolute"><parent link="base"/><child link="tip|&lt;b&gt;"/>
+<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"""
+
+
+def test_urdf_names_are_inert_in_the_markdown(tmp_path):
+    urdf = tmp_path / "x<script>|y.urdf"  # a file's robot name is its stem
+    urdf.write_text(HOSTILE_NAMES)
+    r = analyze(urdf, out_dir=tmp_path / "out", samples=5, validation_samples=3, html=False)
+    md = (tmp_path / "out" / "report.md").read_text()
+    assert r["robot"] == "x<script>|y"
+    assert "<script>" not in md and "<b>" not in md and "<i>" not in md
+    assert "x&lt;script&gt;\\|y" in md and "j\\`\\|&lt;i&gt;" in md
+
+
+def test_a_page_over_its_limits_leaves_the_report_written(tmp_path, monkeypatch):
+    from urdfkin.viz import html_export
+    from urdfkin.viz.limits import ExportTooLargeError
+
+    def too_large(*args, **kwargs):
+        raise ExportTooLargeError("max_total_bytes", 10**9, 10**8, "bytes to embed")
+
+    monkeypatch.setattr(html_export, "export_html", too_large)
+    monkeypatch.setattr("urdfkin.viz.export_html", too_large, raising=False)
+    r = analyze("pincher", out_dir=tmp_path, samples=5, validation_samples=3)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["report.json", "report.md"]
+    assert r["page"]["error"] and "No page was written" in (tmp_path / "report.md").read_text()

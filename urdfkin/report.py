@@ -153,15 +153,32 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
         say(f"writing the Meshcat page {page}")
         from .viz import export_html
 
-        exported = export_html(robot, page, tip=chain.tip, base=chain.base, locked=locked or None,
-                               on_mesh_error="skip", title=f"{chain.name}: {chain.base} → {chain.tip}")
-        report["page"] = {"file": str(page), "bytes": exported.bytes, "warnings": list(exported.warnings)}
+        from .viz.limits import ExportLimitError
+
+        try:
+            exported = export_html(robot, page, tip=chain.tip, base=chain.base, locked=locked or None,
+                                   on_mesh_error="skip", title=f"{chain.name}: {chain.base} → {chain.tip}")
+            report["page"] = {"file": str(page), "bytes": exported.bytes, "warnings": list(exported.warnings)}
+        except ExportLimitError as exc:  # the page is optional: the report is still written
+            say(f"no page: {exc}")
+            report["page"] = {"file": None, "bytes": 0, "warnings": [], "error": str(exc)}
+            html = False
     report["files"] = [str(md), str(js)] + ([str(page)] if html else [])
     report = jsonable(report)
-    js.write_text(json.dumps(report, indent=2, allow_nan=False) + "\n", encoding="utf-8")
-    md.write_text(markdown(report), encoding="utf-8")
+    from .viz.html_export import write_atomic
+
+    write_atomic(js, [json.dumps(report, indent=2, allow_nan=False) + "\n"])
+    write_atomic(md, [markdown(report)])
     say("wrote " + ", ".join(report["files"]))
     return report
+
+
+def _md(text) -> str:
+    """URDF-supplied text (names, paths, messages) made inert in Markdown: no HTML, no table breaks."""
+    text = str(text)
+    for raw, safe in (("&", "&amp;"), ("<", "&lt;"), (">", "&gt;"), ("|", "\\|"), ("`", "\\`"), ("\n", " ")):
+        text = text.replace(raw, safe)
+    return text
 
 
 def _num(x, digits: int = 4, unbounded: str = "∞") -> str:
@@ -183,20 +200,20 @@ def _err(x) -> str:
 def markdown(r: dict) -> str:
     """The Markdown page of a report dict made by :func:`analyze`."""
     v, m, w = r["validation"], r["manipulability"], r["workspace"]
-    lines = [f"# {r['robot']}: {r['base']} → {r['tip']}", "", f"URDF: `{r['urdf']}` ({r['kind']}); "
+    lines = [f"# {_md(r['robot'])}: {_md(r['base'])} → {_md(r['tip'])}", "", f"URDF: {_md(r['urdf'])} ({r['kind']}); "
              f"{r['n']} joint variables; units m, rad."]
     if r["locked"]:
-        lines.append("Locked: " + ", ".join(f"`{k}` = {val}" for k, val in r["locked"].items()) + ".")
+        lines.append("Locked: " + ", ".join(f"{_md(k)} = {val}" for k, val in r["locked"].items()) + ".")
     lines += ["", "## Joints", "", "| joint | URDF type | type | lower | upper | factors |", "| --- | --- | --- | ---: | ---: | --- |"]
     for j in r["joints"]:
-        lines.append(f"| {j['name']} | {j['urdf_type']} | {j['type']} | {_num(j['lower'], unbounded='−∞')} | {_num(j['upper'])} | "
-                     f"{', '.join(j['factors'])} |")
+        lines.append(f"| {_md(j['name'])} | {j['urdf_type']} | {j['type']} | {_num(j['lower'], unbounded='−∞')} | {_num(j['upper'])} | "
+                     f"{', '.join(map(_md, j['factors']))} |")
     lines += ["", "## Screw axes (base frame, at θ = 0 (every joint value zero))", "",
               "ξ = (ω, v); revolute: v = p × ω for any point p on the axis; axis point: the one nearest the base origin.", "",
               "| factor | variable | θ = a·q + b | ω | v | axis point | pitch |", "| --- | --- | --- | --- | --- | --- | ---: |"]
     for s in r["screw_axes"]:
         pitch = "∞ (prismatic)" if s["pitch"] is None else _num(s["pitch"])
-        lines.append(f"| {s['factor']} | {s['variable']} | {_num(s['multiplier'], 3)}·q + {_num(s['offset'], 3)} | "
+        lines.append(f"| {_md(s['factor'])} | {_md(s['variable'])} | {_num(s['multiplier'], 3)}·q + {_num(s['offset'], 3)} | "
                      f"{_vec(s['omega'])} | {_vec(s['v'])} | {_vec(s['axis_point'])} | {pitch} |")
     lines += ["", "## Home pose M = T_base_tip at θ = 0 (every joint value zero)", "", "```"]
     lines += ["  ".join(f"{c:10.6f}" for c in row) for row in r["home"]]
@@ -234,8 +251,10 @@ def markdown(r: dict) -> str:
               "(base frame, m):", "", f"- x ∈ [{_num(w['min'][0])}, {_num(w['max'][0])}]",
               f"- y ∈ [{_num(w['min'][1])}, {_num(w['max'][1])}]", f"- z ∈ [{_num(w['min'][2])}, {_num(w['max'][2])}]",
               f"- largest distance from the base origin: {_num(w['max_reach'])}"] if w["min"] is not None else []
-    if r.get("page"):
+    if r.get("page", {}).get("error"):
+        lines += ["", "## Picture", "", f"No page was written: {_md(r['page']['error'])}"]
+    elif r.get("page"):
         lines += ["", "## Picture", "", "[report.html](report.html): a self-contained Meshcat page (opens offline) with the "
                   "robot at rest, its base and tip frames and every screw axis."]
-        lines += [f"- left out: {warning}" for warning in r["page"]["warnings"]]
+        lines += [f"- left out: {_md(warning)}" for warning in r["page"]["warnings"]]
     return "\n".join(lines) + "\n"
