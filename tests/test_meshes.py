@@ -188,10 +188,14 @@ def test_size_limit_and_format(tree):
     (tree["pkg"] / "meshes" / "x.ply").write_bytes(b"ply")
     with pytest.raises(MeshFormatError, match="unsupported mesh format"):
         load_mesh("package://pkg/meshes/x.ply", roots)
+    one = b"solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n"
+    (tree["pkg"] / "meshes" / "one.stl").write_bytes(one)
+    embedded = 3 * 3 * 4  # one triangle: three float32 vertices
     with pytest.raises(ExportTooLargeError, match="max_total_bytes"):
-        load_mesh("package://pkg/meshes/ok.stl", roots, limits=ExportLimits(max_total_bytes=10))
-    stl = load_mesh("package://pkg/meshes/ok.stl", roots)
-    assert stl.format == "stl" and stl.data == b""  # an ASCII STL without facets
+        load_mesh("package://pkg/meshes/one.stl", roots, limits=ExportLimits(max_total_bytes=embedded - 1))
+    assert len(load_mesh("package://pkg/meshes/one.stl", roots, limits=ExportLimits(max_total_bytes=embedded)).data) == embedded
+    stl = load_mesh("package://pkg/meshes/ok.stl", roots, limits=ExportLimits(max_total_bytes=0))
+    assert stl.format == "stl" and stl.data == b""  # an ASCII STL without facets embeds nothing
 
 
 def test_stl_binary_and_ascii(tree):
@@ -305,3 +309,139 @@ def test_example_robot_data_meshes_resolve():
         assert files, robot
         for name in files:
             assert isinstance(resolve(name, roots), Path)
+
+
+# ------------------------------------------------------------------------------ hostile inputs (security review)
+
+
+def _fan_obj(indices: int) -> bytes:
+    """A tiny OBJ whose one face ``f 1 2 1 2 ... 3`` fans into ``indices - 2`` triangles."""
+    return b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf " + b"1 2 " * ((indices - 1) // 2) + b"3\n"
+
+
+def test_obj_fan_is_capped_by_max_triangles(tree):
+    from urdfkin.viz.limits import Budget
+
+    data = _fan_obj(1001)  # 999 triangles from a ~2 KB file
+    (tree["pkg"] / "meshes" / "fan.obj").write_bytes(data)
+    roots = make_roots([tree["root"]])
+    with pytest.raises(ExportTooLargeError, match="max_triangles"):
+        load_mesh("package://pkg/meshes/fan.obj", roots, limits=ExportLimits(max_triangles=998))
+    with pytest.raises(ExportTooLargeError, match="max_triangles"):
+        meshes.obj_triangles(data, "fan.obj", Budget(ExportLimits(max_triangles=10)))
+    mesh = load_mesh("package://pkg/meshes/fan.obj", roots, limits=ExportLimits(max_triangles=999))
+    assert len(mesh.data) == 999 * 3 * 3 * 4
+
+
+def test_total_bytes_counts_what_is_embedded_not_the_file(tree):
+    """A 2 KB OBJ that embeds 36 KB of triangles is refused by a 10 KB page budget."""
+    from urdfkin.viz.limits import Budget
+
+    data = _fan_obj(1001)
+    (tree["pkg"] / "meshes" / "fan.obj").write_bytes(data)
+    roots = make_roots([tree["root"]])
+    limit = 10_000
+    assert len(data) < limit < 999 * 36
+    with pytest.raises(ExportTooLargeError, match="max_total_bytes"):
+        load_mesh("package://pkg/meshes/fan.obj", roots, limits=ExportLimits(max_total_bytes=limit))
+    for name in ("fan.obj", "ok.dae"):
+        budget = Budget()
+        mesh = load_mesh(f"package://pkg/meshes/{name}", roots, budget=budget)
+        embedded = len(mesh.data) + sum(len(uri) for uri in mesh.resources.values())
+        assert embedded <= budget.embedded_bytes <= embedded + 8, name  # the page carries these bytes
+
+
+@pytest.mark.parametrize("name, problem", [
+    ("file:///tmp/a%00.stl", "NUL character in the path"),
+    ("file://[::1/a.stl", "malformed"),
+])
+def test_undecodable_file_uris_are_mesh_uri_errors(tree, name, problem):
+    roots = make_roots([tree["root"]], base_dir=tree["pkg"])
+    with pytest.raises(MeshUriError, match=problem) as err:
+        resolve(name, roots)
+    assert err.value.filename == name
+    with pytest.raises(MeshUriError, match=problem):
+        load_mesh(name, roots)
+
+
+def test_nul_in_texture_uri_is_a_warning(tree):
+    text = ('<COLLADA><library_images><image id="n"><init_from>file:///tmp/x%00.png</init_from></image>'
+            '<image id="m"><init_from>x%00.png</init_from></image></library_images></COLLADA>')
+    (tree["pkg"] / "meshes" / "nul.dae").write_text(text)
+    mesh = load_mesh("package://pkg/meshes/nul.dae", make_roots([tree["root"]]))
+    assert set(mesh.resources.values()) == {dae.PLACEHOLDER_URI}
+    assert len(mesh.warnings) == 2 and all("NUL" in w for w in mesh.warnings)
+
+
+def test_mixed_content_init_from_is_cleared_whole(tree):
+    """Text around or after a COLLADA 1.5 <ref> is what the viewer reads too (textContent): none
+    of it may survive, and the URI checked is the whole text."""
+    out = tree["out"]
+    text = ("<COLLADA><library_images>"
+            f'<image id="a"><init_from>file://{out}/marker.png#<ref></ref></init_from></image>'
+            f'<image id="b"><init_from><ref>tex.png</ref>file://{out}/marker.png<x/>tail</init_from></image>'
+            '<image id="c"><init_from>te<ref>x.png</ref></init_from></image>'
+            f'<image id="d"><init_from>tex.png</init_from><init_from>file://{out}/marker.png</init_from></image>'
+            "</library_images></COLLADA>")
+    (tree["pkg"] / "meshes" / "mixed.dae").write_text(text)
+    mesh = load_mesh("package://pkg/meshes/mixed.dae", make_roots([tree["root"]]))
+    assert "file:" not in mesh.data and "outside" not in mesh.data and "tail" not in mesh.data
+    import xml.etree.ElementTree as ET
+
+    for image in ET.fromstring(mesh.data).iter("image"):
+        (init,) = image.findall("init_from")
+        assert len(init) == 0 and init.text in mesh.resources
+    tex = "data:image/png;base64," + base64.b64encode(PNG).decode()
+    by_id = {im.get("id"): mesh.resources[im.find("init_from").text] for im in ET.fromstring(mesh.data).iter("image")}
+    assert by_id == {"a": dae.PLACEHOLDER_URI, "b": dae.PLACEHOLDER_URI, "c": tex, "d": tex}
+
+
+def test_dae_element_count_limit(tree):
+    (tree["pkg"] / "meshes" / "many.dae").write_text("<COLLADA>" + "<a/>" * 50 + "</COLLADA>")
+    roots = make_roots([tree["root"]])
+    with pytest.raises(MeshFormatError, match="max_dae_elements"):
+        load_mesh("package://pkg/meshes/many.dae", roots, limits=ExportLimits(max_dae_elements=20))
+    assert load_mesh("package://pkg/meshes/many.dae", roots, limits=ExportLimits(max_dae_elements=51)).format == "dae"
+
+
+def _expired_budget():
+    from urdfkin.viz.limits import Budget
+
+    budget = Budget(ExportLimits(max_seconds=1.0))
+    budget.start -= 10.0  # as if the export had already run 10 s
+    return budget
+
+
+def test_time_limit_is_checked_inside_one_mesh(tree):
+    """A single big mesh cannot run past max_seconds: the time is checked while it is read."""
+    from urdfkin.viz.limits import TIME_CHECK_EVERY, ExportTimeoutError
+
+    obj = b"v 0 0 0\nv 1 0 0\nv 0 1 0\n" + b"f 1 2 3\n" * (TIME_CHECK_EVERY + 10)
+    with pytest.raises(ExportTimeoutError, match="max_seconds"):
+        meshes.obj_triangles(obj, "big.obj", _expired_budget())
+    (tree["pkg"] / "meshes" / "big.obj").write_bytes(obj)
+    (tree["pkg"] / "meshes" / "big.dae").write_text("<COLLADA>" + "<a/>" * 10 + "</COLLADA>")
+    roots = make_roots([tree["root"]])
+    for name in ("big.obj", "big.dae"):
+        with pytest.raises(ExportTimeoutError, match="max_seconds"):
+            load_mesh(f"package://pkg/meshes/{name}", roots, budget=_expired_budget())
+
+
+def test_time_limit_is_checked_while_harmonising(tree):
+    import xml.etree.ElementTree as ET
+
+    from urdfkin.viz.limits import TIME_CHECK_EVERY, ExportTimeoutError
+
+    prim = '<triangles><input semantic="VERTEX" offset="0"/>{}<p>0 0 0</p></triangles>'
+    uv = '<input semantic="TEXCOORD" offset="0"/>'
+    root = ET.fromstring("<COLLADA>" + "".join(prim.format(uv if k % 2 else "")
+                                               for k in range(TIME_CHECK_EVERY + 10)) + "</COLLADA>")
+    with pytest.raises(ExportTimeoutError, match="max_seconds"):
+        dae.harmonise_inputs(root, "h.dae", _expired_budget())
+
+
+def test_limit_errors_say_where_the_option_lives():
+    from urdfkin.viz.limits import Budget
+
+    with pytest.raises(ExportTooLargeError, match="Python API"):
+        Budget(ExportLimits(max_total_bytes=1)).add_bytes(2, "x")

@@ -276,3 +276,29 @@ def test_render_html_escapes_the_title():
     scene = build_scene("pincher")
     page = render_html(scene, title="<script>alert(1)</script>")
     assert "<title>&lt;script&gt;alert(1)&lt;/script&gt;</title>" in page
+
+
+def test_atomic_write_keeps_the_mode_of_an_existing_page(tmp_path):
+    from urdfkin.viz.html_export import write_atomic
+
+    out = tmp_path / "page.html"
+    out.write_text("old")
+    os.chmod(out, 0o600)
+    write_atomic(out, ["new"])
+    assert out.read_text() == "new" and (out.stat().st_mode & 0o777) == 0o600
+
+
+def test_atomic_write_with_a_name_at_name_max(tmp_path):
+    from urdfkin.viz.html_export import write_atomic
+
+    name = "p" * (os.pathconf(tmp_path, "PC_NAME_MAX") - len(".html")) + ".html"
+    assert write_atomic(tmp_path / name, ["page"]) == 4
+    assert sorted(p.name for p in tmp_path.iterdir()) == [name]
+
+
+def test_export_to_a_directory_is_a_clear_error(tmp_path):
+    from urdfkin.errors import InvalidInputError
+
+    with pytest.raises(InvalidInputError, match="is a directory"):
+        export_html("pincher", tmp_path)
+    assert list(tmp_path.iterdir()) == []

@@ -179,3 +179,36 @@ def test_quaternions_of_animation_keys():
 def so3_unit(rng) -> np.ndarray:
     v = rng.normal(size=3)
     return v / np.linalg.norm(v)
+
+
+def _hostile_urdf(tmp_path, filenames) -> str:
+    """A two-link URDF in tmp_path whose base link draws the mesh ``filenames``."""
+    visuals = "".join(f'<visual><geometry><mesh filename="{f}"/></geometry></visual>' for f in filenames)
+    path = tmp_path / "hostile.urdf"
+    path.write_text(f"""<robot name="hostile">
+  <link name="base">{visuals}</link><link name="arm"/>
+  <joint name="j" type="revolute"><parent link="base"/><child link="arm"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>""")
+    return str(path)
+
+
+def test_nul_in_a_mesh_uri_is_skipped_with_its_name(tmp_path):
+    """A %00 in a file:// URI is a mesh error like any other (not a ValueError escaping "skip")."""
+    (tmp_path / "ok.obj").write_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    bad = f"file://{tmp_path}/ok%00.obj"
+    scene = build_scene(_hostile_urdf(tmp_path, [bad, "ok.obj"]), on_mesh_error="skip")
+    (warning,) = scene.warnings
+    assert repr(bad) in warning and "NUL" in warning
+    assert scene.embedded_bytes == 3 * 3 * 4  # the good mesh's one triangle is drawn
+
+
+def test_fan_blow_up_stops_the_scene(tmp_path):
+    from urdfkin.viz.limits import ExportLimits, ExportTooLargeError
+
+    (tmp_path / "fan.obj").write_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf " + b"1 2 " * 500 + b"3\n")
+    urdf = _hostile_urdf(tmp_path, ["fan.obj"])
+    for limits, what in ((ExportLimits(max_triangles=100), "max_triangles"),
+                         (ExportLimits(max_total_bytes=4000), "max_total_bytes")):
+        with pytest.raises(ExportTooLargeError, match=what):
+            build_scene(urdf, on_mesh_error="skip", limits=limits)

@@ -9,7 +9,10 @@ replaced by a 1×1 grey placeholder and reported in the warnings.  The page's Co
 blocks any other fetch, so the sanitised text is all the viewer can see.
 
 The XML is refused (MeshFormatError) if it holds a DOCTYPE or entity declarations, is not well
-formed, or nests deeper than :data:`MAX_DAE_NESTING`.  Mesh primitives with different inputs (some
+formed, nests deeper than :data:`MAX_DAE_NESTING` or holds more than ``ExportLimits.max_dae_elements``
+elements.  An image's URI is the whole text of its ``<init_from>`` (what the viewer reads), and the
+whole ``<init_from>`` (text and children) is replaced by the token; the time budget is checked while
+the XML is parsed and walked.  Mesh primitives with different inputs (some
 with texture coordinates, some without) are given the inputs they share (:func:`harmonise_inputs`):
 Meshcat's viewer merges them and would otherwise drop the whole mesh.  The output is re-serialised from the parsed
 tree (element namespaces dropped: the viewer's loader matches tag names), so what was checked is
@@ -32,6 +35,8 @@ from .limits import DEFAULT_LIMITS, Budget, ExportLimits
 from .meshes import MeshError, MeshFormatError, MeshRoots, make_roots, read_bounded, resolve
 
 MAX_DAE_NESTING = 200
+PARSE_CHUNK = 1 << 20
+"""Bytes fed to the XML parser between two checks of the element count and the time."""
 """Deepest element nesting accepted in a .dae (exporters nest ~15 deep)."""
 TOKEN_PREFIX = "urdfkin-texture-"
 PLACEHOLDER_GREY = 160
@@ -78,10 +83,34 @@ def _local(tag) -> str:
     return tag.rsplit("}", 1)[-1] if isinstance(tag, str) else ""
 
 
-def _strip_namespaces(root: ET.Element, filename: str) -> None:
+def _parse(data: bytes, filename: str, limits: ExportLimits, budget: Budget) -> ET.Element:
+    """The element tree of ``data``, parsed in chunks: MeshFormatError past ``max_dae_elements``
+    elements, the time checked as it goes."""
+    parser = ET.XMLPullParser(events=("start",))
+    root, elements = None, 0
+    try:
+        for at in range(0, len(data), PARSE_CHUNK):
+            parser.feed(data[at:at + PARSE_CHUNK])
+            for _, el in parser.read_events():
+                root = el if root is None else root
+                elements += 1
+            if elements > limits.max_dae_elements:
+                raise MeshFormatError(filename, f"more than max_dae_elements = {limits.max_dae_elements} "
+                                                "XML elements (an ExportLimits option of the Python API)")
+            budget.check_time(f"parsing the .dae {filename!r}")
+        parser.close()
+    except ET.ParseError as exc:
+        raise MeshFormatError(filename, f"not valid XML: {exc}") from None
+    if root is None:
+        raise MeshFormatError(filename, "not valid XML: no element found")
+    return root
+
+
+def _strip_namespaces(root: ET.Element, filename: str, budget: Budget) -> None:
     """Drop element namespaces in place and check the nesting depth (iteratively)."""
     todo = [(root, 1)]
     while todo:
+        budget.tick(f"reading the .dae {filename!r}")
         el, depth = todo.pop()
         if depth > MAX_DAE_NESTING:
             raise MeshFormatError(filename, f"elements nested more than {MAX_DAE_NESTING} deep")
@@ -89,13 +118,18 @@ def _strip_namespaces(root: ET.Element, filename: str) -> None:
         todo.extend((child, depth + 1) for child in el)
 
 
-def _uri_element(image: ET.Element) -> ET.Element | None:
-    """The element holding an image's URI: <init_from> (COLLADA 1.4) or <init_from><ref> (1.5)."""
-    init = image.find("init_from")
-    if init is None:
-        return None
-    ref = init.find("ref")
-    return ref if ref is not None else init
+def _image_uri(init: ET.Element) -> str:
+    """The URI an image's <init_from> gives the viewer: all its text (three.js reads ``textContent``),
+    so <init_from>uri</init_from> (COLLADA 1.4), <init_from><ref>uri</ref></init_from> (1.5) and any
+    mix of text and children read as one string."""
+    return "".join(init.itertext()).strip()
+
+
+def _set_token(init: ET.Element, token: str) -> None:
+    """Replace the whole content of ``init`` (text, children and their tails) by ``token``."""
+    for child in list(init):
+        init.remove(child)
+    init.text = token
 
 
 def _texture_uri(uri: str, filename: str, dae_dir: Path, roots: MeshRoots, limits: ExportLimits,
@@ -114,8 +148,9 @@ def _texture_uri(uri: str, filename: str, dae_dir: Path, roots: MeshRoots, limit
     mime = next((m for magic, m in IMAGE_TYPES.items() if data.startswith(magic)), None)
     if mime is None:
         raise TextureRefused(uri, "not a PNG or JPEG image")
-    budget.add_bytes(len(data), f"texture {uri!r} of {filename!r}")
-    return f"data:{mime};base64," + base64.b64encode(data).decode("ascii")
+    prefix = f"data:{mime};base64,"
+    budget.add_bytes(len(prefix) + 4 * ((len(data) + 2) // 3), f"texture {uri!r} of {filename!r}")
+    return prefix + base64.b64encode(data).decode("ascii")
 
 
 MESH_PRIMITIVES = ("triangles", "polylist", "polygons", "tristrips", "trifans")
@@ -147,12 +182,14 @@ def _drop_input(prim: ET.Element, inp: ET.Element, filename: str) -> None:
             i.set("offset", str(int(i.get("offset")) - 1))
 
 
-def harmonise_inputs(root: ET.Element, filename: str) -> list[str]:
+def harmonise_inputs(root: ET.Element, filename: str, budget: Budget | None = None) -> list[str]:
     """Give every mesh primitive the inputs they all share (e.g. drop TEXCOORD when only some have it).
 
     The viewer merges a mesh file's primitives into one geometry and fails on primitives with
     different attributes (the mesh then goes missing); returns a warning when inputs were dropped.
+    With a ``budget``, the time is checked as primitives are visited (ExportTimeoutError).
     """
+    budget = budget if budget is not None else Budget()
     prims = [el for el in root.iter() if el.tag in MESH_PRIMITIVES]
     keys = [frozenset(_input_key(i) for i in p.findall("input")) for p in prims]
     if len(set(keys)) <= 1:
@@ -161,6 +198,7 @@ def harmonise_inputs(root: ET.Element, filename: str) -> list[str]:
     if ("VERTEX", "") not in common:
         return []
     for prim in prims:
+        budget.tick(f"harmonising the primitives of {filename!r}")
         for inp in [i for i in prim.findall("input") if _input_key(i) not in common]:
             _drop_input(prim, inp, filename)
     kept = ", ".join(sorted(k[0] + k[1] for k in common))
@@ -181,36 +219,36 @@ def sanitize_dae(data: bytes, filename: str, path: Path, roots, *, limits: Expor
     budget = budget if budget is not None else Budget(limits)
     roots = roots if isinstance(roots, MeshRoots) else make_roots(roots)
     _check_safe_xml(data, filename)
-    try:
-        root = ET.fromstring(data)
-    except ET.ParseError as exc:
-        raise MeshFormatError(filename, f"not valid XML: {exc}") from None
-    _strip_namespaces(root, filename)
+    root = _parse(data, filename, limits, budget)
+    _strip_namespaces(root, filename, budget)
     if root.tag != "COLLADA":
         raise MeshFormatError(filename, f"root element <{root.tag}> is not <COLLADA>")
     resources: dict[str, str] = {}
-    warnings: list[str] = harmonise_inputs(root, filename)
-    for k, image in enumerate(root.iter("image")):
-        holder = _uri_element(image)
-        if holder is None:
+    warnings: list[str] = harmonise_inputs(root, filename, budget)
+    for k, image in enumerate(list(root.iter("image"))):
+        budget.check_time(f"embedding the textures of {filename!r}")
+        inits = image.findall("init_from")
+        if not inits:
             continue
+        for extra in inits[1:]:  # the viewer reads the first; the others are dropped, not left as URLs
+            image.remove(extra)
         token = f"{TOKEN_PREFIX}{k}"
         try:
-            resources[token] = _texture_uri(holder.text or "", filename, path.parent, roots, limits, budget)
+            resources[token] = _texture_uri(_image_uri(inits[0]), filename, path.parent, roots, limits, budget)
         except TextureRefused as err:
             resources[token] = PLACEHOLDER_URI
+            budget.add_bytes(len(PLACEHOLDER_URI), f"texture placeholder in {filename!r}")
             warnings.append(f"{filename}: texture {err.filename!r} left out: {err.problem}")
-        for child in list(holder):
-            holder.remove(child)
-        holder.text = token
+        _set_token(inits[0], token)
     text = ET.tostring(root, encoding="unicode")
+    budget.add_bytes(len(text.encode("utf-8")), f"mesh {filename!r}")
     _check_tokens(text, resources, filename)
     return text, resources, warnings
 
 
 def _check_tokens(text: str, resources: dict[str, str], filename: str) -> None:
-    """Post-condition: every image reference in the output is one of our tokens."""
+    """Post-condition: every image's <init_from> in the output holds one of our tokens and nothing else."""
     for image in ET.fromstring(text).iter("image"):
-        holder = _uri_element(image)
-        if holder is not None and (holder.text or "") not in resources:
-            raise MeshFormatError(filename, "internal error: an image reference survived sanitising")
+        for init in image.findall("init_from"):
+            if len(init) or _image_uri(init) not in resources:
+                raise MeshFormatError(filename, "internal error: an image reference survived sanitising")

@@ -131,12 +131,32 @@ def read_page_commands(page: str) -> list[dict]:
     return [umsgpack.unpackb(base64.b64decode(m)) for m in _COMMAND.findall(page)]
 
 
-def write_atomic(path, pieces) -> int:
-    """Write ``pieces`` (str, written as UTF-8, or bytes) to ``path`` atomically; returns the bytes written."""
-    path = Path(path)
+TEMP_PREFIX, TEMP_SUFFIX = ".urdfkin-", ".tmp"
+"""Name of the temporary file a page is written to before the rename (short: any target name fits)."""
+NEW_FILE_MODE = 0o666
+
+
+def _check_target(path: Path) -> None:
+    """InvalidInputError unless ``path`` can be a file written in an existing directory."""
+    if path.is_dir():
+        raise InvalidInputError(f"{path} is a directory: give the path of the .html file to write")
     if not path.parent.is_dir():
         raise InvalidInputError(f"{path}: the directory {path.parent} does not exist")
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+
+
+def write_atomic(path, pieces) -> int:
+    """Write ``pieces`` (str, written as UTF-8, or bytes) to ``path`` atomically; returns the bytes written.
+
+    An existing file keeps its permission bits; a new one gets 0o666 less the umask."""
+    path = Path(path)
+    _check_target(path)
+    try:
+        mode = path.stat().st_mode & 0o7777
+    except FileNotFoundError:
+        umask = os.umask(0)
+        os.umask(umask)
+        mode = NEW_FILE_MODE & ~umask
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=TEMP_PREFIX, suffix=TEMP_SUFFIX)
     written = 0
     try:
         with os.fdopen(fd, "wb") as f:
@@ -146,9 +166,7 @@ def write_atomic(path, pieces) -> int:
                 written += len(data)
             f.flush()
             os.fsync(f.fileno())
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
+        os.chmod(tmp, mode)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
@@ -230,6 +248,7 @@ def export_html(robot_or_chain, out_path, tip=None, q=None, trajectory=None, pac
     """
     start = time.monotonic()
     out_path = Path(out_path)
+    _check_target(out_path)
     if trajectory is not None and isinstance(trajectory, (str, os.PathLike)):
         trajectory = load_trajectory(trajectory)
     if deg and (q is not None or trajectory is not None):

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 from urdfkin.errors import UrdfkinError
 
 MiB = 1024 * 1024
+TIME_CHECK_EVERY = 4096
+"""Units of work (lines, elements) between two time checks in :meth:`Budget.tick`."""
 
 
 @dataclass(frozen=True)
@@ -24,7 +26,11 @@ class ExportLimits:
     Attributes:
         max_mesh_bytes: largest mesh file read (bytes); a bigger one is refused (MeshTooLargeError).
         max_texture_bytes: largest texture image embedded from a ``.dae`` (bytes); bigger ones are left out.
-        max_total_bytes: most mesh and texture bytes embedded in one page (ExportTooLargeError).
+        max_total_bytes: most bytes embedded in one page (ExportTooLargeError): what is embedded, i.e.
+            triangle data of STL/OBJ meshes, sanitised ``.dae`` text and base64 texture URIs.
+        max_triangles: most triangles of one STL or OBJ mesh, counted before they are built
+            (ExportTooLargeError).
+        max_dae_elements: most XML elements in one ``.dae`` (MeshFormatError).
         max_visuals: most ``<visual>`` elements drawn (ExportTooLargeError).
         max_frames: most configurations in a trajectory (ExportTooLargeError).
         max_animation_keys: most keyframes (moving nodes × frames) in an animation (ExportTooLargeError).
@@ -35,6 +41,8 @@ class ExportLimits:
     max_mesh_bytes: int = 32 * MiB
     max_texture_bytes: int = 8 * MiB
     max_total_bytes: int = 160 * MiB
+    max_triangles: int = 4_000_000
+    max_dae_elements: int = 2_000_000
     max_visuals: int = 5000
     max_frames: int = 5000
     max_animation_keys: int = 400_000
@@ -54,7 +62,7 @@ class ExportLimitError(UrdfkinError):
     def __init__(self, limit: str, value, maximum, what: str):
         self.limit, self.value, self.maximum = limit, value, maximum
         super().__init__(f"{what}: {value} exceeds the limit {limit} = {maximum} "
-                         f"(raise it with ExportLimits({limit}=...))")
+                         f"(raise it with the Python API option ExportLimits({limit}=...))")
 
 
 class ExportTooLargeError(ExportLimitError):
@@ -72,6 +80,7 @@ class Budget:
         self.limits = limits
         self.start = time.monotonic()
         self.embedded_bytes = 0
+        self._ticks = 0
 
     def check_time(self, doing: str) -> None:
         """Raise ExportTimeoutError if the export has run longer than ``max_seconds``."""
@@ -86,6 +95,14 @@ class Budget:
         if self.embedded_bytes > self.limits.max_total_bytes:
             raise ExportTooLargeError("max_total_bytes", self.embedded_bytes, self.limits.max_total_bytes,
                                       f"embedding {what}")
+
+    def tick(self, doing: str, count: int = 1) -> None:
+        """Count ``count`` units of work and check the time every :data:`TIME_CHECK_EVERY` units
+        (for loops over lines or elements that are too cheap to time one by one)."""
+        self._ticks += count
+        if self._ticks >= TIME_CHECK_EVERY:
+            self._ticks = 0
+            self.check_time(doing)
 
     def check_count(self, limit: str, value: int, what: str) -> None:
         """ExportTooLargeError if ``value`` exceeds the limit field ``limit``."""

@@ -23,6 +23,8 @@ never read), both parsed here into triangles, and ``.dae``
 
 from __future__ import annotations
 
+import array
+import io
 import os
 import re
 import urllib.parse
@@ -98,6 +100,17 @@ class MeshRoots:
 
 def _canonical(path) -> Path:
     return Path(os.path.realpath(os.path.expanduser(os.fspath(path))))
+
+
+def _canonical_mesh(filename: str, path) -> Path:
+    """:func:`_canonical` of the path a mesh reference names; MeshUriError (naming ``filename``) when
+    the path cannot be canonicalised (a NUL character, an over-long name ...)."""
+    if "\x00" in os.fspath(path):
+        raise MeshUriError(filename, "NUL character in the path")
+    try:
+        return _canonical(path)
+    except (ValueError, OSError) as exc:
+        raise MeshUriError(filename, f"the path cannot be resolved: {exc}") from None
 
 
 def _inside(path: Path, root: Path) -> bool:
@@ -183,18 +196,24 @@ def resolve(filename: str, roots, *, base_dir=None) -> Path:
             if roots.base_dir is None:
                 raise MeshUriError(filename, "relative mesh path, but there is no URDF directory to start from")
             candidate = roots.base_dir / candidate
-    return _checked(filename, _canonical(candidate), roots)
+    return _checked(filename, _canonical_mesh(filename, candidate), roots)
 
 
 def _file_uri_path(filename: str, scheme: str) -> Path:
     if scheme != FILE_SCHEME:
         raise MeshUriError(filename, f"{scheme}:// is not supported (only package://, file:// and paths); "
                                      "nothing is fetched from the network")
-    parts = urllib.parse.urlsplit(filename)
+    try:
+        parts = urllib.parse.urlsplit(filename)
+    except ValueError as exc:
+        raise MeshUriError(filename, f"malformed URI: {exc}") from None
     if parts.netloc.lower() not in LOCAL_HOSTS:
         raise MeshUriError(filename, f"file:// with host {parts.netloc!r}: only local files "
                                      "(file:///absolute/path) are read")
-    path = Path(urllib.parse.unquote(parts.path))
+    decoded = urllib.parse.unquote(parts.path)
+    if "\x00" in decoded:
+        raise MeshUriError(filename, "NUL character in the path")
+    path = Path(decoded)
     if not path.is_absolute():
         raise MeshUriError(filename, "a file:// URI needs an absolute path")
     return path
@@ -217,8 +236,8 @@ def _resolve_package(filename: str, roots: MeshRoots) -> Path:
                                           "add its parent directory with --package-dir / package_dirs")
     missing = None
     for pkg_dir in candidates:
-        real_pkg = _canonical(pkg_dir)
-        target = _canonical(pkg_dir / rest)
+        real_pkg = _canonical_mesh(filename, pkg_dir)
+        target = _canonical_mesh(filename, pkg_dir / rest)
         if not _inside(target, real_pkg):
             raise MeshOutsideRootsError(filename, f"escapes its package directory {real_pkg}")
         try:
@@ -259,7 +278,10 @@ class MeshFile:
 
 def mesh_format(filename: str) -> str:
     """The format of a mesh from its suffix; MeshFormatError for anything but .stl, .obj, .dae."""
-    suffix = Path(urllib.parse.urlsplit(filename).path if "://" in filename else filename).suffix.lower()
+    try:
+        suffix = Path(urllib.parse.urlsplit(filename).path if "://" in filename else filename).suffix.lower()
+    except ValueError as exc:
+        raise MeshUriError(filename, f"malformed URI: {exc}") from None
     if suffix not in MESH_FORMATS:
         raise MeshFormatError(filename, f"unsupported mesh format {suffix or '(no suffix)'!r} "
                                         f"(supported: {', '.join(MESH_FORMATS)})")
@@ -282,69 +304,124 @@ def read_bounded(path: Path, limit: int, filename: str, error=MeshTooLargeError)
 
 
 STL_HEADER, STL_RECORD = 84, 50
+TRIANGLE_BYTES = 3 * 3 * 4
+LONG_LINE = 1 << 16
+"""OBJ face lines longer than this (bytes) have their indices counted before they are split."""
+"""Embedded bytes per triangle: three float32 vertex positions."""
 _STL_VERTEX = re.compile(rb"vertex\s+(\S+)\s+(\S+)\s+(\S+)")
 
 
-def stl_triangles(data: bytes, filename: str) -> np.ndarray:
+def _charge_triangles(count: int, filename: str, budget: Budget | None) -> None:
+    """Check ``count`` triangles against ``max_triangles`` and charge their bytes to the page's budget,
+    before they are built."""
+    if budget is None:
+        return
+    budget.check_count("max_triangles", count, f"mesh {filename!r}")
+    budget.add_bytes(count * TRIANGLE_BYTES, f"mesh {filename!r}")
+
+
+def stl_triangles(data: bytes, filename: str, budget: Budget | None = None) -> np.ndarray:
     """The triangles of a binary or ASCII STL as float32 vertex positions (3 N, 3), meters.
 
     The file's facet normals are ignored (exporters often leave them zero, which renders black); the
-    viewer computes flat normals from the triangles.  MeshFormatError for anything else.
+    viewer computes flat normals from the triangles.  MeshFormatError for anything else.  With a
+    ``budget``, N is checked against ``max_triangles`` and its bytes charged (ExportTooLargeError).
     """
     if len(data) >= STL_HEADER:
         count = int(np.frombuffer(data, "<u4", 1, 80)[0])
         if STL_HEADER + STL_RECORD * count == len(data):
+            _charge_triangles(count, filename, budget)
             record = np.dtype([("normal", "<f4", 3), ("v", "<f4", (3, 3)), ("attr", "<u2")])
             v = np.frombuffer(data, record, count, STL_HEADER)["v"].reshape(-1, 3)
             return _finite_triangles(v, filename)
     if data.lstrip()[:5].lower() == b"solid":
+        found = _STL_VERTEX.findall(data)
+        if len(found) % 3:
+            raise MeshFormatError(filename, f"ASCII STL with {len(found)} vertices, not a multiple of 3")
+        _charge_triangles(len(found) // 3, filename, budget)
         try:
-            v = np.array(_STL_VERTEX.findall(data), dtype=np.float32).reshape(-1, 3)
+            v = np.array(found, dtype=np.float32).reshape(-1, 3)
         except ValueError:
             raise MeshFormatError(filename, "ASCII STL with a vertex that is not three numbers") from None
-        if len(v) % 3:
-            raise MeshFormatError(filename, f"ASCII STL with {len(v)} vertices, not a multiple of 3")
         return _finite_triangles(v, filename)
     raise MeshFormatError(filename, "neither a binary STL (size 84 + 50 n) nor an ASCII STL ('solid ...')")
 
 
-def obj_triangles(data: bytes, filename: str) -> np.ndarray:
+def obj_triangles(data: bytes, filename: str, budget: Budget | None = None) -> np.ndarray:
     """The faces of a Wavefront OBJ, fan-triangulated, as float32 vertex positions (3 N, 3).
 
     Only ``v`` and ``f`` lines are read (indices 1-based or negative; ``v/vt/vn`` forms take the
     first); normals, texture coordinates, groups and ``mtllib`` (hence its textures) are ignored: the
     viewer computes flat normals, and one colour comes from the URDF.  MeshFormatError for bad data.
+    With a ``budget``, the time is checked as lines are read, and the triangle count (a face of k
+    indices makes k - 2) is checked against ``max_triangles`` as faces are read, and its bytes
+    charged, before any triangle is built (ExportTooLargeError, ExportTimeoutError).
     """
-    verts, faces = [], []
+    limit = budget.limits.max_triangles if budget is not None else None
+    verts, flat, lengths, triangles = array.array("d"), array.array("q"), array.array("q"), 0
     try:
-        for line in data.split(b"\n"):
-            tokens = line.split()
-            if not tokens:
+        for line in io.BytesIO(data):
+            if budget is not None:
+                budget.tick(f"reading the OBJ mesh {filename!r}")
+            head = line.split(None, 1)
+            if not head:
                 continue
-            if tokens[0] == b"v":
-                verts.append([float(t) for t in tokens[1:4]])
-            elif tokens[0] == b"f":
-                faces.append([int(t.split(b"/")[0]) for t in tokens[1:]])
+            if head[0] == b"v":
+                tokens = line.split(None, 4)  # the three coordinates, without splitting a huge line
+                if len(tokens) < 4:
+                    raise MeshFormatError(filename, "OBJ with a vertex of fewer than three coordinates")
+                verts.extend(float(t) for t in tokens[1:4])
+            elif head[0] == b"f":
+                if limit is not None and len(line) > LONG_LINE:  # count before splitting a huge face
+                    budget.check_count("max_triangles", triangles + _token_count(line) - 3, f"mesh {filename!r}")
+                face = [int(t.split(b"/")[0]) for t in line.split()[1:]]
+                if len(face) < 3:
+                    raise MeshFormatError(filename, f"OBJ face {face} has fewer than three vertices")
+                triangles += len(face) - 2
+                if limit is not None and triangles > limit:
+                    budget.check_count("max_triangles", triangles, f"mesh {filename!r}")
+                flat.extend(face)
+                lengths.append(len(face))
     except ValueError:
         raise MeshFormatError(filename, "OBJ with a 'v' or 'f' line that is not numbers") from None
-    V = np.array(verts, dtype=float).reshape(-1, 3) if verts and all(len(v) == 3 for v in verts) else None
-    if V is None and verts:
-        raise MeshFormatError(filename, "OBJ with a vertex of fewer than three coordinates")
-    count = 0 if V is None else len(V)
-    tri = []
-    for face in faces:
-        idx = [i - 1 if i > 0 else count + i for i in face]
-        if len(idx) < 3 or min(idx) < 0 or max(idx) >= count:
-            raise MeshFormatError(filename, f"OBJ face {face[:6]} refers to a missing vertex (there are {count})")
-        tri.extend((idx[0], idx[k], idx[k + 1]) for k in range(1, len(idx) - 1))
-    if not tri:
+    V = np.frombuffer(verts, dtype=np.float64).reshape(-1, 3)
+    count = len(V)
+    F = np.array(flat, dtype=np.int64)
+    F = np.where(F > 0, F - 1, count + F)  # 1-based, or negative from the end; 0 is invalid
+    L = np.array(lengths, dtype=np.int64)
+    bad = (F < 0) | (F >= count)
+    if bad.any():
+        starts = np.cumsum(L) - L
+        k = int(np.searchsorted(starts, int(np.argmax(bad)), side="right")) - 1
+        face = list(flat[starts[k]:starts[k] + min(int(L[k]), 6)])
+        raise MeshFormatError(filename, f"OBJ face {face} refers to a missing vertex (there are {count})")
+    if triangles == 0:
         return np.zeros((0, 3), dtype=np.float32)
-    return _finite_triangles(V[np.array(tri).ravel()], filename)
+    _charge_triangles(triangles, filename, budget)
+    return _finite_triangles(V[_fan_indices(F, L).ravel()], filename)
+
+
+def _token_count(line: bytes) -> int:
+    """The number of whitespace-separated tokens of ``line``, without splitting it (vectorised)."""
+    b = np.frombuffer(line, dtype=np.uint8)
+    space = np.isin(b, np.frombuffer(b" \t\r\n\v\f", dtype=np.uint8))
+    return int(np.count_nonzero(~space[1:] & space[:-1])) + int(b.size > 0 and not space[0])
+
+
+def _fan_indices(F: np.ndarray, L: np.ndarray) -> np.ndarray:
+    """Fan triangulation (T, 3) of faces given as concatenated vertex indices ``F`` and face lengths
+    ``L`` (each >= 3): face (a, b, c, d ...) gives (a, b, c), (a, c, d) ..."""
+    per_face = L - 2
+    starts = np.cumsum(L) - L
+    face = np.repeat(np.arange(len(L)), per_face)
+    k = np.arange(int(per_face.sum())) - np.repeat(np.cumsum(per_face) - per_face, per_face) + 1
+    first = starts[face]
+    return np.stack([F[first], F[first + k], F[first + k + 1]], axis=1)
 
 
 def _finite_triangles(v: np.ndarray, filename: str) -> np.ndarray:
     if not np.all(np.isfinite(v)):
-        raise MeshFormatError(filename, "STL vertex coordinates are NaN or infinite")
+        raise MeshFormatError(filename, "vertex coordinates are NaN or infinite")
     return np.ascontiguousarray(v, dtype=np.float32)
 
 
@@ -352,18 +429,19 @@ def load_mesh(filename: str, roots, *, limits: ExportLimits = DEFAULT_LIMITS,
               budget: Budget | None = None) -> MeshFile:
     """Resolve (:func:`resolve`), size-check and read the mesh ``filename`` for embedding.
 
-    Raises the MeshError subclasses, and ExportTooLargeError when the page's byte budget is spent.
+    The page's byte budget is charged with what is embedded (triangle bytes, sanitised .dae text and
+    its texture data: URIs), not with the file's size.  Raises the MeshError subclasses, and the
+    ExportLimitError subclasses when a limit (bytes, triangles, time) is hit.
     """
     budget = budget if budget is not None else Budget(limits)
     fmt = mesh_format(filename)
     roots = _as_roots(roots, None)
     path = resolve(filename, roots)
     data = read_bounded(path, limits.max_mesh_bytes, filename)
-    budget.add_bytes(len(data), f"mesh {filename!r}")
     if fmt == "stl":
-        return MeshFile(path, fmt, stl_triangles(data, filename).tobytes())
+        return MeshFile(path, fmt, stl_triangles(data, filename, budget).tobytes())
     if fmt == "obj":
-        return MeshFile(path, fmt, obj_triangles(data, filename).tobytes())
+        return MeshFile(path, fmt, obj_triangles(data, filename, budget).tobytes())
     from .dae import sanitize_dae
 
     text, resources, warnings = sanitize_dae(data, filename, path, roots, limits=limits, budget=budget)
