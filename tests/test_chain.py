@@ -214,3 +214,9 @@ def test_complex_q_and_bad_sample_counts_are_refused():
     for bad in (2.5, -1, True):
         with pytest.raises(InvalidInputError, match="count"):
             chain.sample(bad)
+
+
+def test_degrees_convert_revolute_joints_only():
+    chain = Chain([[0, 0, 1, 0, 0, 0], [0, 0, 0, 0, 0, 1]], np.eye(4))
+    np.testing.assert_allclose(chain.from_degrees([180.0, 0.5]), [np.pi, 0.5])
+    np.testing.assert_allclose(chain.to_degrees(chain.from_degrees([[30.0, 0.2]] * 3)), [[30.0, 0.2]] * 3)

@@ -442,6 +442,19 @@ class Chain:
         object.__setattr__(self, name, value)
 
     # ------------------------------------------------------------------ configurations
+    def from_degrees(self, values) -> np.ndarray:
+        """Joint values (..., n) with the revolute ones converted from degrees to radians (prismatic
+        ones stay meters), as the CLI's ``--deg`` reads them."""
+        return np.where(self._revolute, np.radians(values), values)
+
+    def to_degrees(self, values) -> np.ndarray:
+        """The inverse of :meth:`from_degrees`: revolute joint values (..., n) in degrees."""
+        return np.where(self._revolute, np.degrees(values), values)
+
+    @property
+    def _revolute(self) -> np.ndarray:
+        return np.array([t == "R" for t in self.joint_types], dtype=bool)
+
     def within_limits(self, q, tol: float = 0.0) -> np.ndarray:
         """Whether each configuration (..., n) lies within [lower − tol, upper + tol]; shape (...)."""
         q = self.check_q(q)

@@ -175,15 +175,9 @@ def _joint_values(chain, values, deg: bool) -> np.ndarray:
     if not np.all(np.isfinite(q)):
         raise UsageError("q: joint values must be finite")
     if deg:
-        q = _revolute_degrees_to_radians(chain, q)
+        q = chain.from_degrees(q)
     _note_outside_limits(chain, q)
     return q
-
-
-def _revolute_degrees_to_radians(chain, values) -> np.ndarray:
-    """Joint values (..., n) with the revolute ones converted from degrees (prismatic ones stay meters)."""
-    revolute = np.array([t == "R" for t in chain.joint_types])
-    return np.where(revolute, np.radians(values), values)
 
 
 def _note_outside_limits(chain, q) -> None:
@@ -273,7 +267,7 @@ def cmd_export_html(args) -> int:
             if trajectory.ndim != 2:
                 raise UsageError(f"--trajectory {args.trajectory}: expected one configuration per row")
             if args.deg:
-                trajectory = _revolute_degrees_to_radians(chain, trajectory)
+                trajectory = chain.from_degrees(trajectory)
     result = export_html(args.robot, args.out, tip=args.tip, base=args.base, q=q, trajectory=trajectory,
                          package_dirs=tuple(args.package_dir), link_frames=args.link_frames)
     for warning in result.warnings:

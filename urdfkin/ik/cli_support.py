@@ -61,19 +61,21 @@ def cli_solve(chain, *, pose=None, position=None, planar=None, q0=None, method: 
         target = _numbers(values, 3, f"--{kind}")
         if kind == "planar" and degrees:
             target[2] = np.radians(target[2])
-    revolute = np.array([t == "R" for t in chain.joint_types])
-    scale = np.where(revolute, np.pi / 180.0, 1.0) if degrees else np.ones(chain.n)
-    q0_rad = None if q0 is None else _numbers(q0, chain.n, "--q0") * scale
+    def to_unit(q):  # radians → the user's unit
+        return chain.to_degrees(q) if degrees else np.asarray(q)
+
+    q0_rad = None if q0 is None else _numbers(q0, chain.n, "--q0")
+    if q0_rad is not None and degrees:
+        q0_rad = chain.from_degrees(q0_rad)
     if method is None:
         method = "closed_form" if _has_closed_form(chain, kind) else "lm"
     extra = {} if method == "closed_form" else {"seed": seed, "backend": backend}
     r = solve(chain, target, kind=kind, method=method, q0=q0_rad, **extra)
     payload = r.to_dict()
-    out_scale = 1.0 / scale
-    payload["q"] = [float(v) for v in np.asarray(r.q) * out_scale]
+    payload["q"] = [float(v) for v in to_unit(r.q)]
     if all_solutions:
         sols = r.solutions if r.solutions is not None else (np.asarray(r.q)[None] if r.success else np.zeros((0, chain.n)))
-        payload["solutions"] = [[float(v) for v in s * out_scale] for s in sols]
+        payload["solutions"] = [[float(v) for v in to_unit(s)] for s in sols]
     else:
         payload["solutions"] = None
     if degrees and payload["rotation_error"] is not None:

@@ -220,12 +220,6 @@ def _header_rows(path: Path) -> int:
     return 0
 
 
-def _revolute_to_radians(chain, values) -> np.ndarray:
-    a = chain.check_q(values)
-    revolute = np.array([t == "R" for t in chain.joint_types])
-    return np.where(revolute, np.radians(a), a)
-
-
 def export_html(robot_or_chain, out_path, tip=None, q=None, trajectory=None, package_dirs=(), *,
                 base=None, locked=None, deg: bool = False, link_frames: bool = False,
                 fps: float = DEFAULT_FPS, on_mesh_error: str = "raise",
@@ -257,8 +251,8 @@ def export_html(robot_or_chain, out_path, tip=None, q=None, trajectory=None, pac
 
         chain = robot_or_chain if isinstance(robot_or_chain, Chain) else load(
             robot_or_chain, tip, base=base, locked=locked)
-        q = None if q is None else _revolute_to_radians(chain, q)
-        trajectory = None if trajectory is None else _revolute_to_radians(chain, trajectory)
+        q = None if q is None else chain.from_degrees(chain.check_q(q))
+        trajectory = None if trajectory is None else chain.from_degrees(chain.check_q(trajectory))
     scene = build_scene(robot_or_chain, tip=tip, base=base, locked=locked, q=q, trajectory=trajectory,
                         package_dirs=package_dirs, link_frames=link_frames, fps=fps,
                         on_mesh_error=on_mesh_error, limits=limits)
