@@ -12,7 +12,7 @@ import sys
 
 import numpy as np
 
-from . import __version__, cli_format
+from . import __version__, cli_format, defaults
 from .errors import UrdfkinError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
@@ -67,7 +67,8 @@ def _positive_float(text: str) -> float:
 
 def _add_robot(p, optional=False):
     if optional:
-        p.add_argument("robot", nargs="?", default="pincher", help="tutorial arm, example-robot-data name or URDF path (default: pincher)")
+        p.add_argument("robot", nargs="?", default=defaults.ANALYSIS_ROBOT,
+                       help=f"tutorial arm, example-robot-data name or URDF path (default: {defaults.ANALYSIS_ROBOT})")
     else:
         p.add_argument("robot", help="tutorial arm name (pincher, planar_3r, …), example-robot-data name (ur5, panda, …) or a URDF path")
     p.add_argument("--tip", help="tip frame (default: the robot's only leaf, or 'tool' for the tutorial arms)")
@@ -103,15 +104,18 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("validate", help="compare FK and Jacobians with Pinocchio and yourdfpy")
     _add_robot(p)
-    p.add_argument("--samples", type=_positive_int, default=100, help="random configurations within the limits (default 100)")
+    p.add_argument("--samples", type=_positive_int, default=defaults.VALIDATION_SAMPLES,
+                   help=f"random configurations within the limits (default {defaults.VALIDATION_SAMPLES})")
     p.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
-    p.add_argument("--tol", type=_positive_float, default=1e-10, help="largest accepted absolute error (default 1e-10)")
+    p.add_argument("--tol", type=_positive_float, default=defaults.VALIDATION_TOL,
+                   help=f"largest accepted absolute error (default {defaults.VALIDATION_TOL:g})")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
 
     p = sub.add_parser("analyze", help="write a report of a robot: Markdown, JSON and a Meshcat page (the main job)")
     _add_robot(p, optional=True)
-    p.add_argument("--out", default="urdfkin-report", help="output directory (default: ./urdfkin-report/)")
-    p.add_argument("--samples", type=_positive_int, default=1000, help="configurations sampled for manipulability and workspace (default 1000)")
+    p.add_argument("--out", default=defaults.ANALYSIS_OUT_DIR, help=f"output directory (default: ./{defaults.ANALYSIS_OUT_DIR}/)")
+    p.add_argument("--samples", type=_positive_int, default=defaults.ANALYSIS_SAMPLES,
+                   help=f"configurations sampled for manipulability and workspace (default {defaults.ANALYSIS_SAMPLES})")
     p.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
 
     p = sub.add_parser("ik", help="inverse kinematics")

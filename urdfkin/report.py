@@ -22,14 +22,14 @@ from pathlib import Path
 
 import numpy as np
 
-from . import screws
+from . import defaults, screws
 from .loading import load_robot
 from .validation import DEFAULT_SAMPLES as DEFAULT_VALIDATION_SAMPLES
 from .validation import DEFAULT_TOL, jsonable, validate
 
-DEFAULT_OUT_DIR = "urdfkin-report"
-DEFAULT_ROBOT = "pincher"
-DEFAULT_ANALYSIS_SAMPLES = 1000
+DEFAULT_OUT_DIR = defaults.ANALYSIS_OUT_DIR
+DEFAULT_ROBOT = defaults.ANALYSIS_ROBOT
+DEFAULT_ANALYSIS_SAMPLES = defaults.ANALYSIS_SAMPLES
 PROGRESS_EVERY = 250
 """Configurations between two progress messages while sampling."""
 SINGULAR_RTOL = 1e-12

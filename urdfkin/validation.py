@@ -28,15 +28,15 @@ from numbers import Integral, Real
 import numpy as np
 import pinocchio as pin
 
-from . import se3
+from . import defaults, se3
 from .chain import Chain
 from .errors import InvalidInputError
 from .loading import LoadedRobot, UrdfChain, load_robot, open_robot
 from .screws import pin_jacobian_to_ours
 from .yourdfpy_check import YourdfpyCheck, yourdfpy_check
 
-DEFAULT_TOL = 1e-10
-DEFAULT_SAMPLES = 100
+DEFAULT_TOL = defaults.VALIDATION_TOL
+DEFAULT_SAMPLES = defaults.VALIDATION_SAMPLES
 
 
 def worst_error(*errors) -> float:

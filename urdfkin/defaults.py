@@ -1,0 +1,13 @@
+"""Defaults shared by the Python API and the ``urdfkin`` command (no imports: the CLI reads them
+before it loads Pinocchio)."""
+
+VALIDATION_TOL = 1e-10
+"""Largest absolute FK / Jacobian error that validation accepts."""
+VALIDATION_SAMPLES = 100
+"""Random configurations within the limits that validation compares."""
+ANALYSIS_ROBOT = "pincher"
+"""The robot ``urdfkin analyze`` reports on when none is named."""
+ANALYSIS_OUT_DIR = "urdfkin-report"
+"""Where ``urdfkin analyze`` writes its report."""
+ANALYSIS_SAMPLES = 1000
+"""Configurations sampled for manipulability and the workspace."""
