@@ -424,15 +424,13 @@ class Chain:
                     bad = run(coef, Qc, oc, np.empty((0, self.m, 4, 4)))
                 else:
                     bad = run(coef, Qc, _NO_POSES, oc)
-            unused = self._unused_variables  # the kernels never read these, so check them here
-            if bad or (unused.size and not np.all(np.isfinite(Qc[:, unused]))):
+            if bad:
                 self.check_q(Qc)  # raises with the reference path's message
                 raise InvalidInputError("q: a joint angle multiplier · q + offset is not finite")
 
     def _kernel_coef(self) -> np.ndarray:
         """The chain's constants packed for urdfkin.kernels_batch, made on first use (see __setattr__)."""
         if self._coef is None:
-            self._unused_variables = np.setdiff1d(np.arange(self.n), self.coupling.variable_index)
             self._coef = _load_kernels(required=True).pack(self)
         return self._coef
 
