@@ -11,7 +11,7 @@ Run:  /work/venv/bin/python examples/pincher.py
 import numpy as np
 
 import urdfkin
-from urdfkin import se3
+from urdfkin.lie import se3
 from urdfkin.links import LinkChain
 
 FIGURE_10_2_DEG = (-45.0, -45.0, -45.0, 0.0)

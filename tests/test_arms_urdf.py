@@ -1,4 +1,4 @@
-"""The tutorial's arms as URDF files (urdf/*.urdf) and robot-name resolution (urdfkin.robots).
+"""The tutorial's arms as URDF files (urdf/*.urdf) and robot-name resolution (urdfkin.model.robots).
 
 Expected values come from the tutorial and errata.md (Sections 5, 6, 8.1, 9, 10.5) or from closed
 forms written out here; the poses are computed by Pinocchio inside the tests, never by urdfkin.
@@ -20,7 +20,7 @@ import pytest
 import yourdfpy
 
 from urdfkin.errors import InvalidInputError, UnknownRobotError, UrdfReadError
-from urdfkin.robots import (
+from urdfkin.model.robots import (
     TUTORIAL_ARMS,
     RobotSource,
     example_robot_names,
@@ -28,7 +28,7 @@ from urdfkin.robots import (
     resolve_robot,
     tutorial_urdf_path,
 )
-from urdfkin.screws import pin_to_twist
+from urdfkin.lie.screws import pin_to_twist
 
 ATOL = 1e-9
 TOOL = "tool"
@@ -341,7 +341,7 @@ def test_empty_or_non_path_reference_is_invalid_input(ref):
 
 def test_import_is_light():
     code = (
-        "import sys, urdfkin; before = set(sys.modules); import urdfkin.robots; "
+        "import sys, urdfkin; before = set(sys.modules); import urdfkin.model.robots; "
         "new = set(sys.modules) - before; "
         "heavy = sorted(m for m in new if m.split('.')[0] in ('pinocchio', 'example_robot_data', 'numpy')); "
         "assert not heavy, heavy"

@@ -4,10 +4,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from urdfkin import se3
+from urdfkin.lie import se3
 from urdfkin.chain import Chain, Coupling
 from urdfkin.errors import InvalidInputError
-from urdfkin.screws import pin_jacobian_to_ours
+from urdfkin.lie.screws import pin_jacobian_to_ours
 
 FD_STEP = 1e-6
 

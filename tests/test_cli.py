@@ -7,8 +7,8 @@ import pinocchio as pin
 import pytest
 
 from urdfkin.cli import main
-from urdfkin.robots import tutorial_urdf_path
-from urdfkin.screws import pin_jacobian_to_ours
+from urdfkin.model.robots import tutorial_urdf_path
+from urdfkin.lie.screws import pin_jacobian_to_ours
 
 
 def run(capsys, *argv):

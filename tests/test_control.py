@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import urdfkin
-from urdfkin import control, so3
+from urdfkin import control
+from urdfkin.lie import so3
 from urdfkin.errors import InvalidInputError
 
 from test_ik_robots import robot
@@ -110,7 +111,7 @@ def test_joint_path_and_bad_arguments(arm3):
 def test_joint_control_turns_continuous_joints_the_short_way():
     """A continuous joint from 3.0 to −3.0 rad is 2π − 6 ≈ 0.28 rad away through ±π: every step moves it
     a fraction K_p of the wrapped error, so it never passes through 0 (the 6 rad long way)."""
-    from urdfkin import screws, se3
+    from urdfkin.lie import screws, se3
     from urdfkin.chain import Chain
 
     S = np.array([screws.revolute_twist([0, 0, 1], [0, 0, 0]), screws.revolute_twist([0, 0, 1], [1, 0, 0])])

@@ -8,7 +8,7 @@ import pinocchio as pin
 import pytest
 
 import urdfkin
-from urdfkin import convert, intake
+from urdfkin.model import convert, intake
 from urdfkin.errors import (
     AmbiguousTipError,
     ChainError,
@@ -17,8 +17,8 @@ from urdfkin.errors import (
     UnknownFrameError,
     UnsupportedJointError,
 )
-from urdfkin.loading import UrdfChain, load_robot, open_robot
-from urdfkin.screws import pin_jacobian_to_ours
+from urdfkin.model.loading import UrdfChain, load_robot, open_robot
+from urdfkin.lie.screws import pin_jacobian_to_ours
 
 CASES = Path(__file__).parent / "urdf_cases"
 AXES, MIMIC = CASES / "axes.urdf", CASES / "mimic.urdf"

@@ -8,8 +8,8 @@ import pytest
 
 import urdfkin
 from urdfkin.errors import ChainError
-from urdfkin.intake import ONE_DOF_TYPES, read_urdf
-from urdfkin.validation import validate
+from urdfkin.model.intake import ONE_DOF_TYPES, read_urdf
+from urdfkin.model.validation import validate
 
 CORPUS = Path(__file__).parent / "bad_urdf"
 ACCEPTED = sorted(CORPUS.glob("ok_*.urdf"))

@@ -11,7 +11,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from urdfkin import screws, se3
+from urdfkin.lie import screws, se3
 from urdfkin.dh import dh_link_chain, dh_link_transform, from_dh
 from urdfkin.errors import InvalidInputError
 

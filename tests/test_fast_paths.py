@@ -1,4 +1,4 @@
-"""The compiled paths of Chain.fk / link_poses / jacobian (urdfkin.kernels_batch) against the numpy
+"""The compiled paths of Chain.fk / link_poses / jacobian (urdfkin.kernels.batch) against the numpy
 reference (fk_reference, ...) and against Pinocchio computed here: every shape, single and batched,
 serial and parallel blocks, the chunked path, mimic coupling, prismatic and helical joints, large and
 non-finite angles. Correctness only: the benchmarks (urdfkin bench) are not tests."""
@@ -13,13 +13,13 @@ import pinocchio as pin
 import pytest
 
 from urdfkin import chain as chain_module
-from urdfkin import kernels_batch as kb
-from urdfkin import se3
+from urdfkin.kernels import batch as kb
+from urdfkin.lie import se3
 from urdfkin.chain import Chain, Coupling
 from urdfkin.errors import InvalidInputError
-from urdfkin.loading import load_robot
-from urdfkin.screws import pin_jacobian_to_ours
-from urdfkin.validation import pinocchio_reference
+from urdfkin.model.loading import load_robot
+from urdfkin.lie.screws import pin_jacobian_to_ours
+from urdfkin.model.validation import pinocchio_reference
 
 CASES = Path(__file__).parent / "urdf_cases"
 FRAMES = ("space", "body", "world_aligned")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import urdfkin
-from urdfkin import screws, se3, so3
+from urdfkin.lie import screws, se3, so3
 from urdfkin.chain import Chain
 from urdfkin.errors import InvalidInputError
 from urdfkin.ik import closed_form, solve

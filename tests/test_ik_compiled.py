@@ -1,10 +1,11 @@
-"""The compiled IK loop (urdfkin.kernels) takes the same iterates as the numpy reference (urdfkin.ik.iterative)."""
+"""The compiled IK loop (urdfkin.kernels.ik_loop) takes the same iterates as the numpy reference (urdfkin.ik.iterative)."""
 
 import numpy as np
 import pytest
 
 import urdfkin
-from urdfkin import ik, kernels
+from urdfkin import ik
+from urdfkin.kernels import ik_loop as kernels
 from urdfkin.ik import compiled, iterative
 from urdfkin.ik.settings import Settings
 

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 import urdfkin
-from urdfkin import ik, so3
+from urdfkin import ik
+from urdfkin.lie import so3
 from urdfkin.errors import InvalidInputError
 
 from test_ik_robots import robot

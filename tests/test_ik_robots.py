@@ -18,7 +18,7 @@ import pinocchio as pin
 import pytest
 
 from urdfkin.chain import Chain
-from urdfkin.screws import pin_jacobian_to_ours
+from urdfkin.lie.screws import pin_jacobian_to_ours
 
 # name: (urdf path under robots/, tip frame)
 ARMS = {

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 import urdfkin
-from urdfkin import ik, so3
+from urdfkin import ik
+from urdfkin.lie import so3
 from urdfkin.ik import iterative
 
 from test_ik_robots import robot
@@ -256,7 +257,7 @@ def test_regularised_step_leaves_joints_frozen_at_a_limit_where_they_are():
     want = np.linalg.solve(Jf.T @ Jf + beta**2 * np.eye(3), Jf.T @ e[0] - beta**2 * (q[0, f] - q_ref[0, f]))
     assert dq[0, 1] == 0.0
     np.testing.assert_allclose(dq[0, f], want, rtol=1e-12)
-    from urdfkin import kernels
+    from urdfkin.kernels import ik_loop as kernels
     if kernels.AVAILABLE:
         n = 4
         A, b, g, dqk = np.empty((n, n)), np.empty(n), np.empty(n), np.empty(n)

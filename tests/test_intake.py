@@ -1,4 +1,4 @@
-"""Tests of urdfkin.intake: the bad-URDF corpus, generated limits, example-robot-data, fuzzing.
+"""Tests of urdfkin.model.intake: the bad-URDF corpus, generated limits, example-robot-data, fuzzing.
 
 Reference values come from the corpus table (tests/bad_urdf/expected.py, derived by hand from the
 files), from Pinocchio and yourdfpy computed here, and from an rpy -> matrix written here.
@@ -25,8 +25,15 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from urdfkin import errors as E
-from urdfkin import intake
-from urdfkin.intake import DEFAULT_MAX_BYTES, DEFAULT_MAX_DEPTH, DEFAULT_MAX_LINKS, UrdfDocument, parse_urdf, read_urdf
+from urdfkin.model import intake
+from urdfkin.model.intake import (
+    DEFAULT_MAX_BYTES,
+    DEFAULT_MAX_DEPTH,
+    DEFAULT_MAX_LINKS,
+    UrdfDocument,
+    parse_urdf,
+    read_urdf,
+)
 
 HERE = Path(__file__).parent
 CORPUS = HERE / "bad_urdf"
@@ -451,7 +458,7 @@ def test_fuzz_intake_returns_document_or_urdfkin_error(data):
 def test_too_many_degrees_of_freedom_is_refused_before_pinocchio():
     """Pinocchio's createData() grows ~cubically with the DOF (500 DOF: 21 s, 7.8 GB): refuse early."""
     from urdfkin.errors import TooManyDofsError
-    from urdfkin.intake import DEFAULT_MAX_DOFS
+    from urdfkin.model.intake import DEFAULT_MAX_DOFS
 
     def star(n):  # n revolute joints, each on its own branch off the root
         links = "".join(f'<link name="l{i}"/>' for i in range(n))

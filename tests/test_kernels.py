@@ -1,4 +1,4 @@
-"""urdfkin.kernels: the compiled FK / Jacobian / residual / step of the IK loop, against the numpy
+"""urdfkin.kernels.ik_loop: the compiled FK / Jacobian / residual / step of the IK loop, against the numpy
 reference (Chain, se3, so3, urdfkin.ik.iterative) and against Pinocchio. (The whole loop is compared
 with the numpy loop in test_ik_compiled.py.)"""
 
@@ -7,7 +7,8 @@ import pinocchio as pin
 import pytest
 
 from test_ik_robots import robot
-from urdfkin import kernels, screws, se3, so3
+from urdfkin.kernels import ik_loop as kernels
+from urdfkin.lie import screws, se3, so3
 from urdfkin.chain import Chain, Coupling
 from urdfkin.ik import iterative
 

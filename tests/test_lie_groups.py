@@ -10,7 +10,7 @@ import scipy.linalg
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from urdfkin import se2, se3, so2, so3
+from urdfkin.lie import se2, se3, so2, so3
 
 BATCH_SHAPES = st.sampled_from([(), (1,), (4,), (2, 3)])
 SEEDS = st.integers(0, 2**32 - 1)

@@ -4,7 +4,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from urdfkin import screws, se3
+from urdfkin.lie import screws, se3
 from urdfkin.errors import InvalidInputError
 from urdfkin.links import LinkChain, planar_link_chain
 

@@ -298,7 +298,7 @@ def test_texture_size_limit(tree):
 
 def test_example_robot_data_meshes_resolve():
     """Every mesh of a few example-robot-data robots resolves inside the loader's own roots."""
-    from urdfkin.robots import resolve_robot
+    from urdfkin.model.robots import resolve_robot
     from urdfkin.viz.urdf_visuals import read_visuals
 
     for robot in ("ur5", "panda", "anymal_c"):

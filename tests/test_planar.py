@@ -7,7 +7,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from urdfkin import screws, se2, se3
+from urdfkin.lie import screws, se2, se3
 from urdfkin.chain import Chain
 from urdfkin.errors import InvalidInputError
 from urdfkin.links import LinkChain, planar_link_chain

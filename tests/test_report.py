@@ -8,7 +8,7 @@ import pinocchio as pin
 import pytest
 
 import urdfkin
-from urdfkin.loading import load_robot
+from urdfkin.model.loading import load_robot
 from urdfkin.report import analyze, manipulability
 
 PINCHER_LENGTH = 0.275  # m, joint 2 to the tool at rest (errata: 27.5 cm)

@@ -5,7 +5,7 @@ import pinocchio as pin
 import pytest
 import scipy.linalg
 
-from urdfkin import screws, se3
+from urdfkin.lie import screws, se3
 
 
 def test_revolute_and_prismatic_unit_twists_pincher():

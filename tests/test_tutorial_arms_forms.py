@@ -9,9 +9,9 @@ import pinocchio as pin
 import pytest
 
 import urdfkin
-from urdfkin import se3
+from urdfkin.lie import se3
 from urdfkin.links import LinkChain
-from urdfkin.robots import tutorial_urdf_path
+from urdfkin.model.robots import tutorial_urdf_path
 
 HALF_PI = np.pi / 2
 

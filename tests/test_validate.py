@@ -11,11 +11,11 @@ import pytest
 import urdfkin
 from urdfkin.chain import Chain, Coupling
 from urdfkin.errors import InvalidInputError
-from urdfkin.loading import UrdfChain, load_robot
-from urdfkin.screws import pin_jacobian_to_ours
-from urdfkin.validation import pinocchio_reference, validate, worst_error
-from urdfkin import yourdfpy_check as yourdfpy_check_module
-from urdfkin.yourdfpy_check import _max_abs, read_chain, yourdfpy_check
+from urdfkin.model.loading import UrdfChain, load_robot
+from urdfkin.lie.screws import pin_jacobian_to_ours
+from urdfkin.model.validation import pinocchio_reference, validate, worst_error
+from urdfkin.model import yourdfpy_check as yourdfpy_check_module
+from urdfkin.model.yourdfpy_check import _max_abs, read_chain, yourdfpy_check
 
 CASES = Path(__file__).parent / "urdf_cases"
 TOL = 1e-10

@@ -162,7 +162,7 @@ def test_safe_node_names():
 
 def test_quaternions_of_animation_keys():
     """three.js (x, y, z, w) quaternions: R = I + 2w[v]× + 2[v]×² for unit q = (v, w) (w ≥ 0)."""
-    from urdfkin import so3
+    from urdfkin.lie import so3
     from urdfkin.viz.scene_parts import quaternion_xyzw
 
     rng = np.random.default_rng(0)

@@ -11,31 +11,41 @@ Heavy modules (Pinocchio, yourdfpy) are imported on first use, so ``import urdfk
 
 from importlib import import_module
 
-from .chain import Chain, Coupling
-from .errors import UrdfkinError
+from urdfkin.chain import Chain, Coupling
+from urdfkin.errors import UrdfkinError
 
 __version__ = "0.1.0"
 
 # public name -> module that defines it (imported lazily)
 _LAZY = {
-    "load": "loading",
-    "list_tips": "loading",
-    "load_robot": "loading",
+    "load": "model.loading",
+    "list_tips": "model.loading",
+    "load_robot": "model.loading",
     "from_dh": "dh",
     "LinkChain": "links",
     "PlanarView": "planar",
     "is_planar": "planar",
-    "validate": "validation",
+    "validate": "model.validation",
     "analyze": "report",
-    "resolve_robot": "robots",
+    "resolve_robot": "model.robots",
 }
 
-__all__ = ["Chain", "Coupling", "UrdfkinError", "__version__", *_LAZY]
+# subpackages and modules reachable as attributes after a bare ``import urdfkin`` (urdfkin.ik.solve ...)
+_SUBMODULES = ("ik", "control", "viz", "lie", "kernels", "model", "dh", "links", "planar", "constants")
+
+__all__ = ["Chain", "Coupling", "UrdfkinError", "__version__", *_LAZY, *_SUBMODULES]
 
 
 def __getattr__(name):
     if name in _LAZY:
         value = getattr(import_module(f".{_LAZY[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'urdfkin' has no attribute {name!r}")
+    elif name in _SUBMODULES:
+        value = import_module(f".{name}", __name__)
+    else:
+        raise AttributeError(f"module 'urdfkin' has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

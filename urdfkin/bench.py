@@ -31,7 +31,7 @@ import tracemalloc
 
 import numpy as np
 
-from .chain import CHUNK_SIZE
+from urdfkin.chain import CHUNK_SIZE
 
 REPEATS = 5
 BATCH_N = 100_000
@@ -55,9 +55,9 @@ def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str |
     tip: the chain's tip; when None and the robot has several leaves, the first leaf is used
     (machine["chain"] says which). progress: optional callable taking a one-line message.
     """
-    from . import chain as chain_module
-    from .errors import AmbiguousTipError, InvalidInputError
-    from .loading import load_robot
+    from urdfkin import chain as chain_module
+    from urdfkin.errors import AmbiguousTipError, InvalidInputError
+    from urdfkin.model.loading import load_robot
 
     if what not in ("all", "fk", "jacobian", "ik"):
         raise InvalidInputError(f"bench: what must be all, fk, jacobian or ik, got {what!r}")
@@ -74,7 +74,7 @@ def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str |
     t = time.perf_counter()
     compiled = chain_module.load_kernels()
     if compiled:  # each kernel compiles, or loads from numba's cache, on its first call
-        from .kernels_batch import PARALLEL_MIN
+        from urdfkin.kernels.batch import PARALLEL_MIN
 
         chain.fk(chain.sample(1, 0))
         chain.jacobian(chain.sample(1, 0), "body")
@@ -131,7 +131,7 @@ class PinocchioSide:
     def __init__(self, loaded):
         import pinocchio as pin
 
-        from .convert import link_frame_id
+        from urdfkin.model.convert import link_frame_id
 
         chain = loaded.chain
         self.loaded = loaded
@@ -170,7 +170,7 @@ class PinocchioSide:
         return out
 
     def _frame_pose(self, data, link: str) -> np.ndarray:
-        from .convert import link_frame_id
+        from urdfkin.model.convert import link_frame_id
 
         return data.oMf[link_frame_id(self.model, self.loaded.chain.name, link)].homogeneous
 
@@ -314,7 +314,7 @@ def _fk_rows(chain, side) -> list[dict]:
 
 
 def _jacobian_rows(chain, side, frame: str) -> list[dict]:
-    from .screws import pin_jacobian_to_ours
+    from urdfkin.lie.screws import pin_jacobian_to_ours
 
     Q = chain.sample(BATCH_N, 2)
     Qp = side.q(Q)
@@ -345,11 +345,11 @@ def _jacobian_rows(chain, side, frame: str) -> list[dict]:
 
 def _ik_rows(chain, side) -> list[dict]:
     """Rows from urdfkin.ik.bench.bench_ik (its own timings), or 'not available' rows."""
-    from .errors import UrdfkinError
+    from urdfkin.errors import UrdfkinError
 
     try:
-        from .ik import solve
-        from .ik.bench import bench_ik
+        from urdfkin.ik import solve
+        from urdfkin.ik.bench import bench_ik
     except ImportError as err:
         return [_row("ik", mode, None, None, None, None, note=f"not available ({err})") for mode in ("single", "batched")]
     kwargs = {"pin_model": side.model, "pin_frame": side.frame_id} if side.reduced else {}

@@ -8,7 +8,7 @@ factors follow one variable: θ_i = multiplier_i · q[variable_index_i] + offset
 the chain's variables q are the independent joints only.
 
 Two implementations of every computation: the readable numpy reference (``fk_reference``,
-``link_poses_reference``, ``jacobian_reference``) and compiled kernels (:mod:`urdfkin.kernels_batch`,
+``link_poses_reference``, ``jacobian_reference``) and compiled kernels (:mod:`urdfkin.kernels.batch`,
 numba), which agree to ~1e-15. ``fk``, ``link_poses`` and ``jacobian`` pick one by the backend
 (:func:`set_backend`): ``"auto"`` (default) stays with numpy until the work pays for loading numba
 (a batch of at least AUTO_COMPILE_BATCH configurations, AUTO_COMPILE_CALLS calls, or numba already
@@ -24,9 +24,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import se3, so3
-from ._arrays import as_float_array
-from .errors import InvalidInputError
+from urdfkin.lie import se3, so3
+from urdfkin.lie._arrays import as_float_array
+from urdfkin.errors import InvalidInputError
 
 JACOBIAN_FRAMES = ("space", "body", "world_aligned")
 
@@ -81,9 +81,9 @@ def _update_fast() -> None:
 
 
 def _load_kernels(required: bool):
-    """Import urdfkin.kernels_batch (and numba); None if numba is missing and not ``required``."""
+    """Import urdfkin.kernels.batch (and numba); None if numba is missing and not ``required``."""
     if _state["kernels"] is None and not _state["failed"]:
-        from . import kernels_batch
+        from urdfkin.kernels import batch as kernels_batch
 
         if kernels_batch.AVAILABLE:
             _state["kernels"] = kernels_batch
@@ -429,7 +429,7 @@ class Chain:
                 raise InvalidInputError("q: a joint angle multiplier · q + offset is not finite")
 
     def _kernel_coef(self) -> np.ndarray:
-        """The chain's constants packed for urdfkin.kernels_batch, made on first use (see __setattr__)."""
+        """The chain's constants packed for urdfkin.kernels.batch, made on first use (see __setattr__)."""
         if self._coef is None:
             self._coef = _load_kernels(required=True).pack(self)
         return self._coef

@@ -20,10 +20,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import so3
-from .errors import InvalidInputError
-from .ik.iterative import wrap_angle
-from .ik.targets import check_targets, embed, planar_pose
+from urdfkin.lie import so3
+from urdfkin.errors import InvalidInputError
+from urdfkin.ik.iterative import wrap_angle
+from urdfkin.ik.targets import check_targets, embed, planar_pose
 
 SOLVERS = ("pinv", "dls")
 JOINT_GAIN = 0.1  # K_p of joint-space control, per step

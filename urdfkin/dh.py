@@ -22,11 +22,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import se3, so3
-from ._arrays import as_float_array
-from .chain import Chain
-from .errors import InvalidInputError
-from .links import LinkChain, check_joint_types
+from urdfkin.lie import se3, so3
+from urdfkin.lie._arrays import as_float_array
+from urdfkin.chain import Chain
+from urdfkin.errors import InvalidInputError
+from urdfkin.links import LinkChain, check_joint_types
 
 # Convention names, with the tutorial's words for them (App. A) as aliases.
 CONVENTIONS = {"standard": "standard", "distal": "standard", "modified": "modified", "proximal": "modified"}

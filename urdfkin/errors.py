@@ -103,7 +103,7 @@ def nearest_names(name: str, valid: Iterable[str], n: int = 3) -> list[str]:
 
 
 # intake errors
-# Raised by urdfkin.intake, the safe reader in front of every URDF loader.  Read errors name the file
+# Raised by urdfkin.model.intake, the safe reader in front of every URDF loader.  Read errors name the file
 # and, once parsing has started, the line; structure errors name the file, the element (with its
 # line) and the problem, through UrdfStructureError(source, element, problem).
 

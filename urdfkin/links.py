@@ -22,11 +22,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import se3
-from ._arrays import as_float_array
-from .chain import Chain
-from .errors import InvalidInputError
-from .planar import embed_se2
+from urdfkin.lie import se3
+from urdfkin.lie._arrays import as_float_array
+from urdfkin.chain import Chain
+from urdfkin.errors import InvalidInputError
+from urdfkin.planar import embed_se2
 
 JOINT_TYPES = "RP"
 

@@ -17,10 +17,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import screws, se3, so2
-from ._arrays import as_float_array
-from .chain import Chain
-from .errors import InvalidInputError
+from urdfkin.lie import screws, se3, so2
+from urdfkin.lie._arrays import as_float_array
+from urdfkin.chain import Chain
+from urdfkin.errors import InvalidInputError
 
 # Default tolerance of is_planar on the out-of-plane components of unit twists and rotations.
 PLANAR_TOL = 1e-9

@@ -22,10 +22,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import defaults, screws
-from .loading import load_robot
-from .validation import DEFAULT_SAMPLES as DEFAULT_VALIDATION_SAMPLES
-from .validation import DEFAULT_TOL, jsonable, validate
+from urdfkin import defaults
+from urdfkin.lie import screws
+from urdfkin.model.loading import load_robot
+from urdfkin.model.validation import DEFAULT_SAMPLES as DEFAULT_VALIDATION_SAMPLES
+from urdfkin.model.validation import DEFAULT_TOL, jsonable, validate
 
 DEFAULT_OUT_DIR = defaults.ANALYSIS_OUT_DIR
 DEFAULT_ROBOT = defaults.ANALYSIS_ROBOT
@@ -151,9 +152,9 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
     md, js, page = out / REPORT_MD, out / REPORT_JSON, out / REPORT_HTML
     if html:
         say(f"writing the Meshcat page {page}")
-        from .viz import export_html
+        from urdfkin.viz import export_html
 
-        from .viz.limits import ExportLimitError
+        from urdfkin.viz.limits import ExportLimitError
 
         try:
             exported = export_html(robot, page, tip=chain.tip, base=chain.base, locked=locked or None,
@@ -165,7 +166,7 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
             html = False
     report["files"] = [str(md), str(js)] + ([str(page)] if html else [])
     report = jsonable(report)
-    from .viz.html_export import write_atomic
+    from urdfkin.viz.html_export import write_atomic
 
     write_atomic(js, [json.dumps(report, indent=2, allow_nan=False) + "\n"])
     write_atomic(md, [markdown(report)])

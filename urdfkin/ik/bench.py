@@ -22,7 +22,7 @@ import time
 
 import numpy as np
 
-from .solve import solve
+from urdfkin.ik.solve import solve
 
 GOALS = {"success_within_limits": 0.999, "targets_per_s": 20000.0, "single_median_ms": 0.5}
 CLIK_DT = 1e-1  # Pinocchio example constants
@@ -40,7 +40,7 @@ def pinocchio_model_from_chain(chain):
     """
     import pinocchio as pin
 
-    from ..screws import axis_point
+    from urdfkin.lie.screws import axis_point
 
     c = chain.coupling
     if chain.m != chain.n or not np.array_equal(c.variable_index, np.arange(chain.n)) or np.any(c.multiplier != 1):
@@ -177,7 +177,7 @@ _COMPILE_SCRIPT = r"""
 import json, time
 t0 = time.perf_counter()
 import numpy as np
-from urdfkin import screws
+from urdfkin.lie import screws
 from urdfkin.chain import Chain
 from urdfkin.ik import solve
 t1 = time.perf_counter()

@@ -27,10 +27,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InvalidInputError
-from ..screws import axis_point
-from .iterative import wrap_angle
-from .targets import is_planar, planar_pose
+from urdfkin.errors import InvalidInputError
+from urdfkin.lie.screws import axis_point
+from urdfkin.ik.iterative import wrap_angle
+from urdfkin.ik.targets import is_planar, planar_pose
 
 MAX_SOLUTIONS = 2
 # Two solutions closer than this (radians, max over joints) are the same solution.

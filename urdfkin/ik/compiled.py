@@ -1,5 +1,5 @@
 """The compiled backend: :func:`solve_batch` with the signature and results of
-:func:`urdfkin.ik.iterative.solve_batch`, running the numba loop of :mod:`urdfkin.kernels`.
+:func:`urdfkin.ik.iterative.solve_batch`, running the numba loop of :mod:`urdfkin.kernels.ik_loop`.
 
 Methods compiled: lm, dls, regularised, transpose (``COMPILED_METHODS``); pinv and newton use numpy only.
 """
@@ -10,10 +10,10 @@ import importlib.util
 
 import numpy as np
 
-from .iterative import project, sample_bounds
-from .settings import Settings
+from urdfkin.ik.iterative import project, sample_bounds
+from urdfkin.ik.settings import Settings
 
-# The methods urdfkin.kernels compiles (its METHOD_CODES). urdfkin.kernels, and numba with it, is
+# The methods urdfkin.kernels.ik_loop compiles (its METHOD_CODES). urdfkin.kernels.ik_loop, and numba with it, is
 # imported only when a compiled solve runs, so `import urdfkin.ik` stays cheap for one-off numpy solves.
 COMPILED_METHODS = ("lm", "dls", "regularised", "transpose")
 _NUMBA = {"found": None}
@@ -33,10 +33,10 @@ def available(method: str) -> bool:
 
 def solve_batch(chain, kind: str, T_d, q0, q_ref, s: Settings, index=None, threads: int | None = None) -> dict:
     """Solve the targets T_d (N, 4, 4) of ``kind`` from q0 (N, n); see urdfkin.ik.iterative.solve_batch.
-    ``threads``: how many threads share the batch (default urdfkin.kernels.THREADS)."""
+    ``threads``: how many threads share the batch (default urdfkin.kernels.ik_loop.THREADS)."""
     if not available(s.method):
         raise ValueError(f"method {s.method!r} has no compiled kernel (compiled: {', '.join(COMPILED_METHODS)})")
-    from .. import kernels
+    from urdfkin.kernels import ik_loop as kernels
 
     N, n = q0.shape
     index = np.arange(N, dtype=np.int64) if index is None else np.ascontiguousarray(index, dtype=np.int64)

@@ -1,7 +1,7 @@
 """The iterative IK solvers in numpy, vectorised over a batch of targets (the readable reference).
 
 Algorithm 1 of §8.5 for every method of :mod:`urdfkin.ik.settings`, plus limits, restarts and the
-per-iteration history. urdfkin.kernels holds the compiled twin of this loop; the two are tested to
+per-iteration history. urdfkin.kernels.ik_loop holds the compiled twin of this loop; the two are tested to
 take the same iterates.
 
 Residuals (what "e" is, and J with e(q + δq) ≈ e − J δq):
@@ -16,10 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import se3
-from ..chain import UNBOUNDED_SAMPLE_RANGE
-from ..errors import InvalidInputError
-from .settings import Settings
+from urdfkin.lie import se3
+from urdfkin.chain import UNBOUNDED_SAMPLE_RANGE
+from urdfkin.errors import InvalidInputError
+from urdfkin.ik.settings import Settings
 
 RESIDUAL_SIZE = {"pose": 6, "position": 3, "planar": 3}
 
@@ -39,7 +39,7 @@ def restart_uniform(seed: int, targets, attempt: int, n: int) -> np.ndarray:
     """Uniform [0, 1) numbers (N, n) for restart ``attempt`` of the targets with global indices ``targets``.
 
     A counter-based hash of (seed, target index, attempt, joint), so restarts do not depend on how a
-    batch is cut into chunks or threads; urdfkin.kernels.restart_uniform computes the same numbers.
+    batch is cut into chunks or threads; urdfkin.kernels.ik_loop.restart_uniform computes the same numbers.
     """
     t = np.asarray(targets, dtype=np.uint64).reshape(-1)
     h = _splitmix64(np.full(t.shape, seed, dtype=np.uint64))

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..screws import axis_point
+from urdfkin.lie.screws import axis_point
 
 # Slack added to the bound (relative and absolute, meters) so rounding never rejects a reachable target.
 REACH_SLACK_REL = 1e-9

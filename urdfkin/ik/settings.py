@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InvalidInputError
+from urdfkin.errors import InvalidInputError
 
 ITERATIVE_METHODS = ("lm", "dls", "pinv", "newton", "transpose", "regularised")
 METHODS = ITERATIVE_METHODS + ("closed_form",)

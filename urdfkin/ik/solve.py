@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import InvalidInputError
-from . import closed_form, compiled, iterative
-from .reach import out_of_reach
-from .result import IKResult
-from .settings import (
+from urdfkin.errors import InvalidInputError
+from urdfkin.ik import closed_form, compiled, iterative
+from urdfkin.ik.reach import out_of_reach
+from urdfkin.ik.result import IKResult
+from urdfkin.ik.settings import (
     BETA,
     CHUNK_SIZE,
     DAMPING_DOWN,
@@ -21,7 +21,7 @@ from .settings import (
     STALL_RATIO,
     Settings,
 )
-from .targets import check_kind, check_q0, check_targets
+from urdfkin.ik.targets import check_kind, check_q0, check_targets
 
 BACKENDS = ("auto", "numpy", "compiled")
 # At most this many history entries (targets × (max_iterations + 1)) are allocated per chunk.

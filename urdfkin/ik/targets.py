@@ -13,9 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import se3, so3
-from .._arrays import as_float_array
-from ..errors import InvalidInputError
+from urdfkin.lie import se3, so3
+from urdfkin.lie._arrays import as_float_array
+from urdfkin.errors import InvalidInputError
 
 KINDS = ("pose", "position", "planar")
 

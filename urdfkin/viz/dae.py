@@ -31,8 +31,8 @@ from xml.parsers import expat
 
 import numpy as np
 
-from .limits import DEFAULT_LIMITS, Budget, ExportLimits
-from .meshes import MeshError, MeshFormatError, MeshRoots, make_roots, read_bounded, resolve
+from urdfkin.viz.limits import DEFAULT_LIMITS, Budget, ExportLimits
+from urdfkin.viz.meshes import MeshError, MeshFormatError, MeshRoots, make_roots, read_bounded, resolve
 
 MAX_DAE_NESTING = 200
 PARSE_CHUNK = 1 << 20

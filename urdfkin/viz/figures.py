@@ -12,9 +12,9 @@ from pathlib import Path
 
 from urdfkin.errors import InvalidInputError
 
-from . import figures_3d as f3
-from . import figures_planar as fp
-from .plot2d import save_png
+from urdfkin.viz import figures_3d as f3
+from urdfkin.viz import figures_planar as fp
+from urdfkin.viz.plot2d import save_png
 
 FIGURES = {
     "2.1": fp.figure_2_1,

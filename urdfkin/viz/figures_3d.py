@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .figures_planar import Drawn
-from .plot2d import new_figure
+from urdfkin.viz.figures_planar import Drawn
+from urdfkin.viz.plot2d import new_figure
 
 CM_PER_M = 100.0
 FIG_10_2_DEG = (-45.0, -45.0, -45.0, 0.0)
@@ -76,7 +76,7 @@ def draw_frame_3d(ax, T, label: str, length: float = FRAME_LENGTH_CM) -> None:
 
 
 def _figure(robot: str, q, title: str, tip=None) -> Drawn:
-    from .meshcat_scene import pose_robot
+    from urdfkin.viz.meshcat_scene import pose_robot
 
     posed = pose_robot(robot, tip=tip, q=q)
     fig = new_figure(6, 6.5)

@@ -3,7 +3,7 @@
 Every ``figure_*`` function takes the arm (a planar :class:`~urdfkin.chain.Chain`; default the
 tutorial's) and returns a :class:`Drawn`: the matplotlib Figure and the numbers it draws (``data``),
 so they can be checked.  Nothing is drawn by hand: poses from ``PlanarView``/``Chain.fk``, twists and
-their exponentials from :mod:`urdfkin.se2`, Jacobians from ``PlanarView.jacobian``, paths from
+their exponentials from :mod:`urdfkin.lie.se2`, Jacobians from ``PlanarView.jacobian``, paths from
 :mod:`urdfkin.control`, IK from :mod:`urdfkin.ik`.  Units: meters, radians (degrees in titles).
 """
 
@@ -13,10 +13,19 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from urdfkin import se2
+from urdfkin.lie import se2
 from urdfkin.planar import PlanarView
 
-from .plot2d import FRAME_RATIO, arm_points, draw_arm, draw_frame, finish, joint_color, new_figure, reach
+from urdfkin.viz.plot2d import (
+    FRAME_RATIO,
+    arm_points,
+    draw_arm,
+    draw_frame,
+    finish,
+    joint_color,
+    new_figure,
+    reach,
+)
 
 ACTUATED_DEG = 30.0
 """Fig. 2.1: each joint in turn turned by this much from rest."""
@@ -54,7 +63,7 @@ class Drawn:
 def _default(chain, name: str):
     if chain is not None:
         return chain
-    from urdfkin.loading import load
+    from urdfkin.model.loading import load
 
     return load(name)
 

@@ -35,8 +35,8 @@ import numpy as np
 
 from urdfkin.errors import InvalidInputError, UrdfkinError
 
-from .limits import DEFAULT_LIMITS, ExportLimits
-from .meshcat_scene import DEFAULT_FPS, Scene, build_scene
+from urdfkin.viz.limits import DEFAULT_LIMITS, ExportLimits
+from urdfkin.viz.meshcat_scene import DEFAULT_FPS, Scene, build_scene
 
 TRAJECTORY_SUFFIXES = (".npy", ".csv")
 MAX_TRAJECTORY_BYTES = 64 * 1024 * 1024
@@ -247,7 +247,7 @@ def export_html(robot_or_chain, out_path, tip=None, q=None, trajectory=None, pac
         trajectory = load_trajectory(trajectory)
     if deg and (q is not None or trajectory is not None):
         from urdfkin.chain import Chain
-        from urdfkin.loading import load
+        from urdfkin.model.loading import load
 
         chain = robot_or_chain if isinstance(robot_or_chain, Chain) else load(
             robot_or_chain, tip, base=base, locked=locked)

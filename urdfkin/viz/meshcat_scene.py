@@ -27,14 +27,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from urdfkin import se3
+from urdfkin.lie import se3
 from urdfkin.chain import Chain
 from urdfkin.errors import InvalidInputError
 
-from . import scene_parts as parts
-from .limits import DEFAULT_LIMITS, Budget, ExportLimits
-from .meshes import MeshError, load_mesh, mesh_roots
-from .urdf_visuals import read_visuals
+from urdfkin.viz import scene_parts as parts
+from urdfkin.viz.limits import DEFAULT_LIMITS, Budget, ExportLimits
+from urdfkin.viz.meshes import MeshError, load_mesh, mesh_roots
+from urdfkin.viz.urdf_visuals import read_visuals
 
 ROOT = "/meshcat/urdfkin"
 DEFAULT_FPS = 30.0
@@ -123,9 +123,9 @@ def pose_robot(robot, *, tip=None, base=None, locked=None, q=None, trajectory=No
                limits: ExportLimits = DEFAULT_LIMITS, budget: Budget | None = None) -> PosedRobot:
     """What a scene of ``robot`` draws (arguments as for :func:`build_scene`), before any command:
     every link's pose (N, 4, 4) in the base frame, the joints' axes, the tips, the URDF visuals."""
-    from urdfkin import convert
+    from urdfkin.model import convert
     from urdfkin.errors import AmbiguousTipError
-    from urdfkin.loading import open_robot
+    from urdfkin.model.loading import open_robot
 
     budget = Budget(limits) if budget is None else budget
     if isinstance(robot, Chain) and getattr(robot, "source", None) is None:
@@ -159,7 +159,7 @@ def _whole_robot(opened, base, visuals, roots, budget) -> PosedRobot:
     configuration, every 1-dof joint's axis, the base frame at ``base`` (default: the root link)."""
     import pinocchio as pin
 
-    from urdfkin import convert
+    from urdfkin.model import convert
 
     model = opened.check_model
     doc = opened.document

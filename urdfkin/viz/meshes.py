@@ -36,7 +36,7 @@ import numpy as np
 
 from urdfkin.errors import UrdfkinError
 
-from .limits import DEFAULT_LIMITS, Budget, ExportLimits
+from urdfkin.viz.limits import DEFAULT_LIMITS, Budget, ExportLimits
 
 PACKAGE_SCHEME = "package://"
 FILE_SCHEME = "file"
@@ -140,11 +140,11 @@ def mesh_roots(source=None, package_dirs: Sequence = (), *, use_ros_package_path
     for example-robot-data robots, the package directories of its loader.
 
     Args:
-        source: a :class:`urdfkin.robots.RobotSource` (or None for no URDF).
+        source: a :class:`urdfkin.model.robots.RobotSource` (or None for no URDF).
         package_dirs: directories the user gave (``--package-dir``).
         use_ros_package_path: include ``ROS_PACKAGE_PATH`` (from ``env``, default ``os.environ``).
     """
-    from urdfkin.robots import KIND_EXAMPLE_ROBOT_DATA
+    from urdfkin.model.robots import KIND_EXAMPLE_ROBOT_DATA
 
     dirs = list(package_dirs)
     if use_ros_package_path:
@@ -442,7 +442,7 @@ def load_mesh(filename: str, roots, *, limits: ExportLimits = DEFAULT_LIMITS,
         return MeshFile(path, fmt, stl_triangles(data, filename, budget).tobytes())
     if fmt == "obj":
         return MeshFile(path, fmt, obj_triangles(data, filename, budget).tobytes())
-    from .dae import sanitize_dae
+    from urdfkin.viz.dae import sanitize_dae
 
     text, resources, warnings = sanitize_dae(data, filename, path, roots, limits=limits, budget=budget)
     return MeshFile(path, fmt, text, resources, warnings)

@@ -113,7 +113,7 @@ def finish(ax, title: str | None = None, pts=None, margin: float = 0.12) -> None
 
 def save_png(fig, path) -> Path:
     """Save ``fig`` as a PNG at ``path``, atomically (see :func:`urdfkin.viz.html_export.write_atomic`)."""
-    from .html_export import write_atomic
+    from urdfkin.viz.html_export import write_atomic
 
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=DPI)

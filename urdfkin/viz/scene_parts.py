@@ -18,9 +18,9 @@ import uuid
 
 import numpy as np
 
-from urdfkin import so3
+from urdfkin.lie import so3
 
-from .meshes import MeshFile
+from urdfkin.viz.meshes import MeshFile
 
 Y_TO_Z = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
 """Rotation by +90° about x: maps meshcat's cylinder axis (y) onto the URDF's (z)."""

@@ -1,9 +1,9 @@
 """The ``<visual>`` elements of a URDF: what a scene draws for each link.
 
 :func:`read_visuals` reads the file once, bounded by ``max_urdf_bytes``, hands the bytes to
-:func:`urdfkin.intake.parse_urdf` (the safe reader: no DTD, no entities, every number checked finite)
+:func:`urdfkin.model.intake.parse_urdf` (the safe reader: no DTD, no entities, every number checked finite)
 and, only if intake accepts them, reads the visuals from the *same* bytes with the same safe parser
-(:func:`urdfkin.xml_safe.parse_xml`).  Nothing is opened here:
+(:func:`urdfkin.model.xml_safe.parse_xml`).  Nothing is opened here:
 mesh filenames are returned as written and resolved later by :mod:`urdfkin.viz.meshes`.
 
 Geometry is in the link frame: ``T_link_visual`` (4, 4) from the visual's ``<origin>`` (meters,
@@ -20,11 +20,12 @@ from pathlib import Path
 
 import numpy as np
 
-from urdfkin import intake, so3
+from urdfkin.model import intake
+from urdfkin.lie import so3
 from urdfkin.errors import UrdfFileError, UrdfTooLargeError
-from urdfkin.xml_safe import parse_xml
+from urdfkin.model.xml_safe import parse_xml
 
-from .limits import DEFAULT_LIMITS, ExportLimits, ExportTooLargeError
+from urdfkin.viz.limits import DEFAULT_LIMITS, ExportLimits, ExportTooLargeError
 
 GEOMETRY_KINDS = ("box", "cylinder", "sphere", "capsule", "mesh")
 

@@ -1,17 +1,43 @@
-"""What `urdfkin ik ROBOT ...` runs: :func:`run_ik_command` (called by urdfkin/cli.py), built on
-:func:`cli_solve` (numbers in, exit code and JSON-ready payload out) and :func:`format_text`.
+"""``urdfkin ik ROBOT ...``: one target from the command line, solved by :func:`urdfkin.ik.solve`.
 
-Exit code 0 when a solution was found, 1 when not (the payload, still printed, says why); bad input
-raises InvalidInputError (a ValueError), which the CLI maps to exit 2.
+:func:`cli_solve` takes checked arrays and returns (exit code, JSON-ready payload); :func:`format_text`
+prints the payload. Exit code 0 when a solution was found, 1 when not (the payload, still printed,
+says why); bad input is a UsageError or InvalidInputError (exit 2).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..errors import InvalidInputError
-from .closed_form import planar_arm
-from .solve import solve
+from urdfkin.cli.args import (
+    JSON_HELP,
+    UsageError,
+    add_robot,
+    finite_numbers,
+    joint_values,
+    load_chain,
+    print_json,
+    seed,
+)
+from urdfkin.errors import InvalidInputError
+from urdfkin.ik.closed_form import planar_arm
+from urdfkin.ik.solve import solve
+
+
+def register(sub) -> None:
+    p = sub.add_parser("ik", help="inverse kinematics")
+    add_robot(p)
+    target = p.add_mutually_exclusive_group(required=True)
+    target.add_argument("--pose", nargs=16, metavar="T", help="4×4 target pose, row-major")
+    target.add_argument("--position", nargs=3, metavar=("X", "Y", "Z"))
+    target.add_argument("--planar", nargs=3, metavar=("X", "Y", "THETA"))
+    p.add_argument("--q0", nargs="+", help="initial guess")
+    p.add_argument("--method", default=None, help="solver name (default: closed form where one exists, else lm)")
+    p.add_argument("--all", action="store_true", help="all solutions (closed forms)")
+    p.add_argument("--seed", type=seed, default=0, help="seed of the random restarts (default 0)")
+    p.add_argument("--deg", action="store_true", help="angles (q0, planar THETA, printed q) in degrees")
+    p.add_argument("--json", action="store_true", help=JSON_HELP)
+    p.set_defaults(handler=cmd_ik)
 
 
 def _numbers(values, count: int, flag: str) -> np.ndarray:
@@ -102,31 +128,16 @@ def format_text(payload: dict) -> str:
     return "\n".join(lines)
 
 
-def run_ik_command(chain, args, *, numbers, joint_values, print_json) -> int:
-    """`urdfkin ik`: solve the target in ``args`` (argparse namespace: pose | position | planar, q0,
-    method, all, seed, deg, json) for ``chain``; print JSON (print_json) or text; return the exit code.
-
-    ``numbers(values, what)`` and ``joint_values(chain, values, deg)`` are the CLI's parsers (they raise
-    its usage error on text that is not a number; joint_values returns radians)."""
-    pose = numbers(args.pose, "--pose") if args.pose is not None else None
-    position = numbers(args.position, "--position") if args.position is not None else None
-    planar = numbers(args.planar, "--planar") if args.planar is not None else None
-    for flag, values in (("--pose", pose), ("--position", position), ("--planar", planar)):
-        if values is not None and not np.all(np.isfinite(values)):
-            raise InvalidInputError(f"{flag}: values must be finite")
+def cmd_ik(args) -> int:
+    """Solve the target given by --pose | --position | --planar (with --q0, --method, --all, --seed, --deg)."""
+    chain = load_chain(args)
+    pose = finite_numbers(args.pose, "--pose") if args.pose is not None else None
+    position = finite_numbers(args.position, "--position") if args.position is not None else None
+    planar = finite_numbers(args.planar, "--planar") if args.planar is not None else None
     q0 = None
     if args.q0 is not None:
-        q0 = numbers(args.q0, "--q0")
-        if q0.size != chain.n:
-            raise InvalidInputError(f"--q0: {chain.name} has {chain.n} joint variables "
-                                    f"({', '.join(chain.joint_names)}), got {q0.size} value(s)")
-        if not np.all(np.isfinite(q0)):
-            raise InvalidInputError("--q0: joint values must be finite")
-        q0 = joint_values(chain, args.q0, False)  # cli_solve converts degrees itself
+        q0 = joint_values(chain, args.q0, False, what="--q0")  # cli_solve converts degrees itself
     code, payload = cli_solve(chain, pose=pose, position=position, planar=planar, q0=q0, method=args.method,
                               all_solutions=args.all, degrees=args.deg, seed=args.seed)
-    if args.json:
-        print_json(payload)
-    else:
-        print(format_text(payload))
+    print_json(payload) if args.json else print(format_text(payload))
     return code

@@ -1,4 +1,4 @@
-"""urdfkin.ik.cli_support.cli_solve: what `urdfkin ik` runs (exit codes, JSON keys, degrees, --all)."""
+"""urdfkin.cli.ik.cli_solve: what `urdfkin ik` runs (exit codes, JSON keys, degrees, --all)."""
 
 import json
 import math
@@ -8,7 +8,7 @@ import pytest
 
 import urdfkin
 from urdfkin.errors import InvalidInputError
-from urdfkin.ik.cli_support import cli_solve, format_text
+from urdfkin.cli.ik import cli_solve, format_text
 
 from test_ik_robots import robot
 

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import so2
-from ._arrays import as_float_array, sinc
+from urdfkin.lie import so2
+from urdfkin.lie._arrays import as_float_array, sinc
 
 
 def from_pose(pose) -> np.ndarray:

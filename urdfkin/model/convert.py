@@ -2,7 +2,7 @@
 
 Two steps, kept apart:
 
-1. :func:`plan_chain` works on the URDF tree only (an :class:`~urdfkin.intake.UrdfDocument`): the
+1. :func:`plan_chain` works on the URDF tree only (an :class:`~urdfkin.model.intake.UrdfDocument`): the
    joints on the path base → tip, which of them are POE factors, which are held fixed (``locked``,
    and mimic joints whose leader is locked), and the independent variables with the mimic
    coupling θ_i = multiplier_i · q[variable_index_i] + offset_i.  Fixed joints fold into the home
@@ -11,7 +11,7 @@ Two steps, kept apart:
    (every URDF 1-dof joint its own variable): at the reference configuration q_ref (every joint at
    0 — continuous joints at (cos, sin) = (1, 0) — except the held joints at their values), the
    WORLD joint Jacobian column of each factor is that joint's unit twist in world coordinates
-   (Pinocchio order (v, ω), converted with :func:`urdfkin.screws.pin_to_twist`); re-expressed in the
+   (Pinocchio order (v, ω), converted with :func:`urdfkin.lie.screws.pin_to_twist`); re-expressed in the
    base link frame with Ad(T_world_base⁻¹) it is the screw axis ξ̄_i.  The home pose is
    M = T_world_base⁻¹ · T_world_tip at q_ref, and ``link_homes`` the same for each factor's child link.
 
@@ -27,11 +27,17 @@ from numbers import Real
 import numpy as np
 import pinocchio as pin
 
-from . import se3
-from .chain import Chain, Coupling
-from .errors import ChainError, InvalidInputError, UnknownFrameError, UnsupportedJointError, nearest_names
-from .intake import ONE_DOF_TYPES, JointSpec, UrdfDocument
-from .screws import pin_to_twist
+from urdfkin.lie import se3
+from urdfkin.chain import Chain, Coupling
+from urdfkin.errors import (
+    ChainError,
+    InvalidInputError,
+    UnknownFrameError,
+    UnsupportedJointError,
+    nearest_names,
+)
+from urdfkin.model.intake import ONE_DOF_TYPES, JointSpec, UrdfDocument
+from urdfkin.lie.screws import pin_to_twist
 
 # Joint types a chain cannot hold: a floating base is no part of a chain, a planar joint has 3 dof.
 MULTI_DOF_TYPES = frozenset({"floating", "planar"})

@@ -12,7 +12,7 @@ own ``framesForwardKinematics`` and ``computeFrameJacobian`` give the reference:
 
 The chain's joints never move the base (a mimic follower above the base is refused when planning),
 so columns of a Pinocchio Jacobian taken w.r.t. the chain's joints are the chain's.  Columns are
-gathered with the velocity map G (nv, n) of :class:`~urdfkin.loading.LoadedRobot`: with Pinocchio's
+gathered with the velocity map G (nv, n) of :class:`~urdfkin.model.loading.LoadedRobot`: with Pinocchio's
 mimic support (``pin.buildModelFromUrdf(..., mimic=True)``) Pinocchio itself sums the mimic joints
 into their leader's column; when Pinocchio cannot build the model with mimic support (e.g.
 example-robot-data's romeo), the followers are written into q and their columns summed with their
@@ -28,12 +28,13 @@ from numbers import Integral, Real
 import numpy as np
 import pinocchio as pin
 
-from . import defaults, se3
-from .chain import Chain
-from .errors import InvalidInputError
-from .loading import LoadedRobot, UrdfChain, load_robot, open_robot
-from .screws import pin_jacobian_to_ours
-from .yourdfpy_check import YourdfpyCheck, yourdfpy_check
+from urdfkin import defaults
+from urdfkin.lie import se3
+from urdfkin.chain import Chain
+from urdfkin.errors import InvalidInputError
+from urdfkin.model.loading import LoadedRobot, UrdfChain, load_robot, open_robot
+from urdfkin.lie.screws import pin_jacobian_to_ours
+from urdfkin.model.yourdfpy_check import YourdfpyCheck, yourdfpy_check
 
 DEFAULT_TOL = defaults.VALIDATION_TOL
 DEFAULT_SAMPLES = defaults.VALIDATION_SAMPLES

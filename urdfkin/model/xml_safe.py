@@ -3,7 +3,7 @@
 Refuses DOCTYPE internal subsets, external DTDs and entity declarations (billion laughs,
 ``SYSTEM "file:///etc/passwd"``), processing instructions and non-UTF-8 encodings; keeps only the
 ``<robot>`` element and its link, joint and material subtrees as :class:`Node` trees, with line numbers.
-Structural validation of what is kept is :mod:`urdfkin.intake`'s job.
+Structural validation of what is kept is :mod:`urdfkin.model.intake`'s job.
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import InvalidInputError
+from urdfkin.errors import InvalidInputError
 
 
 def as_float_array(x, trailing: tuple[int, ...], name: str) -> np.ndarray:

@@ -5,7 +5,7 @@ The readable numpy reference is :class:`urdfkin.chain.Chain` (``fk``, ``jacobian
 :mod:`urdfkin.ik.iterative`; these kernels compute the same quantities by the same formulas, in
 compiled loops that release the GIL, so threads share a batch (:func:`run_rows`). Every kernel is
 tested against the reference and against Pinocchio (tests/test_kernels.py, tests/test_ik_compiled.py).
-(Chain.fk's own compiled path for batches of configurations is urdfkin.kernels_batch.)
+(Chain.fk's own compiled path for batches of configurations is urdfkin.kernels.batch.)
 
 Why they exist: the IK speed goals (≥ 20,000 panda targets/s, ≤ 0.5 ms per target) cannot be met by
 numpy's per-call overhead on (N, 7, 4, 4) arrays of tiny matrices; a compiled per-target loop can.
@@ -26,8 +26,8 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from ._arrays import SMALL_ANGLE
-from .so3 import NEAR_PI
+from urdfkin.lie._arrays import SMALL_ANGLE
+from urdfkin.lie.so3 import NEAR_PI
 
 try:
     from numba import njit
@@ -211,7 +211,7 @@ def _wrap(a):
 
 @njit(cache=True)
 def _so3_log(R, w):
-    """w (3,) ← log(R) exactly as urdfkin.so3.log (axis from the symmetric part near π); returns θ."""
+    """w (3,) ← log(R) exactly as urdfkin.lie.so3.log (axis from the symmetric part near π); returns θ."""
     c = min(max(0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0), -1.0), 1.0)
     sx, sy, sz = 0.5 * (R[2, 1] - R[1, 2]), 0.5 * (R[0, 2] - R[2, 0]), 0.5 * (R[1, 0] - R[0, 1])
     s = math.sqrt(sx * sx + sy * sy + sz * sz)

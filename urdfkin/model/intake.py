@@ -55,7 +55,7 @@ from typing import NamedTuple
 import numpy as np
 
 from urdfkin import errors as E
-from urdfkin.xml_safe import Node as _Node, parse_xml as _parse_xml
+from urdfkin.model.xml_safe import Node as _Node, parse_xml as _parse_xml
 
 DEFAULT_MAX_BYTES = 20 * 1024 * 1024
 """Largest file read_urdf reads (bytes); example-robot-data's largest URDF is ~0.2 MB."""

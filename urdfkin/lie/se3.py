@@ -1,7 +1,7 @@
 """SE(3): 3D rigid transforms as 4×4 matrices T = [[R, t], [0, 1]]; twists ξ = (ω, v) ∈ R⁶.
 
 Twists are ordered as in the tutorial, rotation first: ξ = (ω, v), and ξ^ = [[ [ω]×, v ], [0, 0]].
-(Pinocchio's Motion is (v, ω): convert with :func:`urdfkin.screws.pin_to_twist` only.)
+(Pinocchio's Motion is (v, ω): convert with :func:`urdfkin.lie.screws.pin_to_twist` only.)
 All functions are batched over leading axes: ``T`` is ``(..., 4, 4)``, ``xi`` is ``(..., 6)``.
 ``T_a_b`` maps coordinates in frame b to frame a (the tutorial's T_b^a).
 """
@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import so3
-from ._arrays import as_float_array, log_coefficient, rodrigues_coefficients
+from urdfkin.lie import so3
+from urdfkin.lie._arrays import as_float_array, log_coefficient, rodrigues_coefficients
 
 
 def from_rotation_translation(R, t) -> np.ndarray:
@@ -124,7 +124,7 @@ def is_rigid_transform(T, tol: float = 1e-6) -> np.ndarray:
 
 def check_rigid_transform(T, name: str = "T", tol: float = 1e-6) -> np.ndarray:
     """``T`` as a float (..., 4, 4) array, or :class:`~urdfkin.errors.InvalidInputError` saying why not."""
-    from .errors import InvalidInputError
+    from urdfkin.errors import InvalidInputError
 
     T = as_float_array(T, (4, 4), name)
     if not np.all(np.isfinite(T)):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import screws
+from urdfkin.lie import screws
 
 
 def _finite_or_none(values) -> list:
@@ -64,7 +64,7 @@ def info_text(chain) -> str:
 
 def planar_pose(chain, q):
     """(x, y, θ) for planar chains, else None."""
-    from .planar import PlanarView, is_planar
+    from urdfkin.planar import PlanarView, is_planar
 
     if chain.n == 0 or not is_planar(chain):
         return None

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._arrays import as_float_array
+from urdfkin.lie._arrays import as_float_array
 
 
 def hat(theta) -> np.ndarray:

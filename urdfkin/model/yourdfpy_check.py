@@ -1,4 +1,4 @@
-"""An independent second reading of a chain with yourdfpy (no Pinocchio, no urdfkin.intake).
+"""An independent second reading of a chain with yourdfpy (no Pinocchio, no urdfkin.model.intake).
 
 yourdfpy parses the URDF; here the path base → tip is walked through yourdfpy's joints and the
 chain is rebuilt from first principles with plain numpy:
@@ -88,7 +88,7 @@ def read_chain(urdf, base: str, tip: str, locked=None, *, ignore_broken_mimic: b
     """Read the chain ``base`` → ``tip`` (link or joint names) from ``urdf`` (a path or a yourdfpy.URDF).
 
     A name is a link if there is a link of that name (even when a joint has it too), else a joint
-    standing for its child link — the same rule as :func:`urdfkin.convert.resolve_frame`."""
+    standing for its child link — the same rule as :func:`urdfkin.model.convert.resolve_frame`."""
     urdf = urdf if isinstance(urdf, yourdfpy.URDF) else open_urdf(urdf)
     joints = {j.name: j for j in urdf.robot.joints}
     links = {link.name for link in urdf.robot.links}

@@ -1,8 +1,8 @@
 """``urdfkin.load``: a robot reference (name or URDF path) → a :class:`Chain` base → tip.
 
-The data path: :func:`urdfkin.robots.resolve_robot` (names → files) → :func:`urdfkin.intake.read_urdf`
+The data path: :func:`urdfkin.model.robots.resolve_robot` (names → files) → :func:`urdfkin.model.intake.read_urdf`
 (safe reading and structural checks; Pinocchio never sees a file intake refused) →
-``pin.buildModelFromUrdf`` (no meshes, no geometry) → :mod:`urdfkin.convert` (plan the path, read the
+``pin.buildModelFromUrdf`` (no meshes, no geometry) → :mod:`urdfkin.model.convert` (plan the path, read the
 screw axes) → :class:`UrdfChain`.
 
 Defaults:
@@ -23,11 +23,11 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from . import convert
-from .chain import Chain
-from .errors import AmbiguousTipError, InvalidInputError, UrdfReadError
-from .intake import ONE_DOF_TYPES, UrdfDocument, read_urdf
-from .robots import KIND_EXAMPLE_ROBOT_DATA, KIND_TUTORIAL, RobotSource, resolve_robot
+from urdfkin.model import convert
+from urdfkin.chain import Chain
+from urdfkin.errors import AmbiguousTipError, InvalidInputError, UrdfReadError
+from urdfkin.model.intake import ONE_DOF_TYPES, UrdfDocument, read_urdf
+from urdfkin.model.robots import KIND_EXAMPLE_ROBOT_DATA, KIND_TUTORIAL, RobotSource, resolve_robot
 
 TUTORIAL_DEFAULT_TIP = "tool"
 """The tip of the tutorial arms when none is given (their gripper branches are other leaves)."""
@@ -39,7 +39,7 @@ RANDOM_TRANSLATION = 1.0
 class UrdfChain(Chain):
     """A :class:`Chain` read from a URDF; remembers where it came from so it can be validated.
 
-    Extra attributes: ``source`` (:class:`~urdfkin.robots.RobotSource`), ``locked`` (joint → value
+    Extra attributes: ``source`` (:class:`~urdfkin.model.robots.RobotSource`), ``locked`` (joint → value
     held fixed), ``ignore_broken_mimic`` (how the file was read).
     """
 

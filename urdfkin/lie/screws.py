@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import se3, so3
-from ._arrays import as_float_array
-from .errors import InvalidInputError
+from urdfkin.lie import se3, so3
+from urdfkin.lie._arrays import as_float_array
+from urdfkin.errors import InvalidInputError
 
 # Below this norm an axis or angular velocity counts as zero.
 ZERO_NORM = 1e-12
@@ -77,7 +77,7 @@ def exp_by_conjugation(xi, t=1.0) -> np.ndarray:
     """exp(ξ t) by Eq. B.3: translate to the axis point p, rotate and slide along the axis, translate back.
 
     [[I, p], [0, 1]] · [[R(ω, t), (ω/‖ω‖) h t], [0, 1]] · [[I, −p], [0, 1]] with p = (ω × v)/‖ω‖² and
-    h = ωᵀv/‖ω‖ (the errata's reading). Requires ω ≠ 0; equals :func:`urdfkin.se3.exp` (tested).
+    h = ωᵀv/‖ω‖ (the errata's reading). Requires ω ≠ 0; equals :func:`urdfkin.lie.se3.exp` (tested).
     """
     xi = as_float_array(xi, (6,), "xi")
     t = np.asarray(t, dtype=float)

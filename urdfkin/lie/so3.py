@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import InvalidInputError
-from ._arrays import SMALL_ANGLE, as_float_array, rodrigues_coefficients
+from urdfkin.errors import InvalidInputError
+from urdfkin.lie._arrays import SMALL_ANGLE, as_float_array, rodrigues_coefficients
 
 # Within this distance of π, log() reads the axis from the symmetric part of R, where the
 # antisymmetric part (∝ sin θ) no longer determines it accurately.

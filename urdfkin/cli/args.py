@@ -1,0 +1,148 @@
+"""What every ``urdfkin`` command shares: the parser class and usage error, exit codes, option types,
+and turning argv strings into checked arrays (the library then computes; it never calls back here)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import numpy as np
+
+from urdfkin import defaults
+
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE, what a shell tool killed by `| head` returns
+
+JSON_HELP = "print one JSON document instead of text"
+
+MAX_SAMPLES = 10_000_000  # ~2 GB of Jacobians for a 7-joint arm: beyond it, use the Python API in chunks
+
+
+class UsageError(Exception):
+    """A command line that argparse (or a handler) rejects."""
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, no usage dump: the error contract of the CLI
+        raise UsageError(message)
+
+
+def int_between(minimum: int, maximum: int | None = None):
+    """An argparse type: an integer in [minimum, maximum] (no upper bound when maximum is None)."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"must be at least {minimum}, got {value}")
+        if maximum is not None and value > maximum:
+            raise argparse.ArgumentTypeError(f"must be at most {maximum}, got {value}")
+        return value
+
+    return parse
+
+
+positive_int = int_between(1, MAX_SAMPLES)
+seed = int_between(0)
+
+
+def positive_float(text: str) -> float:
+    """An argparse type: a positive finite number."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (np.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a positive finite number, got {text}")
+    return value
+
+
+def add_robot(p, optional=False):
+    """The robot argument with --tip and --base."""
+    if optional:
+        p.add_argument("robot", nargs="?", default=defaults.ANALYSIS_ROBOT,
+                       help=f"tutorial arm, example-robot-data name or URDF path (default: {defaults.ANALYSIS_ROBOT})")
+    else:
+        p.add_argument("robot", help="tutorial arm name (pincher, planar_3r, …), example-robot-data name (ur5, panda, …) or a URDF path")
+    p.add_argument("--tip", help="tip frame (default: the robot's only leaf, or 'tool' for the tutorial arms)")
+    p.add_argument("--base", help="base link (default: the URDF root link)")
+
+
+def add_q(p):
+    """Joint values as positional arguments, with --deg."""
+    p.add_argument("q", nargs="*", help="joint values, one per joint variable (radians/meters)")
+    p.add_argument("--deg", action="store_true", help="revolute joint values are in degrees")
+
+
+def numbers(values, what: str) -> np.ndarray:
+    """Command-line strings → a float array; a UsageError naming ``what`` and the bad string otherwise."""
+    try:
+        return np.array([float(v) for v in values], dtype=float)
+    except ValueError:
+        bad = next(v for v in values if not is_number(v))
+        raise UsageError(f"{what}: {bad!r} is not a number") from None
+
+
+def finite_numbers(values, what: str, count: int | None = None) -> np.ndarray:
+    """:func:`numbers`, also checked finite and (when ``count`` is given) of that length."""
+    a = numbers(values, what)
+    if count is not None and a.size != count:
+        raise UsageError(f"{what}: expected {count} numbers, got {a.size}")
+    if not np.all(np.isfinite(a)):
+        raise UsageError(f"{what}: values must be finite")
+    return a
+
+
+def is_number(text: str) -> bool:
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
+def joint_values(chain, values, deg: bool, what: str = "q") -> np.ndarray:
+    """One configuration (n,) in radians/meters from command-line strings (degrees with ``deg``);
+    a note on stderr when it lies outside the limits (FK is defined there too)."""
+    q = numbers(values, what)
+    if q.shape != (chain.n,):
+        raise UsageError(
+            f"{what}: {chain.name} has {chain.n} joint variables ({', '.join(chain.joint_names)}), got {q.size} value(s)"
+        )
+    if not np.all(np.isfinite(q)):
+        raise UsageError(f"{what}: joint values must be finite")
+    if deg:
+        q = chain.from_degrees(q)
+    note_outside_limits(chain, q)
+    return q
+
+
+def note_outside_limits(chain, q) -> None:
+    """FK and Jacobians are defined outside the limits too; say so on stderr, do not refuse."""
+    outside = [
+        f"{name} = {value:g} not in [{lo:g}, {hi:g}]"
+        for name, value, lo, hi in zip(chain.joint_names, q, chain.lower, chain.upper)
+        if value < lo or value > hi
+    ]
+    if outside:
+        print("urdfkin: note: outside the joint limits: " + "; ".join(outside), file=sys.stderr)
+
+
+def load_chain(args):
+    """The chain named by args.robot / --tip / --base. One-off commands compute with the numpy backend
+    (no numba import, no compile wait)."""
+    from urdfkin.model.loading import load
+
+    return load(args.robot, tip=args.tip, base=args.base)
+
+
+def print_json(obj) -> None:
+    print(json.dumps(obj, indent=2, allow_nan=False))
+
+
+def progress(message: str) -> None:
+    """Progress lines on stderr."""
+    print(f"urdfkin: {message}", file=sys.stderr, flush=True)

@@ -1,0 +1,23 @@
+"""``urdfkin bench``: urdfkin and Pinocchio measured side by side in one run."""
+
+from __future__ import annotations
+
+from urdfkin.cli import format as fmt
+from urdfkin.cli.args import EXIT_OK, JSON_HELP, print_json, progress
+
+
+def register(sub) -> None:
+    p = sub.add_parser("bench", help="benchmarks against Pinocchio, measured side by side")
+    p.add_argument("what", nargs="?", default="all", choices=["all", "fk", "jacobian", "ik"])
+    p.add_argument("--robot", default="panda", help="robot to measure (default: panda)")
+    p.add_argument("--tip", help="tip frame (default: the robot's first leaf)")
+    p.add_argument("--json", action="store_true", help=JSON_HELP)
+    p.set_defaults(handler=cmd_bench)
+
+
+def cmd_bench(args) -> int:
+    from urdfkin.bench import run_bench
+
+    result = run_bench(args.what, robot=args.robot, tip=args.tip, progress=progress)
+    print_json(result) if args.json else print(fmt.bench_text(result))
+    return EXIT_OK
