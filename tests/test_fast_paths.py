@@ -1,4 +1,4 @@
-"""The compiled paths of Chain.fk / link_poses / jacobian (urdfkin.kernels.batch) against the numpy
+"""The compiled paths of Chain.fk / link_poses / jacobian (urdfkin.kernels.fk) against the numpy
 reference (fk_reference, ...) and against Pinocchio computed here: every shape, single and batched,
 serial and parallel blocks, the chunked path, mimic coupling, prismatic and helical joints, large and
 non-finite angles. Correctness only: the benchmarks (urdfkin bench) are not tests."""
@@ -13,7 +13,7 @@ import pinocchio as pin
 import pytest
 
 from urdfkin import chain as chain_module
-from urdfkin.kernels import batch as kb
+from urdfkin.kernels import fk as kb
 from urdfkin.lie import se3
 from urdfkin.chain import Chain, Coupling
 from urdfkin.errors import InvalidInputError
@@ -27,13 +27,7 @@ TOL = 1e-12  # compiled vs reference (both double precision, same formulas up to
 PIN_TOL = 1e-10
 
 
-@pytest.fixture(autouse=True)
-def compiled_backend():
-    """Every test here runs with the compiled backend, and restores the backend after."""
-    before = chain_module.get_backend()
-    chain_module.set_backend("compiled")
-    yield
-    chain_module.set_backend(before)
+COMPILED = "compiled"  # every chain here computes with the compiled kernels, whatever the batch size
 
 
 def pinocchio_chain(seed, types):
@@ -56,7 +50,7 @@ def pinocchio_chain(seed, types):
         S.append(np.concatenate([np.zeros(3), w]) if kind == "P" else np.concatenate([w, np.cross(T[:3, 3], w) + pitch * w]))
     tool = se3.exp(rng.normal(size=6) * 0.5)
     fid = model.addFrame(pin.Frame("tool", parent, pin.SE3(tool[:3, :3], tool[:3, 3]), pin.FrameType.OP_FRAME))
-    chain = Chain(np.array(S), T @ tool, joint_types=types.replace("H", "R"))
+    chain = Chain(np.array(S), T @ tool, joint_types=types.replace("H", "R"), backend=COMPILED)
     return chain, model, fid
 
 
@@ -96,7 +90,7 @@ def test_single_and_batched_match_pinocchio_and_reference(types, seed):
 def test_urdf_chains_with_mimic_continuous_prismatic_match_pinocchio(urdf, tip):
     """axes.urdf: unaligned, negative, continuous and prismatic joints; mimic.urdf: coupled factors (m > n),
     checked with Pinocchio's own mimic support through validation.pinocchio_reference."""
-    loaded = load_robot(CASES / urdf, tip)
+    loaded = load_robot(CASES / urdf, tip, backend=COMPILED)
     chain = loaded.chain
     Q = chain.sample(40, np.random.default_rng(7))
     if urdf == "mimic.urdf":
@@ -115,7 +109,7 @@ def test_urdf_chains_with_mimic_continuous_prismatic_match_pinocchio(urdf, tip):
 
 
 def test_panda_link_poses_match_pinocchio_link_frames():
-    loaded = load_robot("panda", "panda_hand_tcp")
+    loaded = load_robot("panda", "panda_hand_tcp", backend=COMPILED)
     chain = loaded.chain
     Q = chain.sample(20, np.random.default_rng(8))
     L = chain.link_poses(Q)
@@ -134,7 +128,7 @@ def test_coupling_with_multiplier_and_offset_is_the_chain_rule():
     the compiled Jacobian the sum of the uncoupled columns weighted by the multipliers."""
     base, _, _ = pinocchio_chain(9, "RRPR")
     idx, mult, off = np.array([0, 1, 1, 0]), np.array([1.0, 1.0, 2.0, -0.5]), np.array([0.0, 0.0, 0.1, 0.0])
-    coupled = Chain(base.screw_axes, base.home, coupling=Coupling(idx, mult, off))
+    coupled = Chain(base.screw_axes, base.home, coupling=Coupling(idx, mult, off), backend=COMPILED)
     Q = np.random.default_rng(9).uniform(-2, 2, (50, 2))
     theta = Q[:, idx] * mult + off
     np.testing.assert_allclose(coupled.fk(Q), base.fk_reference(theta), atol=TOL, rtol=0)
@@ -181,10 +175,10 @@ def test_serial_parallel_and_chunked_paths_agree(monkeypatch):
                 np.testing.assert_allclose(chain.fk(q), T, atol=TOL, rtol=0)
                 np.testing.assert_allclose(chain.jacobian(q, "body"), J, atol=TOL, rtol=0)
     expected_T = expected[0][0]
-    coef = kb.pack(chain)
+    coef = chain.packed
     T1, T2 = np.empty_like(expected_T), np.empty_like(expected_T)
     no_links = np.empty((0, chain.m, 4, 4))
-    assert kb.fk_serial(coef, Q, T1, no_links) == 0 and kb.fk_parallel(coef, Q, T2, no_links) == 0
+    assert kb.fk_batch(coef, Q, T1, no_links) == 0 and kb.fk_batch_parallel(coef, Q, T2, no_links) == 0
     np.testing.assert_array_equal(T1, T2)
 
 
@@ -264,7 +258,8 @@ def test_a_variable_that_drives_no_joint_is_refused():
 
 def test_angle_overflow_from_a_huge_multiplier_is_refused():
     base, _, _ = pinocchio_chain(15, "RR")
-    chain = Chain(base.screw_axes, base.home, coupling=Coupling(np.array([0, 1]), np.array([1.0, 1e308]), np.zeros(2)))
+    chain = Chain(base.screw_axes, base.home, coupling=Coupling(np.array([0, 1]), np.array([1.0, 1e308]), np.zeros(2)),
+                  backend=COMPILED)
     with pytest.raises(InvalidInputError, match="not finite"):
         chain.fk(np.array([[0.0, 10.0]]))
 
@@ -285,12 +280,14 @@ def test_wrong_shapes_are_refused_with_the_reference_messages():
 def test_numpy_backend_is_the_reference_bit_for_bit():
     chain, _, _ = pinocchio_chain(17, "RRPR")
     Q = np.random.default_rng(17).uniform(-1, 1, (3000, chain.n))
-    chain_module.set_backend("numpy")
+    chain.backend = "numpy"
     assert np.array_equal(chain.fk(Q), chain.fk_reference(Q))
     assert np.array_equal(chain.fk(Q[0]), chain.fk_reference(Q[0]))
     assert np.array_equal(chain.jacobian(Q[:5], "body"), chain.jacobian_reference(Q[:5], "body"))
     with pytest.raises(InvalidInputError, match="backend"):
-        chain_module.set_backend("fast")
+        chain.backend = "fast"
+    with pytest.raises(InvalidInputError, match="backend"):
+        chain.fk(Q[0], backend="fast")
 
 
 def test_kinematic_arrays_are_read_only_and_replacing_them_repacks():
@@ -317,20 +314,21 @@ AUTO_SCRIPT = """
 import sys
 import numpy as np
 import urdfkin
-from urdfkin import chain as c
+from urdfkin.constants import AUTO_COMPILE_BATCH
 chain = urdfkin.load("pincher")
-chain.fk(np.zeros(chain.n)); chain.jacobian(np.zeros((3, chain.n)), "body")
-print("numba" in sys.modules, c._state["kernels"] is None)
-chain.fk(np.zeros((c.AUTO_COMPILE_BATCH, chain.n)))
-print("numba" in sys.modules, c._state["kernels"] is None)
+for _ in range(200):
+    chain.fk(np.zeros(chain.n)); chain.jacobian(np.zeros((3, chain.n)), "body")
+print("numba" in sys.modules, chain.backend_for(1), chain.backend_for(AUTO_COMPILE_BATCH))
+chain.fk(np.zeros((AUTO_COMPILE_BATCH, chain.n)))
+print("numba" in sys.modules)
 """
 
 
 def test_auto_backend_leaves_numba_alone_for_one_off_calls():
-    """The CLI's single calls must not pay for importing numba; a large batch loads the kernels."""
+    """Small calls, however many, must not pay for importing numba; a large batch loads the kernels."""
     out = subprocess.run([sys.executable, "-c", AUTO_SCRIPT], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-3000:]
-    assert out.stdout.split() == ["False", "True", "True", "False"]
+    assert out.stdout.split() == ["False", "numpy", "compiled", "True"]
 
 
 # ---------------------------------------------------------------------------------------------- the benchmark's other side

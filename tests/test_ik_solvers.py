@@ -212,15 +212,17 @@ def test_methods_listed_and_settings_named():
 
 
 def test_without_numba_auto_uses_the_numpy_path(monkeypatch):
+    from urdfkin import backends
     from urdfkin.ik import compiled
 
     r = robot("ur5")
     T = r.chain.fk(r.chain.sample(5, np.random.default_rng(1)))
     with_numba = ik.solve(r.chain, T)
-    monkeypatch.setitem(compiled._NUMBA, "found", False)
+    assert with_numba.backend == "compiled"
+    monkeypatch.setattr(backends, "_NUMBA_INSTALLED", False)
     assert not compiled.available("lm")
     without = ik.solve(r.chain, T)
-    assert without.success.all()
+    assert without.backend == "numpy" and without.success.all()
     np.testing.assert_allclose(without.q, with_numba.q, atol=1e-9)
 
 

@@ -7,6 +7,7 @@ import pinocchio as pin
 import pytest
 
 from test_ik_robots import robot
+from urdfkin.kernels import fk as fk_kernels
 from urdfkin.kernels import ik_loop as kernels
 from urdfkin.lie import screws, se3, so3
 from urdfkin.chain import Chain, Coupling
@@ -29,11 +30,11 @@ def _mixed_chain():
 
 
 def fk_jac(chain, q):
-    """The kernel's T_base_tip (4, 4) and world-aligned Jacobian (6, n) at q."""
-    T, P, E = np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
-    Jw = np.empty((6, chain.n))
-    kernels._fk_jac(*kernels._chain_arrays(chain), np.ascontiguousarray(q, dtype=float), T, Jw, P, E, True)
-    return T, Jw
+    """The IK loop's T_base_tip (4, 4) and world-aligned Jacobian (6, n) at q (through urdfkin.kernels.fk)."""
+    T1, Jw1 = np.empty((1, 4, 4)), np.empty((1, 6, chain.n))
+    work = np.empty((fk_kernels.JACOBIAN_WORK_ROWS, 1)), np.empty((6 * chain.n, 1))
+    assert kernels._fk_jacobian(chain.packed, np.ascontiguousarray(q, dtype=float), T1, Jw1, *work)
+    return T1[0], Jw1[0]
 
 
 @pytest.mark.parametrize("name", ["panda", "ur5", "kinova", "xarm7"])
@@ -55,9 +56,6 @@ def test_mimic_and_prismatic_chain():
         T, Jw = fk_jac(c, q)
         np.testing.assert_allclose(T, c.fk(q), atol=1e-13)
         np.testing.assert_allclose(Jw, c.jacobian(q, "world_aligned"), atol=1e-13)
-    T = np.empty((4, 4))
-    kernels._fk_jac(*kernels._chain_arrays(c), np.zeros(3), T, np.empty((6, 3)), np.empty((4, 4)), np.empty((4, 4)), False)
-    np.testing.assert_allclose(T, c.fk(np.zeros(3)), atol=1e-13)  # FK only (no Jacobian)
 
 
 def test_run_rows_splits_a_batch_without_changing_it():
@@ -76,13 +74,26 @@ def test_run_rows_splits_a_batch_without_changing_it():
         assert sum(seen) == 1000 and (len(seen) == 1) == (threads == 1)
 
 
-def test_twist_exp_matches_se3_exp_including_small_angles():
+UNIT_TWIST_ANGLES = [0.0, 1e-300, 1e-9, 1e-4, 2e-3, 0.1 - 1e-12, 0.1 + 1e-12, 0.5 - 1e-12, 0.5 + 1e-12, 0.7, -2.5,
+                     np.pi, 7.0, -40.0]
+
+
+@pytest.mark.parametrize("pitch", [0.0, 0.3])
+def test_the_one_unit_twist_exponential_matches_se3_exp_to_round_off(pitch):
+    """exp(ξ̄θ) of the compiled FK (a one-joint chain) against urdfkin.lie.se3.exp, on both sides of every
+    series threshold (the Lie groups' 0.1, the kernel's θ − sin θ at 0.5), revolute, helical and prismatic."""
     rng = np.random.default_rng(2)
-    E = np.empty((4, 4))
-    for theta in [0.0, 1e-9, 1e-4, 2e-3, 0.7, -2.5, np.pi, 7.0]:
-        xi = np.concatenate([rng.normal(size=3), rng.normal(size=3)])
-        kernels._twist_exp(xi, theta, E)
-        np.testing.assert_allclose(E, se3.exp(xi * theta), atol=1e-13)
+    for _ in range(4):
+        w = rng.normal(size=3)
+        w /= np.linalg.norm(w)
+        p = rng.normal(size=3)
+        for xi in (np.concatenate([w, np.cross(p, w) + pitch * w]), np.concatenate([np.zeros(3), w])):
+            chain = Chain(xi[None], np.eye(4), backend="compiled")
+            Q = np.array(UNIT_TWIST_ANGLES)[:, None]
+            E = chain.fk(Q)
+            for k, theta in enumerate(UNIT_TWIST_ANGLES):
+                scale = 1.0 + abs(theta) * (1.0 + np.linalg.norm(xi[3:]))
+                np.testing.assert_allclose(E[k], se3.exp(xi * theta), atol=4e-16 * scale, rtol=0)
 
 
 def test_so3_log_matches_reference_near_identity_and_pi():
@@ -108,11 +119,10 @@ def test_residual_matches_numpy_evaluate(kind):
         Td[:, :3, :3] = np.eye(3)
     e_ref, J_ref, pe_ref, re_ref = iterative.evaluate(c, kind, Td, Q)
     k = {"pose": 6, "position": 3}[kind]
-    T, P, E, W = (np.empty((4, 4)) for _ in range(4))
-    Jw, J, e = np.empty((6, c.n)), np.empty((6, c.n)), np.empty(6)
-    S, M, idx, mult, off = kernels._chain_arrays(c)
+    W = np.empty((3, 3))
+    J, e = np.empty((6, c.n)), np.empty(6)
     for i in range(len(Q)):
-        kernels._fk_jac(S, M, idx, mult, off, Q[i], T, Jw, P, E, True)
+        T, Jw = fk_jac(c, Q[i])
         pe, re = kernels._residual(kernels.KIND_CODES[kind], T, Td[i], Jw, J, e, W)
         np.testing.assert_allclose(e[:k], e_ref[i], atol=1e-12)
         np.testing.assert_allclose(J[:k], J_ref[i], atol=1e-13)

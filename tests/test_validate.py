@@ -68,7 +68,7 @@ def _copy(chain, **changes):
     args.update(changes)
     out = UrdfChain(**{k: v for k, v in args.items() if k not in ("screw_axes", "home")},
                     screw_axes=args["screw_axes"], home=args["home"])
-    out.source, out.locked, out.ignore_broken_mimic = chain.source, chain.locked, chain.ignore_broken_mimic
+    out.loaded = chain.loaded  # what it was loaded from (model, data, source, locked joints), in one object
     return out
 
 

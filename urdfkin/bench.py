@@ -55,7 +55,7 @@ def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str |
     tip: the chain's tip; when None and the robot has several leaves, the first leaf is used
     (machine["chain"] says which). progress: optional callable taking a one-line message.
     """
-    from urdfkin import chain as chain_module
+    from urdfkin import backends
     from urdfkin.errors import AmbiguousTipError, InvalidInputError
     from urdfkin.model.loading import load_robot
 
@@ -72,16 +72,17 @@ def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str |
     machine = machine_info()
     machine["chain"] = f"{chain.name}: {chain.base} -> {chain.tip}, {chain.n} joints {chain.joint_types}"
     t = time.perf_counter()
-    compiled = chain_module.load_kernels()
+    compiled = backends.numba_installed()
+    chain.backend = backends.COMPILED if compiled else backends.NUMPY  # measured: the chosen backend, named
     if compiled:  # each kernel compiles, or loads from numba's cache, on its first call
-        from urdfkin.kernels.batch import PARALLEL_MIN
+        from urdfkin.kernels.fk import PARALLEL_MIN
 
         chain.fk(chain.sample(1, 0))
         chain.jacobian(chain.sample(1, 0), "body")
         chain.fk(chain.sample(PARALLEL_MIN, 0))
         chain.jacobian(chain.sample(PARALLEL_MIN, 0), "body")
     machine["kernels_first_call_s"] = round(time.perf_counter() - t, 3)
-    machine["backend"] = f"{chain_module.get_backend()} ({'numba kernels' if compiled else 'numpy only'})"
+    machine["backend"] = f"{chain.backend} ({'numba kernels' if compiled else 'numpy only: numba is not installed'})"
     pin_side = PinocchioSide(loaded)
     machine["pinocchio_model"] = pin_side.description
     rows = []
@@ -379,10 +380,9 @@ import json, time
 t0 = time.perf_counter()
 import numpy as np
 import urdfkin
-from urdfkin import chain as chain_module
-chain = urdfkin.load_robot("panda", "panda_hand_tcp").chain
+chain = urdfkin.load("panda", "panda_hand_tcp", backend="compiled")
 t1 = time.perf_counter()
-chain_module.set_backend("compiled")  # imports numba
+import urdfkin.kernels.fk  # imports numba
 t2 = time.perf_counter()
 chain.fk(np.zeros(chain.n))
 t3 = time.perf_counter()

@@ -8,106 +8,44 @@ factors follow one variable: θ_i = multiplier_i · q[variable_index_i] + offset
 the chain's variables q are the independent joints only.
 
 Two implementations of every computation: the readable numpy reference (``fk_reference``,
-``link_poses_reference``, ``jacobian_reference``) and compiled kernels (:mod:`urdfkin.kernels.batch`,
-numba), which agree to ~1e-15. ``fk``, ``link_poses`` and ``jacobian`` pick one by the backend
-(:func:`set_backend`): ``"auto"`` (default) stays with numpy until the work pays for loading numba
-(a batch of at least AUTO_COMPILE_BATCH configurations, AUTO_COMPILE_CALLS calls, or numba already
-imported), so a one-off call from the CLI never waits for numba. The kinematic arrays (screw
-axes, home, link frames, coupling) are read-only, so the kernels' packed copy is made once; limits
-and names are plain attributes.
+``link_poses_reference``, ``jacobian_reference``) and the compiled kernels of :mod:`urdfkin.kernels.fk`
+(numba), which agree to ~1e-15. ``fk``, ``link_poses`` and ``jacobian`` run on the chain's ``backend``
+("auto" by default) or the one a call names (``backend=``): see :mod:`urdfkin.backends` — "auto"
+compiles calls of at least AUTO_COMPILE_BATCH configurations and leaves smaller ones to numpy, decided
+by the call's size alone, so a one-off call never waits for numba and a repeated call always gives the
+same bits. The kinematic arrays (screw axes, home, link frames, coupling) are read-only, so the
+kernels' packed copy (``packed``) is made once; limits and names are plain attributes.
 """
 
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass
 
 import numpy as np
 
+from urdfkin import backends
+from urdfkin.constants import AUTO_COMPILE_BATCH, CHUNK_SIZE, UNIT_TOLERANCE, ZERO_ROTATION
+from urdfkin.errors import InvalidInputError
 from urdfkin.lie import se3, so3
 from urdfkin.lie._arrays import as_float_array
-from urdfkin.errors import InvalidInputError
 
 JACOBIAN_FRAMES = ("space", "body", "world_aligned")
-
-# How far from 1 the norm of a screw axis' ω (or v, for prismatic joints) may be.
-UNIT_TOLERANCE = 1e-6
-
-# A joint whose |ω| is below this is prismatic.
-ZERO_ROTATION = 1e-9
+BACKENDS = backends.BACKENDS
 
 # Where a limit is infinite (continuous joints), sample() draws from [-π, π] (meters for prismatic).
 UNBOUNDED_SAMPLE_RANGE = np.pi
 
-BACKENDS = ("auto", "numpy", "compiled")
-AUTO_COMPILE_BATCH = 2000
-"""backend "auto": a batch of at least this many configurations loads the compiled kernels."""
-AUTO_COMPILE_CALLS = 100
-"""backend "auto": after this many calls (all chains together) the compiled kernels are loaded."""
-CHUNK_SIZE = 65536
-"""Configurations per chunk where inputs must be converted (not C-contiguous float64) and in fk_chunks."""
-
 _F64 = np.dtype(np.float64)
-_NO_POSES = np.empty((0, 4, 4))  # "no tip poses wanted" for the kernels
-_state = {"name": "auto", "kernels": None, "calls": 0, "failed": False}
-_fast = None  # the kernel module while the compiled path is on; the single-configuration paths read only this
+_kernels = {}  # "fk": urdfkin.kernels.fk once imported (an import cache: never changes a result)
 
 
-def set_backend(name: str) -> None:
-    """Choose how fk / link_poses / jacobian compute: "auto" (see the module docstring), "numpy"
-    (the reference only) or "compiled" (numba kernels always; ImportError now if numba is missing)."""
-    if name not in BACKENDS:
-        raise InvalidInputError(f"backend: must be one of {', '.join(BACKENDS)}, got {name!r}")
-    if name == "compiled":
-        _load_kernels(required=True)
-    _state["name"] = name
-    _update_fast()
+def _fk_kernels():
+    """urdfkin.kernels.fk, imported on the first compiled call (numba costs ~0.3 s to import)."""
+    if "fk" not in _kernels:
+        from urdfkin.kernels import fk
 
-
-def get_backend() -> str:
-    """The backend set by :func:`set_backend` ("auto" unless changed)."""
-    return _state["name"]
-
-
-def load_kernels() -> bool:
-    """Import the compiled kernels now (numba; each kernel compiles or loads from cache on first use),
-    so "auto" uses them from the next call on. False if numba is not installed."""
-    return _load_kernels(required=False) is not None
-
-
-def _update_fast() -> None:
-    global _fast
-    _fast = _state["kernels"] if _state["name"] != "numpy" else None
-
-
-def _load_kernels(required: bool):
-    """Import urdfkin.kernels.batch (and numba); None if numba is missing and not ``required``."""
-    if _state["kernels"] is None and not _state["failed"]:
-        from urdfkin.kernels import batch as kernels_batch
-
-        if kernels_batch.AVAILABLE:
-            _state["kernels"] = kernels_batch
-            _update_fast()
-        else:
-            _state["failed"] = True
-    if _state["kernels"] is None and required:
-        raise ImportError("the compiled backend needs numba (pip install numba); use set_backend('numpy')")
-    return _state["kernels"]
-
-
-def _kernels_for(count: int):
-    """The kernel module to use for a call on ``count`` configurations, or None for the numpy path."""
-    name = _state["name"]
-    if name == "numpy":
-        return None
-    if _state["kernels"] is not None:
-        return _state["kernels"]
-    if name == "compiled":
-        return _load_kernels(required=True)
-    _state["calls"] += 1
-    if count >= AUTO_COMPILE_BATCH or _state["calls"] >= AUTO_COMPILE_CALLS or "numba" in sys.modules:
-        return _load_kernels(required=False)
-    return None
+        _kernels["fk"] = fk
+    return _kernels["fk"]
 
 
 @dataclass(frozen=True)
@@ -133,6 +71,8 @@ class Chain:
         link_homes: (m, 4, 4) pose of each link frame in the base frame at q = 0.
         name, base, tip: the robot's name and the base and tip frame names.
         coupling: :class:`Coupling` (identity unless the chain holds mimic joints).
+        backend: "auto" (default), "numpy" or "compiled": how fk / link_poses / jacobian compute unless
+            a call says otherwise (see :meth:`backend_for`). May be reassigned.
     """
 
     def __init__(
@@ -152,6 +92,7 @@ class Chain:
         continuous=None,
         coupling: Coupling | None = None,
         factor_names=None,
+        backend: str = "auto",
     ):
         S = np.array(as_float_array(screw_axes, (6,), "screw_axes"), dtype=float)
         if S.ndim != 2:
@@ -212,6 +153,8 @@ class Chain:
         for a in (self.screw_axes, self.home, self.link_homes, *vars(self.coupling).values()):
             a.flags.writeable = False  # the compiled kernels pack these once
         self._q_shape = (n,)
+        self.backend = backend
+        self._packed = None
 
     # ------------------------------------------------------------------ inputs
     @property
@@ -242,42 +185,55 @@ class Chain:
         return q[..., c.variable_index] * c.multiplier + c.offset
 
     # ------------------------------------------------------------------ forward kinematics
-    def fk(self, q, out=None) -> np.ndarray:
+    @property
+    def backend(self) -> str:
+        """The chain's backend: "auto", "numpy" or "compiled" (see :meth:`backend_for`)."""
+        return self._backend
+
+    @backend.setter
+    def backend(self, name: str) -> None:
+        object.__setattr__(self, "_backend", backends.check(name))
+
+    def backend_for(self, count: int = 1, backend: str | None = None) -> str:
+        """The backend ("numpy" or "compiled") a call on ``count`` configurations runs on, with the call's
+        ``backend`` (None: the chain's). "auto": compiled from AUTO_COMPILE_BATCH configurations on,
+        when numba is installed."""
+        return backends.resolve(backend, self._backend, compiled_pays=count >= AUTO_COMPILE_BATCH)
+
+    def fk(self, q, out=None, *, backend: str | None = None) -> np.ndarray:
         """Tip pose T_base_tip(q): q (n,) → (4, 4); q (..., n) → (..., 4, 4). Meters.
 
         out: optional C-contiguous float64 array of the result's shape, filled and returned; on the
         compiled backend a batch then takes no memory beyond chunk conversions of q (the numpy
         reference builds its result and copies it in); see also :meth:`fk_chunks`.
+        backend: None (the chain's), "auto", "numpy" or "compiled" (see :meth:`backend_for`).
         """
-        if (_fast is not None and type(q) is np.ndarray and q.shape == self._q_shape and q.dtype is _F64
-                and out is None and q.flags.c_contiguous):
-            T = np.empty((4, 4))  # the hot single-configuration path: nothing else to pay for
-            if _fast.fk_single(self._coef if self._coef is not None else self._kernel_coef(), q, T):
-                return T
-        return self._compute("fk", q, out)
+        return self._compute("fk", q, out, backend)
 
-    def link_poses(self, q, out=None) -> np.ndarray:
+    def link_poses(self, q, out=None, *, backend: str | None = None) -> np.ndarray:
         """Poses in the base frame of every link frame on the chain (``link_names``): (..., m, 4, 4).
 
-        out: as in :meth:`fk`."""
-        return self._compute("links", q, out)
+        out, backend: as in :meth:`fk`."""
+        return self._compute("links", q, out, backend)
 
-    def fk_chunks(self, q, chunk_size: int = CHUNK_SIZE):
+    def fk_chunks(self, q, chunk_size: int = CHUNK_SIZE, *, backend: str | None = None):
         """Tip poses of a long batch, chunk by chunk: yields (start, T (k, 4, 4)) for rows start … start + k − 1.
 
         q: (N, n) array, or anything with len() whose row slices are (k, n) arrays (np.memmap, h5py).
         Memory: one chunk of q (converted if needed) and its poses (128 bytes per configuration) at a time.
+        backend: as in :meth:`fk`, decided once for the whole batch (N configurations).
         """
         if int(chunk_size) != chunk_size or chunk_size < 1:
             raise InvalidInputError(f"chunk_size: must be a positive integer, got {chunk_size!r}")
         chunk_size = int(chunk_size)
         if not hasattr(q, "__len__") or not hasattr(q, "__getitem__"):
             raise InvalidInputError(f"q: expected an (N, {self.n}) array, got {type(q).__name__}")
+        chosen = self.backend_for(len(q), backend)
         for start in range(0, len(q), chunk_size):
             rows = q[start:start + chunk_size]
             if np.ndim(rows) != 2:
                 raise InvalidInputError(f"q: expected an (N, {self.n}) array, got rows of shape {np.shape(rows)}")
-            yield start, self.fk(rows)
+            yield start, self.fk(rows, backend=chosen)
 
     def fk_reference(self, q) -> np.ndarray:
         """Numpy reference of :meth:`fk`: T = exp(ξ̄_1 θ_1) ⋯ exp(ξ̄_m θ_m) M, (..., 4, 4)."""
@@ -319,7 +275,7 @@ class Chain:
         return P
 
     # ------------------------------------------------------------------ Jacobians
-    def jacobian(self, q, frame: str = "space", out=None) -> np.ndarray:
+    def jacobian(self, q, frame: str = "space", out=None, *, backend: str | None = None) -> np.ndarray:
         """Manipulator Jacobian (..., 6, n), rows (ω; v), for q (n,) or (..., n).
 
         frame:
@@ -328,17 +284,11 @@ class Chain:
             "body": the same twists in tip coordinates (Pinocchio LOCAL): T⁻¹ dT/dq_j = (J_j)^.
             "world_aligned": angular velocity and velocity of the tip origin, both in base axes
                 (Pinocchio LOCAL_WORLD_ALIGNED); for planar arms rows (v_x, v_y, ω_z) give J(q) of §7.
-        out: as in :meth:`fk`.
+        out, backend: as in :meth:`fk`.
         """
         if frame not in JACOBIAN_FRAMES:
             raise InvalidInputError(f"frame: must be one of {', '.join(JACOBIAN_FRAMES)}, got {frame!r}")
-        if (_fast is not None and type(q) is np.ndarray and q.shape == self._q_shape and q.dtype is _F64
-                and out is None and q.flags.c_contiguous):
-            J = np.empty((6, self.n))
-            coef = self._coef if self._coef is not None else self._kernel_coef()
-            if _fast.jacobian_single(coef, q, _fast.FRAME_CODES[frame], J):
-                return J
-        return self._compute("jacobian", q, out, frame)
+        return self._compute("jacobian", q, out, backend, frame)
 
     def jacobian_reference(self, q, frame: str = "space") -> np.ndarray:
         """Numpy reference of :meth:`jacobian`: columns Ad_{P_{i-1}} ξ̄_i (App. C), then the frame change."""
@@ -379,10 +329,12 @@ class Chain:
         return (se3.adjoint(se3.inverse(self.home)) @ self.screw_axes.T).T
 
     # ------------------------------------------------------------------ dispatch to numpy or kernels
-    def _compute(self, what: str, q, out, frame: str = "space") -> np.ndarray:
-        """fk / links / jacobian of q (..., n) by the backend's choice, into ``out`` if given."""
-        if isinstance(q, np.ndarray) and q.dtype.kind in "fiub" and q.ndim >= 1 and q.shape[-1] == self.n:
-            a = q  # finiteness is checked by the kernel (or by check_q on the numpy path)
+    def _compute(self, what: str, q, out, backend, frame: str = "space") -> np.ndarray:
+        """fk / links / jacobian of q (..., n) on the resolved backend, into ``out`` if given."""
+        if type(q) is np.ndarray and q.dtype is _F64 and q.shape == self._q_shape and q.flags.c_contiguous:
+            a = q  # the hot single-configuration path: finiteness is checked by the kernel or check_q
+        elif isinstance(q, np.ndarray) and q.dtype.kind in "fiub" and q.ndim >= 1 and q.shape[-1] == self.n:
+            a = q
         else:
             a = self.check_q(q)
         lead = a.shape[:-1]
@@ -390,8 +342,7 @@ class Chain:
         if out is not None:
             _check_out(out, shape)
         count = int(np.prod(lead, dtype=np.int64))
-        kernels = _kernels_for(count)
-        if kernels is None:
+        if self.backend_for(count, backend) == backends.NUMPY:
             if what == "fk":
                 result = self.fk_reference(a)
             elif what == "links":
@@ -403,40 +354,44 @@ class Chain:
             out[...] = result
             return out
         out = np.empty(shape) if out is None else out
-        self._run_kernels(kernels, what, a.reshape(count, self.n), out.reshape((count,) + shape[len(lead):]), frame)
+        self._run_kernels(what, a.reshape(count, self.n), out.reshape((count,) + shape[len(lead):]), frame)
         return out
 
-    def _run_kernels(self, K, what: str, Q, out, frame: str) -> None:
+    def _run_kernels(self, what: str, Q, out, frame: str) -> None:
         """Run the kernel of ``what`` over Q (N, n) into out (N, ...), in chunks where Q must be converted."""
-        coef = self._kernel_coef()
+        K = _fk_kernels()
+        coef = self.packed
         N = Q.shape[0]
         step = N if (Q.dtype is _F64 and Q.flags.c_contiguous) else CHUNK_SIZE
+        no_tips, no_links = np.empty((0, 4, 4)), np.empty((0, self.m, 4, 4))
         for start in range(0, N, max(step, 1)):
             Qc = np.ascontiguousarray(Q[start:start + step], dtype=np.float64)
             oc = out[start:start + step]
             parallel = Qc.shape[0] >= K.PARALLEL_MIN
             if what == "jacobian":
-                run = K.jacobian_parallel if parallel else K.jacobian_serial
-                bad = run(coef, Qc, K.FRAME_CODES[frame], oc, _NO_POSES)
+                run = K.jacobian_batch_parallel if parallel else K.jacobian_batch
+                bad = run(coef, Qc, K.FRAME_CODES[frame], oc, no_tips)
             else:
-                run = K.fk_parallel if parallel else K.fk_serial
-                if what == "fk":
-                    bad = run(coef, Qc, oc, np.empty((0, self.m, 4, 4)))
-                else:
-                    bad = run(coef, Qc, _NO_POSES, oc)
+                run = K.fk_batch_parallel if parallel else K.fk_batch
+                bad = run(coef, Qc, oc, no_links) if what == "fk" else run(coef, Qc, no_tips, oc)
             if bad:
                 self.check_q(Qc)  # raises with the reference path's message
                 raise InvalidInputError("q: a joint angle multiplier · q + offset is not finite")
 
-    def _kernel_coef(self) -> np.ndarray:
-        """The chain's constants packed for urdfkin.kernels.batch, made on first use (see __setattr__)."""
-        if self._coef is None:
-            self._coef = _load_kernels(required=True).pack(self)
-        return self._coef
+    @property
+    def packed(self) -> np.ndarray:
+        """The chain packed for the kernels (:func:`urdfkin.kernels.packing.pack`), made on first use."""
+        if self._packed is None:
+            from urdfkin.kernels.packing import pack
+
+            c = self.coupling
+            object.__setattr__(self, "_packed", pack(self.screw_axes, self.home, self.link_homes,
+                                                     c.variable_index, c.multiplier, c.offset))
+        return self._packed
 
     def __setattr__(self, name, value):
         if name in _PACKED_ATTRIBUTES:  # replacing a kinematic array invalidates the packed copy
-            object.__setattr__(self, "_coef", None)
+            object.__setattr__(self, "_packed", None)
         object.__setattr__(self, name, value)
 
     # ------------------------------------------------------------------ configurations

@@ -157,8 +157,7 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
         from urdfkin.viz.limits import ExportLimitError
 
         try:
-            exported = export_html(robot, page, tip=chain.tip, base=chain.base, locked=locked or None,
-                                   on_mesh_error="skip", title=f"{chain.name}: {chain.base} → {chain.tip}")
+            exported = export_html(chain, page, on_mesh_error="skip", title=f"{chain.name}: {chain.base} → {chain.tip}")
             report["page"] = {"file": str(page), "bytes": exported.bytes, "warnings": list(exported.warnings)}
         except ExportLimitError as exc:  # the page is optional: the report is still written
             say(f"no page: {exc}")

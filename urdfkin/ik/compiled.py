@@ -6,29 +6,20 @@ Methods compiled: lm, dls, regularised, transpose (``COMPILED_METHODS``); pinv a
 
 from __future__ import annotations
 
-import importlib.util
-
 import numpy as np
 
+from urdfkin import backends
 from urdfkin.ik.iterative import project, sample_bounds
 from urdfkin.ik.settings import Settings
 
-# The methods urdfkin.kernels.ik_loop compiles (its METHOD_CODES). urdfkin.kernels.ik_loop, and numba with it, is
+# The methods urdfkin.kernels.ik_loop compiles (its METHOD_CODES). The kernels, and numba with them, are
 # imported only when a compiled solve runs, so `import urdfkin.ik` stays cheap for one-off numpy solves.
 COMPILED_METHODS = ("lm", "dls", "regularised", "transpose")
-_NUMBA = {"found": None}
-
-
-def _numba_found() -> bool:
-    if _NUMBA["found"] is None:
-        _NUMBA["found"] = importlib.util.find_spec("numba") is not None
-    return _NUMBA["found"]
-
 
 
 def available(method: str) -> bool:
-    """Whether ``method`` can run compiled here (numba importable and the method compiled)."""
-    return method in COMPILED_METHODS and _numba_found()
+    """Whether ``method`` can run compiled here (numba installed and the method compiled)."""
+    return method in COMPILED_METHODS and backends.numba_installed()
 
 
 def solve_batch(chain, kind: str, T_d, q0, q_ref, s: Settings, index=None, threads: int | None = None) -> dict:
@@ -67,7 +58,7 @@ def solve_batch(chain, kind: str, T_d, q0, q_ref, s: Settings, index=None, threa
         "path": None,
     }
     shared = (
-        *kernels._chain_arrays(chain),
+        chain.packed,
         np.ascontiguousarray(chain.lower, dtype=np.float64),
         np.ascontiguousarray(chain.upper, dtype=np.float64),
         np.ascontiguousarray(chain.continuous, dtype=np.bool_),

@@ -32,6 +32,7 @@ class IKResult:
         message: "converged", or why not ("out of reach: ...", "no solution within tolerance ...").
         solutions: closed forms only: every solution, (K, n) for one target, (N, 2, n) NaN-padded for N.
         path: with ``record_path=True`` (numpy backend), q after each iteration of the final attempt.
+        backend: what computed it, "numpy" or "compiled" (urdfkin.backends).
     """
 
     q: np.ndarray
@@ -47,6 +48,7 @@ class IKResult:
     message: str | np.ndarray
     solutions: np.ndarray | None = None
     path: np.ndarray | None = field(default=None, repr=False)
+    backend: str = "numpy"
 
     def to_dict(self) -> dict:
         """JSON-ready dict (lists and floats; NaN becomes None) with the CLI's keys and a few more."""
@@ -62,6 +64,7 @@ class IKResult:
             "method": self.method,
             "kind": self.kind,
             "message": _plain(self.message),
+            "backend": self.backend,
         }
         return out
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from urdfkin import backends
 from urdfkin.errors import InvalidInputError
 from urdfkin.ik import closed_form, compiled, iterative
 from urdfkin.ik.reach import out_of_reach
@@ -23,7 +24,6 @@ from urdfkin.ik.settings import (
 )
 from urdfkin.ik.targets import check_kind, check_q0, check_targets
 
-BACKENDS = ("auto", "numpy", "compiled")
 # At most this many history entries (targets × (max_iterations + 1)) are allocated per chunk.
 HISTORY_BUDGET = 4_000_000
 
@@ -50,7 +50,7 @@ def solve(
     step_size: float | None = None,
     stall_window: int | None = None,
     stall_ratio: float = STALL_RATIO,
-    backend: str = "auto",
+    backend: str | None = None,
     record_path: bool = False,
     keep_history: bool = True,
     chunk_size: int = CHUNK_SIZE,
@@ -86,7 +86,9 @@ def solve(
         step_size: "transpose": fixed α (Eq. 8.10 with α = λ⁻²); None = line-optimal α.
         stall_window, stall_ratio: an attempt gives up when E has not fallen below 0.9 × its value
             stall_window iterations earlier (default per method, settings.STALL_WINDOW, lm 4; 0: never).
-        backend: "auto" (compiled kernel when numba is there and the method has one), "numpy", "compiled".
+        backend: None (the chain's ``backend``, "auto" by default), "auto" (the compiled kernel when numba is
+            installed and the method has one — lm, dls, regularised, transpose — and no path is recorded),
+            "numpy" or "compiled" (urdfkin.backends; the rule Chain uses too). ``result.backend`` says which ran.
         record_path: keep q after every iteration (result.path; numpy backend).
         keep_history: keep the per-iteration errors (result.history); False saves (N, L) floats.
         chunk_size: targets solved at once (fewer for long attempts: HISTORY_BUDGET); bounds memory.
@@ -102,14 +104,13 @@ def solve(
     check_kind(kind)
     if method not in METHODS:
         raise InvalidInputError(f"method: must be one of {', '.join(METHODS)}, got {method!r}")
-    if backend not in BACKENDS:
-        raise InvalidInputError(f"backend: must be one of {', '.join(BACKENDS)}, got {backend!r}")
+    backends.check(chain.backend if backend is None else backend)
     T_d, single = check_targets(chain, target, kind)
     N = len(T_d)
     Q0 = check_q0(chain, q0, N)
     if method == "closed_form":
         out = closed_form.solve_chain(chain, kind, T_d, Q0, position_tolerance, rotation_tolerance)
-        return _assemble(chain, kind, method, out, single, np.zeros(N, dtype=bool), None)
+        return _assemble(chain, kind, method, out, single, np.zeros(N, dtype=bool), None, backends.NUMPY)
     s = Settings.for_method(
         method,
         position_tolerance=position_tolerance,
@@ -129,9 +130,12 @@ def solve(
     )
     iterative.check_method_fits(chain, kind, method)
     Qref = check_q0(chain, q_ref, N, "q_ref") if q_ref is not None else Q0
-    use_compiled = backend == "compiled" or (backend == "auto" and compiled.available(method) and not record_path)
-    if use_compiled and not compiled.available(method):
-        raise InvalidInputError(f"backend 'compiled': numba is missing or method {method!r} has no kernel")
+    if (chain.backend if backend is None else backend) == backends.COMPILED and method not in compiled.COMPILED_METHODS:
+        raise InvalidInputError(f"backend 'compiled': method {method!r} has no kernel "
+                                f"(compiled: {', '.join(compiled.COMPILED_METHODS)})")
+    chosen = backends.resolve(backend, chain.backend, compiled_pays=not record_path,
+                              compiled_exists=method in compiled.COMPILED_METHODS)
+    use_compiled = chosen == backends.COMPILED
     if use_compiled and record_path:
         raise InvalidInputError("record_path needs backend 'numpy' (the compiled kernel keeps no path)")
     if int(chunk_size) < 1:
@@ -163,7 +167,7 @@ def solve(
         if record_path:
             out["path"][idx, : h.shape[1]] = path
     reason = (dist, radius)
-    return _assemble(chain, kind, s.method, out, single, unreachable, reason)
+    return _assemble(chain, kind, s.method, out, single, unreachable, reason, chosen)
 
 
 def _empty(chain, kind, T_d, Q0, unreachable) -> dict:
@@ -183,7 +187,7 @@ def _empty(chain, kind, T_d, Q0, unreachable) -> dict:
     }
 
 
-def _assemble(chain, kind, method, out, single, unreachable, reach) -> IKResult:
+def _assemble(chain, kind, method, out, single, unreachable, reach, backend: str) -> IKResult:
     q = out["q"]
     within = chain.within_limits(q)
     success = out["converged"] & within & ~unreachable
@@ -219,10 +223,10 @@ def _assemble(chain, kind, method, out, single, unreachable, reach) -> IKResult:
             rotation_error=float(rot[0]), iterations=int(out["iterations"][0]), attempts=int(out["attempts"][0]),
             within_limits=bool(within[0]), method=method, kind=kind, history=h[:k], message=messages[0],
             solutions=None if sols is None else sols[0][np.all(np.isfinite(sols[0]), axis=1)],
-            path=None if path is None else path[0][:k],
+            path=None if path is None else path[0][:k], backend=backend,
         )
     return IKResult(
         q=q, success=success, position_error=out["position_error"], rotation_error=rot,
         iterations=out["iterations"], attempts=out["attempts"], within_limits=within, method=method, kind=kind,
-        history=hist, message=np.array(messages), solutions=sols, path=path,
+        history=hist, message=np.array(messages), solutions=sols, path=path, backend=backend,
     )

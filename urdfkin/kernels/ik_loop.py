@@ -1,21 +1,18 @@
-"""Compiled (numba) kernels of the iterative IK loop: POE forward kinematics and Jacobian, residuals,
-steps, limits, restarts, one target at a time.
+"""Compiled (numba) kernels of the iterative IK loop: residuals, steps, limits, restarts, one target at
+a time, on the FK and Jacobian of :mod:`urdfkin.kernels.fk` (it has no exponential or FK of its own).
 
-The readable numpy reference is :class:`urdfkin.chain.Chain` (``fk``, ``jacobian``) and
-:mod:`urdfkin.ik.iterative`; these kernels compute the same quantities by the same formulas, in
-compiled loops that release the GIL, so threads share a batch (:func:`run_rows`). Every kernel is
-tested against the reference and against Pinocchio (tests/test_kernels.py, tests/test_ik_compiled.py).
-(Chain.fk's own compiled path for batches of configurations is urdfkin.kernels.batch.)
+The readable numpy reference is :mod:`urdfkin.ik.iterative` (on ``Chain.fk_reference`` /
+``jacobian_reference``); this loop takes the same steps with the same accept/reject rule and the same
+restarts, in compiled code that releases the GIL, so threads share a batch (:func:`run_rows`). Tested
+against the reference iterate by iterate and against Pinocchio (tests/test_kernels.py,
+tests/test_ik_compiled.py).
 
-Why they exist: the IK speed goals (≥ 20,000 panda targets/s, ≤ 0.5 ms per target) cannot be met by
-numpy's per-call overhead on (N, 7, 4, 4) arrays of tiny matrices; a compiled per-target loop can.
-numba is optional: without it :data:`AVAILABLE` is False and :func:`urdfkin.ik.solve` uses the numpy
-path. ``cache=True`` stores the machine code in ``urdfkin/__pycache__`` so only the first call on a
-machine pays the compile (~10 s; ~0.05 s to load it afterwards).
+Why it exists: numpy's per-call overhead on (N, 7, 4, 4) arrays of tiny matrices is far above the
+few hundred nanoseconds a 7-joint FK and Jacobian cost compiled. numba is optional: without it
+:data:`AVAILABLE` is False and :func:`urdfkin.ik.solve` uses the numpy path.
 
-All kinematics use our conventions: twists (ω, v); Jacobian rows (ω; v); "space" = Pinocchio WORLD,
-"body" = LOCAL, "world_aligned" = LOCAL_WORLD_ALIGNED. The whole IK loop lives in this one file
-because numba's cache does not notice changes in compiled functions imported from other files.
+Conventions: twists (ω, v); Jacobian rows (ω; v); the loop works with the world-aligned Jacobian
+(Pinocchio LOCAL_WORLD_ALIGNED) and the body one for pose targets.
 """
 
 from __future__ import annotations
@@ -26,21 +23,10 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from urdfkin.lie._arrays import SMALL_ANGLE
-from urdfkin.lie.so3 import NEAR_PI
-
-try:
-    from numba import njit
-
-    AVAILABLE = True
-except ImportError:  # numba is optional: the numpy path needs none of this
-    AVAILABLE = False
-
-    def njit(*args, **kwargs):
-        """Stand-in decorator so this module imports without numba (the kernels are then unusable)."""
-        if args and callable(args[0]):
-            return args[0]
-        return lambda f: f
+from urdfkin.constants import NEAR_PI, SMALL_ANGLE
+from urdfkin.kernels.fk import JACOBIAN_WORK_ROWS, jacobian_block_into
+from urdfkin.kernels.jit import AVAILABLE, njit
+from urdfkin.kernels.packing import FRAME_CODES
 
 
 KIND_CODES = {"pose": 0, "position": 1, "planar": 2}
@@ -80,99 +66,14 @@ def run_rows(kernel, count: int, row_args, shared_args=(), threads: int | None =
 
 
 # ---------------------------------------------------------------------------------------------- FK
-@njit(cache=True)
-def _twist_exp(s, theta, E):
-    """E (4, 4) ← exp(ξ θ) for twist ξ = s (6,) = (ω, v): R = I + A[w] + B[w]², t = u + B w×u + C w×(w×u)
-    with w = ωθ, u = vθ, φ = ‖w‖, A = sinφ/φ, B = (1 − cosφ)/φ², C = (φ − sinφ)/φ³ (series for small φ)."""
-    wx, wy, wz = s[0] * theta, s[1] * theta, s[2] * theta
-    ux, uy, uz = s[3] * theta, s[4] * theta, s[5] * theta
-    p2 = wx * wx + wy * wy + wz * wz
-    p = math.sqrt(p2)
-    if p < SMALL_ANGLE:
-        A = 1.0 - p2 / 6.0 + p2 * p2 / 120.0
-        B = 0.5 - p2 / 24.0 + p2 * p2 / 720.0
-        C = 1.0 / 6.0 - p2 / 120.0 + p2 * p2 / 5040.0
-    else:
-        A = math.sin(p) / p
-        B = (1.0 - math.cos(p)) / p2
-        C = (p - math.sin(p)) / (p2 * p)
-    E[0, 0] = 1.0 + B * (wx * wx - p2)
-    E[0, 1] = -A * wz + B * wx * wy
-    E[0, 2] = A * wy + B * wx * wz
-    E[1, 0] = A * wz + B * wx * wy
-    E[1, 1] = 1.0 + B * (wy * wy - p2)
-    E[1, 2] = -A * wx + B * wy * wz
-    E[2, 0] = -A * wy + B * wx * wz
-    E[2, 1] = A * wx + B * wy * wz
-    E[2, 2] = 1.0 + B * (wz * wz - p2)
-    cx, cy, cz = wy * uz - wz * uy, wz * ux - wx * uz, wx * uy - wy * ux  # w × u
-    wu = wx * ux + wy * uy + wz * uz  # w × (w × u) = w (w·u) − φ² u
-    E[0, 3] = ux + B * cx + C * (wx * wu - p2 * ux)
-    E[1, 3] = uy + B * cy + C * (wy * wu - p2 * uy)
-    E[2, 3] = uz + B * cz + C * (wz * wu - p2 * uz)
-    E[3, 0] = 0.0
-    E[3, 1] = 0.0
-    E[3, 2] = 0.0
-    E[3, 3] = 1.0
+WORLD_ALIGNED = FRAME_CODES["world_aligned"]
 
 
 @njit(cache=True)
-def _fk_jac(S, M, idx, mult, off, q, T, Jw, P, E, want_jacobian):
-    """T (4, 4) ← T_base_tip(q); if want_jacobian, Jw (6, n) ← the world-aligned Jacobian.
-
-    Factor i contributes the space column Ad_{P_{i-1}} ξ̄_i = (R ω, t × Rω + R v) (App. C), summed into
-    variable idx[i] with weight mult[i]; its angle is θ_i = mult[i] q[idx[i]] + off[i]. At the end
-    space columns (ω, v) become world-aligned ones (ω, v − t_tip × ω). P, E are (4, 4) work arrays.
-    """
-    m = S.shape[0]
-    for r in range(4):
-        for c in range(4):
-            P[r, c] = 1.0 if r == c else 0.0
-    if want_jacobian:
-        Jw[:, :] = 0.0
-    for i in range(m):
-        if want_jacobian:
-            k, g = idx[i], mult[i]
-            tx, ty, tz = P[0, 3], P[1, 3], P[2, 3]
-            ax = P[0, 0] * S[i, 0] + P[0, 1] * S[i, 1] + P[0, 2] * S[i, 2]  # R ω
-            ay = P[1, 0] * S[i, 0] + P[1, 1] * S[i, 1] + P[1, 2] * S[i, 2]
-            az = P[2, 0] * S[i, 0] + P[2, 1] * S[i, 1] + P[2, 2] * S[i, 2]
-            bx = P[0, 0] * S[i, 3] + P[0, 1] * S[i, 4] + P[0, 2] * S[i, 5]  # R v
-            by = P[1, 0] * S[i, 3] + P[1, 1] * S[i, 4] + P[1, 2] * S[i, 5]
-            bz = P[2, 0] * S[i, 3] + P[2, 1] * S[i, 4] + P[2, 2] * S[i, 5]
-            Jw[0, k] += g * ax
-            Jw[1, k] += g * ay
-            Jw[2, k] += g * az
-            Jw[3, k] += g * (ty * az - tz * ay + bx)
-            Jw[4, k] += g * (tz * ax - tx * az + by)
-            Jw[5, k] += g * (tx * ay - ty * ax + bz)
-        _twist_exp(S[i], mult[i] * q[idx[i]] + off[i], E)
-        for r in range(3):
-            a0, a1, a2, a3 = P[r, 0], P[r, 1], P[r, 2], P[r, 3]
-            for c in range(4):
-                P[r, c] = a0 * E[0, c] + a1 * E[1, c] + a2 * E[2, c] + (a3 if c == 3 else 0.0)
-    for r in range(4):
-        for c in range(4):
-            T[r, c] = P[r, 0] * M[0, c] + P[r, 1] * M[1, c] + P[r, 2] * M[2, c] + P[r, 3] * M[3, c]
-    if want_jacobian:
-        tx, ty, tz = T[0, 3], T[1, 3], T[2, 3]
-        for j in range(Jw.shape[1]):
-            wx, wy, wz = Jw[0, j], Jw[1, j], Jw[2, j]
-            Jw[3, j] -= ty * wz - tz * wy
-            Jw[4, j] -= tz * wx - tx * wz
-            Jw[5, j] -= tx * wy - ty * wx
-
-
-def _chain_arrays(chain):
-    """The chain's screw axes (m, 6), home (4, 4) and coupling (index, multiplier, offset) as kernel arguments."""
-    c = chain.coupling
-    return (
-        np.ascontiguousarray(chain.screw_axes, dtype=np.float64),
-        np.ascontiguousarray(chain.home, dtype=np.float64),
-        np.ascontiguousarray(c.variable_index, dtype=np.int64),
-        np.ascontiguousarray(c.multiplier, dtype=np.float64),
-        np.ascontiguousarray(c.offset, dtype=np.float64),
-    )
+def _fk_jacobian(coef, q, T1, Jw1, Wfk, Jb):
+    """T1[0] (4, 4) ← T_base_tip(q), Jw1[0] (6, n) ← the world-aligned Jacobian at q (n,), by the one
+    compiled FK (a block of one configuration); Wfk, Jb: its work arrays. False if an angle is not finite."""
+    return jacobian_block_into(coef, q.reshape((1, q.shape[0])), 0, 1, WORLD_ALIGNED, Jw1, T1, Wfk, Jb) == 0
 
 
 # ---------------------------------------------------------------------------------------------- IK
@@ -356,7 +257,7 @@ def _step(method, J, e, k, lam, beta, step_size, q, qref, free, A, b, g, dq):
 
 
 @njit(cache=True)
-def _attempt(S, M, idx, mult, off, lo, hi, cont, kind, Td, q, qref, method, prm, max_iter, stall_window,
+def _attempt(coef, lo, hi, cont, kind, Td, q, qref, method, prm, max_iter, stall_window,
              hist, wk):
     """One attempt from q (n,) (projected in place first; holds the final q on return).
 
@@ -364,11 +265,13 @@ def _attempt(S, M, idx, mult, off, lo, hi, cont, kind, Td, q, qref, method, prm,
     hist[i] ← ‖e‖ after i iterations. Returns (iterations, position error, rotation error, E, converged).
     """
     tol_p, tol_r, lam, lam_up, lam_down, lam_min, lam_max, beta, step_size, stall_ratio, eps = prm
-    T, P, E4, W, Jw, J, Jn, e, en, A, b, g, dq, qn, free = wk
+    T1, Jw1, Wfk, Jb, W, J, Jn, e, en, A, b, g, dq, qn, free = wk
+    T, Jw = T1[0], Jw1[0]
     n, k = q.shape[0], RESIDUAL_SIZE[kind]
     for j in range(n):
         q[j] = _wrap(q[j]) if cont[j] else min(max(q[j], lo[j]), hi[j])
-    _fk_jac(S, M, idx, mult, off, q, T, Jw, P, E4, True)
+    if not _fk_jacobian(coef, q, T1, Jw1, Wfk, Jb):
+        return 0, np.inf, np.inf, np.inf, False
     pe, re = _residual(kind, T, Td, Jw, J, e, W)
     err = 0.0
     for r in range(k):
@@ -391,7 +294,8 @@ def _attempt(S, M, idx, mult, off, lo, hi, cont, kind, Td, q, qref, method, prm,
         for j in range(n):
             x = q[j] + dq[j]
             qn[j] = _wrap(x) if cont[j] else min(max(x, lo[j]), hi[j])
-        _fk_jac(S, M, idx, mult, off, qn, T, Jw, P, E4, True)
+        if not _fk_jacobian(coef, qn, T1, Jw1, Wfk, Jb):
+            break
         pen, ren = _residual(kind, T, Td, Jw, Jn, en, W)
         err_new = 0.0
         for r in range(k):
@@ -420,16 +324,16 @@ def _attempt(S, M, idx, mult, off, lo, hi, cont, kind, Td, q, qref, method, prm,
 
 
 @njit(cache=True)
-def _ik_one(bi, S, M, idx, mult, off, lo, hi, cont, sample_lo, sample_hi, kind, method, prm, max_iter,
+def _ik_one(bi, coef, lo, hi, cont, sample_lo, sample_hi, kind, method, prm, max_iter,
             stall_window, max_attempts, seed, Td, Q0, Qref, index, q_out, pe_out, re_out, iters_out,
             attempts_out, hist_out):
     """Solve target bi: attempt 0 from Q0[bi], attempt a ≥ 1 from a uniform sample in [sample_lo,
     sample_hi] drawn by restart_uniform(seed, index[bi], a, j) (index: the targets' global numbers);
     keep the first converged attempt, else the one with the lowest error. Writes row bi of *_out."""
     n = Q0.shape[1]
-    wk = (np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4)), np.empty((3, 3)), np.empty((6, n)),
-          np.empty((6, n)), np.empty((6, n)), np.empty(6), np.empty(6), np.empty((n, n)), np.empty(n),
-          np.empty(n), np.empty(n), np.empty(n), np.empty(n, dtype=np.bool_))
+    wk = (np.empty((1, 4, 4)), np.empty((1, 6, n)), np.empty((JACOBIAN_WORK_ROWS, 1)), np.empty((6 * n, 1)),
+          np.empty((3, 3)), np.empty((6, n)), np.empty((6, n)), np.empty(6), np.empty(6), np.empty((n, n)),
+          np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n, dtype=np.bool_))
     q = np.empty(n)
     hist = np.empty(max_iter + 1)
     best = np.inf
@@ -442,7 +346,7 @@ def _ik_one(bi, S, M, idx, mult, off, lo, hi, cont, sample_lo, sample_hi, kind, 
                 q[j] = Q0[bi, j]
             else:
                 q[j] = sample_lo[j] + restart_uniform(seed, index[bi], a, j) * (sample_hi[j] - sample_lo[j])
-        it, pe, re, err, ok = _attempt(S, M, idx, mult, off, lo, hi, cont, kind, Td[bi], q, Qref[bi],
+        it, pe, re, err, ok = _attempt(coef, lo, hi, cont, kind, Td[bi], q, Qref[bi],
                                        method, prm, max_iter, stall_window, hist, wk)
         total += it
         if a == 0 or ok or err < best:  # the first attempt is always kept (its err may be inf or NaN)
@@ -458,12 +362,12 @@ def _ik_one(bi, S, M, idx, mult, off, lo, hi, cont, sample_lo, sample_hi, kind, 
 
 
 @njit(cache=True, nogil=True)
-def _ik_batch(S, M, idx, mult, off, lo, hi, cont, sample_lo, sample_hi, kind, method, prm, max_iter,
+def _ik_batch(coef, lo, hi, cont, sample_lo, sample_hi, kind, method, prm, max_iter,
               stall_window, max_attempts, seed, Td, Q0, Qref, index, q_out, pe_out, re_out, iters_out,
               attempts_out, hist_out):
     """:func:`_ik_one` for every row of Td, Q0, Qref, index and the outputs; releases the GIL so that
     threads can share a batch (run_rows). The arguments before Td are shared by all rows."""
     for bi in range(Q0.shape[0]):
-        _ik_one(bi, S, M, idx, mult, off, lo, hi, cont, sample_lo, sample_hi, kind, method, prm, max_iter,
+        _ik_one(bi, coef, lo, hi, cont, sample_lo, sample_hi, kind, method, prm, max_iter,
                 stall_window, max_attempts, seed, Td, Q0, Qref, index, q_out, pe_out, re_out, iters_out,
                 attempts_out, hist_out)

@@ -37,15 +37,28 @@ RANDOM_TRANSLATION = 1.0
 
 
 class UrdfChain(Chain):
-    """A :class:`Chain` read from a URDF; remembers where it came from so it can be validated.
+    """A :class:`Chain` read from a URDF, carrying what it was loaded from in one object, ``loaded``
+    (:class:`LoadedRobot`: the opened robot with its URDF document and Pinocchio models and data, the
+    chain's plan, the locked joints and the q mapping), so that validation, pages and reports reuse it
+    instead of reading the URDF again.
 
-    Extra attributes: ``source`` (:class:`~urdfkin.model.robots.RobotSource`), ``locked`` (joint → value
-    held fixed), ``ignore_broken_mimic`` (how the file was read).
+    Shortcuts: ``source`` (:class:`~urdfkin.model.robots.RobotSource`), ``locked`` (joint → value held
+    fixed), ``ignore_broken_mimic`` (how the file was read).
     """
 
-    source: RobotSource
-    locked: dict
-    ignore_broken_mimic: bool
+    loaded: "LoadedRobot"
+
+    @property
+    def source(self) -> RobotSource:
+        return self.loaded.robot.source
+
+    @property
+    def locked(self) -> dict:
+        return dict(self.loaded.locked)
+
+    @property
+    def ignore_broken_mimic(self) -> bool:
+        return self.loaded.robot.ignore_broken_mimic
 
 
 @dataclass(eq=False)
@@ -113,11 +126,13 @@ class RobotModel:
             return TUTORIAL_DEFAULT_TIP
         raise AmbiguousTipError(self.name, leaves)
 
-    def chain(self, tip: str | None = None, base: str | None = None, locked=None) -> "LoadedRobot":
+    def chain(self, tip: str | None = None, base: str | None = None, locked=None,
+              backend: str = "auto") -> "LoadedRobot":
         """The chain base → tip as a :class:`LoadedRobot` (chain + the Pinocchio mapping).
 
         ``tip``, ``base``: frame names (str) or None; ``locked``: a mapping joint name → finite value,
-        or None.  InvalidInputError for anything else."""
+        or None; ``backend``: the chain's (see :class:`~urdfkin.chain.Chain`). InvalidInputError for
+        anything else."""
         _check_frame_arg("tip", tip)
         _check_frame_arg("base", base)
         doc = self.document
@@ -126,10 +141,10 @@ class RobotModel:
         base = self.default_base(tip_link) if base is None else base
         plan = convert.plan_chain(doc, self.name, base, tip, locked)
         chain = convert.chain_from_model(self.model, plan, doc, chain_class=UrdfChain, data=self.data)
-        chain.source = self.source
-        chain.locked = {name: plan.held[name] for name in dict(locked or {})}
-        chain.ignore_broken_mimic = self.ignore_broken_mimic
-        return LoadedRobot(self, plan, chain)
+        chain.backend = backend
+        held = {name: plan.held[name] for name in dict(locked or {})}
+        chain.loaded = LoadedRobot(self, plan, chain, held)
+        return chain.loaded
 
 
 def _check_frame_arg(what: str, name) -> None:
@@ -180,13 +195,13 @@ def list_tips(robot, base: str | None = None, *, ignore_broken_mimic: bool | Non
 
 
 def load_robot(robot, tip: str | None = None, *, base: str | None = None, locked=None,
-               ignore_broken_mimic: bool | None = None) -> "LoadedRobot":
+               ignore_broken_mimic: bool | None = None, backend: str = "auto") -> "LoadedRobot":
     """Like :func:`load`, returning the :class:`LoadedRobot` (chain, Pinocchio model, q mapping)."""
-    return open_robot(robot, ignore_broken_mimic=ignore_broken_mimic).chain(tip, base, locked)
+    return open_robot(robot, ignore_broken_mimic=ignore_broken_mimic).chain(tip, base, locked, backend)
 
 
 def load(robot, tip: str | None = None, *, base: str | None = None, locked=None,
-         ignore_broken_mimic: bool | None = None) -> UrdfChain:
+         ignore_broken_mimic: bool | None = None, backend: str = "auto") -> UrdfChain:
     """The chain of ``robot`` from ``base`` to ``tip`` in product-of-exponentials form.
 
     Args:
@@ -196,10 +211,12 @@ def load(robot, tip: str | None = None, *, base: str | None = None, locked=None,
             floating/planar joints that precede the first 1-dof joint on the way to the tip.
         locked: joint name → value (radians/meters) held fixed and removed from the chain (grippers).
         ignore_broken_mimic: see module docstring.
+        backend: the chain's backend, "auto" (default), "numpy" or "compiled" (see :class:`Chain`).
 
     Returns:
         :class:`UrdfChain` with screw axes (m, 6) (ω, v) in the base frame at q = 0, home T_base_tip,
-        the URDF's joint names and limits (continuous joints unbounded), and the mimic coupling.
+        the URDF's joint names and limits (continuous joints unbounded), the mimic coupling, and
+        ``loaded`` (:class:`LoadedRobot`): the Pinocchio model and data it was built from.
 
     Raises:
         UnknownRobotError, UrdfReadError, UrdfStructureError (bad robot or file), UnknownFrameError
@@ -207,7 +224,8 @@ def load(robot, tip: str | None = None, *, base: str | None = None, locked=None,
         ancestor of tip, or no moving joint between them), UnsupportedJointError (floating/planar joint
         inside the chain), InvalidInputError (tip/base not a str, locked not a mapping of finite numbers).
     """
-    return load_robot(robot, tip, base=base, locked=locked, ignore_broken_mimic=ignore_broken_mimic).chain
+    return load_robot(robot, tip, base=base, locked=locked, ignore_broken_mimic=ignore_broken_mimic,
+                      backend=backend).chain
 
 
 @dataclass(eq=False)
@@ -224,9 +242,11 @@ class LoadedRobot:
 
     robot: RobotModel
     plan: convert.ChainPlan
-    chain: UrdfChain
+    chain: Chain
+    locked: dict = None  # joint → value held fixed, as the caller gave them (plan.held has every held joint)
 
     def __post_init__(self):
+        self.locked = dict(self.locked or {})
         m = self.robot.check_model
         name = self.robot.name
         self.base_frame_id = convert.link_frame_id(m, name, self.plan.base)
@@ -238,6 +258,14 @@ class LoadedRobot:
             for f, (leader, mult, off) in convert.mimic_table(self.robot.document).items():
                 if m.existJointName(f) and m.existJointName(leader):
                     self._followers.append((m.getJointId(f), leader, m.getJointId(leader), mult, off))
+
+    @property
+    def source(self) -> RobotSource:
+        return self.robot.source
+
+    @property
+    def document(self) -> UrdfDocument:
+        return self.robot.document
 
     @property
     def model(self) -> pin.Model:

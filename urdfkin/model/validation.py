@@ -32,7 +32,7 @@ from urdfkin import defaults
 from urdfkin.lie import se3
 from urdfkin.chain import Chain
 from urdfkin.errors import InvalidInputError
-from urdfkin.model.loading import LoadedRobot, UrdfChain, load_robot, open_robot
+from urdfkin.model.loading import LoadedRobot, UrdfChain, load_robot
 from urdfkin.lie.screws import pin_jacobian_to_ours
 from urdfkin.model.yourdfpy_check import YourdfpyCheck, yourdfpy_check
 
@@ -150,11 +150,8 @@ def _as_loaded(robot_or_chain, tip, base, locked) -> LoadedRobot:
         if tip is not None or base is not None or locked is not None:
             raise InvalidInputError("validate: tip, base and locked come from the chain; do not pass them with a chain")
         c = robot_or_chain
-        robot = open_robot(c.source, ignore_broken_mimic=c.ignore_broken_mimic)
-        fresh = robot.chain(c.tip, c.base, c.locked)
-        if fresh.chain.n != c.n:
-            raise InvalidInputError(f"validate: the chain has {c.n} variables, its URDF gives {fresh.chain.n}")
-        return LoadedRobot(robot, fresh.plan, c)  # Pinocchio's mapping, the caller's numbers
+        # Pinocchio's model as loaded (never changed by edits to the chain's arrays), the caller's numbers
+        return LoadedRobot(c.loaded.robot, c.loaded.plan, c, c.loaded.locked)
     if isinstance(robot_or_chain, Chain):
         raise InvalidInputError(
             "validate: this Chain does not come from a URDF (use urdfkin.load); nothing to compare it with"

@@ -249,8 +249,9 @@ def export_html(robot_or_chain, out_path, tip=None, q=None, trajectory=None, pac
         from urdfkin.chain import Chain
         from urdfkin.model.loading import load
 
-        chain = robot_or_chain if isinstance(robot_or_chain, Chain) else load(
-            robot_or_chain, tip, base=base, locked=locked)
+        if not isinstance(robot_or_chain, Chain):  # loaded once: the scene below reuses this chain
+            robot_or_chain = load(robot_or_chain, tip, base=base, locked=locked)
+        chain = robot_or_chain
         q = None if q is None else chain.from_degrees(chain.check_q(q))
         trajectory = None if trajectory is None else chain.from_degrees(chain.check_q(trajectory))
     scene = build_scene(robot_or_chain, tip=tip, base=base, locked=locked, q=q, trajectory=trajectory,

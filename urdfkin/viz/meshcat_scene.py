@@ -132,19 +132,20 @@ def pose_robot(robot, *, tip=None, base=None, locked=None, q=None, trajectory=No
         Q = configurations(robot, q, trajectory, limits)
         poses = {name: P for name, P in zip(robot.link_names, np.moveaxis(robot.link_poses(Q), 1, 0))}
         return PosedRobot(robot.name, Q, poses, chain_axes(robot), robot.fk(Q), skeleton=robot)
-    if isinstance(robot, Chain):  # a UrdfChain: reopen its URDF
-        opened = open_robot(robot.source, ignore_broken_mimic=robot.ignore_broken_mimic)
-        tip, base, locked = robot.tip, robot.base, robot.locked
+    if isinstance(robot, Chain):  # a UrdfChain: its loaded robot (Pinocchio model and data) is reused
+        loaded = robot.loaded
+        opened = loaded.robot
     else:
-        opened = open_robot(robot)
+        opened, loaded = open_robot(robot), None
     _, visuals = read_visuals(opened.source.urdf_path, limits=limits, ignore_broken_mimic=opened.ignore_broken_mimic)
     roots = mesh_roots(opened.source, package_dirs)
-    try:
-        loaded = opened.chain(tip, base, locked)
-    except AmbiguousTipError:
-        if tip is not None or q is not None or trajectory is not None:
-            raise
-        return _whole_robot(opened, base, visuals, roots, budget)  # no chain: draw the whole tree
+    if loaded is None:
+        try:
+            loaded = opened.chain(tip, base, locked)
+        except AmbiguousTipError:
+            if tip is not None or q is not None or trajectory is not None:
+                raise
+            return _whole_robot(opened, base, visuals, roots, budget)  # no chain: draw the whole tree
     chain = loaded.chain
     Q = configurations(chain, q, trajectory, limits)
     model, name = loaded.model, opened.name
