@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from urdfkin.constants import MIN_AXIS_NORM  # shorter joint axes have no direction
 from urdfkin.lie import se3
 from urdfkin.lie._arrays import as_float_array
 from urdfkin.chain import Chain
@@ -33,8 +34,6 @@ JOINT_TYPES = "RP"
 # Local joint axis used when none is given: z, as in the DH convention (App. A).
 DEFAULT_AXIS = (0.0, 0.0, 1.0)
 
-# Joint axes shorter than this are rejected (they have no direction).
-MIN_AXIS_NORM = 1e-9
 
 
 def check_joint_types(joint_types, n: int) -> str:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from urdfkin import backends
-from urdfkin.ik.iterative import project, sample_bounds
+from urdfkin.ik.iterative import sample_bounds
 from urdfkin.ik.settings import Settings
 
 # The methods urdfkin.kernels.ik_loop compiles (its METHOD_CODES). The kernels, and numba with them, are
@@ -46,10 +46,10 @@ def solve_batch(chain, kind: str, T_d, q0, q_ref, s: Settings, index=None, threa
         float(s.stall_ratio),
         float(s.limit_eps),
     )
-    # Initialised (the kernel overwrites every row, but nothing here may ever be uninitialised memory):
-    # q0 projected into the limits, errors inf.
+    # Initialised (the kernel projects q0 into the limits and overwrites every row, but nothing here may
+    # ever be uninitialised memory): q0, errors inf.
     out = {
-        "q": np.ascontiguousarray(project(chain, np.asarray(q0, dtype=float)), dtype=np.float64),
+        "q": np.array(q0, dtype=np.float64, order="C"),
         "position_error": np.full(N, np.inf),
         "rotation_error": np.full(N, np.inf),
         "iterations": np.zeros(N, dtype=np.int64),

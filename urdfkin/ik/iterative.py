@@ -68,8 +68,8 @@ def project(chain, q: np.ndarray) -> np.ndarray:
 
 def evaluate(chain, kind: str, T_d: np.ndarray, q: np.ndarray):
     """Residual e (N, k), its Jacobian J (N, k, n), position error (N,) [m], rotation error (N,) [rad]."""
-    # The numpy references, never chain.fk / chain.jacobian: their "auto" backend switches to compiled
-    # kernels after some calls, which would make identical solves differ in the last bits.
+    # The numpy references: this loop is the readable twin of the compiled one (kernels/ik_loop.py), so
+    # it computes with the numpy backend whatever the chain's backend is.
     T = chain.fk_reference(q)
     d = T_d[:, :3, 3] - T[:, :3, 3]
     if kind == "pose":

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from urdfkin.constants import IK_CHUNK_SIZE
 from urdfkin.errors import InvalidInputError
 
 ITERATIVE_METHODS = ("lm", "dls", "pinv", "newton", "transpose", "regularised")
@@ -50,8 +51,12 @@ STALL_WINDOW = {"lm": 4, "dls": 5, "pinv": 10, "newton": 10, "transpose": 200, "
 STALL_RATIO = 0.9
 PINV_RCOND = 1e-10  # singular values below this (relative to the largest) count as zero in J†
 LIMIT_EPS = 1e-12  # a joint within this of a limit counts as at the limit
-CHUNK_SIZE = 4096  # targets solved together at once (bounds memory)
+CHUNK_SIZE = IK_CHUNK_SIZE  # targets solved together at once (bounds memory; see urdfkin.constants)
 SEED_LIMIT = 2**64  # seeds are hashed as unsigned 64-bit integers
+
+
+_VALIDATED: dict = {}  # (class, method, sorted (name, type, value) of the overrides) → validated Settings
+_VALIDATED_MAX = 256
 
 
 @dataclass(frozen=True)
@@ -78,7 +83,24 @@ class Settings:
 
     @classmethod
     def for_method(cls, method: str, **overrides) -> Settings:
-        """Settings for ``method`` with its own defaults; keywords given as None keep the default."""
+        """Settings for ``method`` with its own defaults; keywords given as None keep the default.
+
+        Validated settings are memoised by their arguments (a solve per target calls this every time);
+        arguments that cannot be hashed are validated afresh."""
+        key = (cls, method, *sorted((k, type(v), v) for k, v in overrides.items()))
+        try:
+            hit = _VALIDATED.get(key)
+        except TypeError:  # an unhashable argument (an array): validate() will name it
+            return cls._build(method, overrides)
+        if hit is None:
+            hit = cls._build(method, overrides)
+            if len(_VALIDATED) >= _VALIDATED_MAX:
+                _VALIDATED.clear()
+            _VALIDATED[key] = hit
+        return hit
+
+    @classmethod
+    def _build(cls, method: str, overrides: dict) -> Settings:
         if method not in ITERATIVE_METHODS:
             raise InvalidInputError(f"method: must be one of {', '.join(METHODS)}, got {method!r}")
         base = {

@@ -189,7 +189,7 @@ def _empty(chain, kind, T_d, Q0, unreachable) -> dict:
 
 def _assemble(chain, kind, method, out, single, unreachable, reach, backend: str) -> IKResult:
     q = out["q"]
-    within = chain.within_limits(q)
+    within = np.all((q >= chain.lower) & (q <= chain.upper), axis=-1)  # q is the solver's: no check_q
     success = out["converged"] & within & ~unreachable
     rot = np.where(kind == "position", np.nan, out["rotation_error"]).astype(float)
     messages = []

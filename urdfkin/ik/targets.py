@@ -63,6 +63,9 @@ def check_kind(kind) -> str:
     return kind
 
 
+_LAST_ROW = np.array([0.0, 0.0, 0.0, 1.0])
+
+
 def check_targets(chain, target, kind: str) -> tuple[np.ndarray, bool]:
     """Validate ``target`` for ``kind`` → (T_d (N, 4, 4), single) where single means one target was given.
 
@@ -83,25 +86,25 @@ def check_targets(chain, target, kind: str) -> tuple[np.ndarray, bool]:
     batch = a.reshape((-1,) + trailing)
     if batch.shape[0] == 0:
         raise InvalidInputError("target: empty batch")
-    finite = np.all(np.isfinite(batch.reshape(batch.shape[0], -1)), axis=1)
-    if not np.all(finite):
+    if not np.isfinite(batch).all():  # the whole batch at once; the culprit's index only on failure
+        finite = np.all(np.isfinite(batch.reshape(batch.shape[0], -1)), axis=1)
         raise InvalidInputError(f"target: contains NaN or inf (target {int(np.flatnonzero(~finite)[0])})")
     if kind == "pose":
         R = batch[:, :3, :3]
         dev = np.max(np.abs(R @ np.swapaxes(R, 1, 2) - np.eye(3)), axis=(1, 2))
         bad = (dev > RIGID_TOLERANCE) | (np.abs(np.linalg.det(R) - 1.0) > RIGID_TOLERANCE)
-        if np.any(bad):
+        if bad.any():
             i = int(np.flatnonzero(bad)[0])
             raise InvalidInputError(
                 f"target: rotation block of target {i} is not a rotation (orthonormal, det +1): "
                 f"max |R Rᵀ − I| = {dev[i]:.3g}, det = {np.linalg.det(R[i]):.6g}"
             )
-        last = np.max(np.abs(batch[:, 3, :] - np.array([0.0, 0.0, 0.0, 1.0])), axis=1) > RIGID_TOLERANCE
-        if np.any(last):
+        last = np.max(np.abs(batch[:, 3, :] - _LAST_ROW), axis=1) > RIGID_TOLERANCE
+        if last.any():
             raise InvalidInputError(f"target: last row of target {int(np.flatnonzero(last)[0])} is not (0, 0, 0, 1)")
         batch = np.array(batch)
         fix = dev > EXACT_ROTATION
-        if np.any(fix):
+        if fix.any():
             U, _, Vt = np.linalg.svd(R[fix])
             batch[fix, :3, :3] = U @ Vt  # the nearest rotation (det stays +1: det R ≈ 1 was checked)
         batch[:, 3, :] = (0.0, 0.0, 0.0, 1.0)

@@ -23,7 +23,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from urdfkin.constants import NEAR_PI, SMALL_ANGLE
+from urdfkin.constants import NEAR_PI, SERIES_ANGLE, SMALL_ANGLE
 from urdfkin.kernels.fk import JACOBIAN_WORK_ROWS, jacobian_block_into
 from urdfkin.kernels.jit import AVAILABLE, njit
 from urdfkin.kernels.packing import FRAME_CODES
@@ -133,9 +133,9 @@ def _so3_log(R, w):
     return th
 
 
-# Below this angle [rad] the SE(3) log's coefficient (1 − (θ/2) cot(θ/2)) / θ² is summed as its Taylor
+# Below SERIES_ANGLE the SE(3) log's coefficient (1 − (θ/2) cot(θ/2)) / θ² is summed as its Taylor
 # series (5 terms: error < 1e-17 there); above it the closed form loses at most ~1e-14 relative.
-LOG_SERIES_ANGLE = 0.1
+LOG_SERIES_ANGLE = SERIES_ANGLE
 
 
 @njit(cache=True)

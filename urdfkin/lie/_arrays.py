@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from urdfkin.constants import SERIES_ANGLE, SMALL_ANGLE  # noqa: F401  (re-exported for so3)
 from urdfkin.errors import InvalidInputError
 
 
@@ -58,9 +59,5 @@ def log_coefficient(theta2: np.ndarray, theta: np.ndarray) -> np.ndarray:
     return np.where(use_series, series, closed)
 
 
-# Below this angle (radians) so3.log takes θ/sinθ from its series (the compiled kernels use it too).
-SMALL_ANGLE = 1e-3
-
-# Below this angle the coefficients whose closed forms cancel (θ − sinθ, 1 − (θ/2)cot(θ/2)) use
-# their Taylor series; with the terms kept, the series' error here is below 1e-19.
-SERIES_ANGLE = 0.1
+# SMALL_ANGLE (so3.log's series of θ/sin θ) and SERIES_ANGLE (the series of θ − sin θ and
+# 1 − (θ/2)cot(θ/2)) are defined, with their reasons, in urdfkin.constants.

@@ -8,12 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from urdfkin.constants import NEAR_PI  # log() reads the axis from R's symmetric part within NEAR_PI of π
 from urdfkin.errors import InvalidInputError
 from urdfkin.lie._arrays import SMALL_ANGLE, as_float_array, rodrigues_coefficients
 
-# Within this distance of π, log() reads the axis from the symmetric part of R, where the
-# antisymmetric part (∝ sin θ) no longer determines it accurately.
-NEAR_PI = 1e-2
 
 
 def hat(w) -> np.ndarray:

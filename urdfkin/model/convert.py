@@ -27,6 +27,8 @@ from numbers import Real
 import numpy as np
 import pinocchio as pin
 
+from urdfkin.constants import CONVERTED_UNIT_TOLERANCE
+
 from urdfkin.lie import se3
 from urdfkin.chain import Chain, Coupling
 from urdfkin.errors import (
@@ -51,7 +53,7 @@ PIN_PRISMATIC = frozenset({"JointModelPX", "JointModelPY", "JointModelPZ", "Join
 
 # Tolerance on the unit-ness of the twists read from Pinocchio (its axes are normalised to ~1e-16)
 # and on ω·v (a revolute joint has pitch 0; anything else would be a helical joint).
-UNIT_TOL = 1e-9
+UNIT_TOL = CONVERTED_UNIT_TOLERANCE
 
 
 @dataclass(frozen=True)

@@ -54,6 +54,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from urdfkin.constants import MIN_AXIS_NORM  # a shorter joint axis counts as the zero vector
 from urdfkin import errors as E
 from urdfkin.model.xml_safe import Node as _Node, parse_xml as _parse_xml
 
@@ -67,8 +68,6 @@ DEFAULT_MAX_DOFS = 250
 JOINT_DOFS = {"revolute": 1, "continuous": 1, "prismatic": 1, "planar": 3, "floating": 6, "fixed": 0}
 DEFAULT_MAX_DEPTH = 1000
 """Most joints between the root and any link; Pinocchio 4.1 segfaults beyond ~4000."""
-MIN_AXIS_NORM = 1e-9
-"""A joint axis shorter than this counts as the zero vector."""
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 LIMITED_TYPES = frozenset({"revolute", "prismatic"})

@@ -29,6 +29,7 @@ import numpy as np
 
 from urdfkin.lie import se3
 from urdfkin.chain import Chain
+from urdfkin.constants import ZERO_ROTATION
 from urdfkin.errors import InvalidInputError
 
 from urdfkin.viz import scene_parts as parts
@@ -226,7 +227,7 @@ def _skeleton(chain: Chain, node_path, radius: float, ids) -> list[dict]:
     points, prev = [], np.zeros(3)
     for i, xi in enumerate(chain.screw_axes):
         w, v = xi[:3], xi[3:]
-        if np.linalg.norm(w) < 1e-9:
+        if np.linalg.norm(w) < ZERO_ROTATION:
             p = homes[i][:3, 3]
         else:
             p0 = np.cross(w, v)

@@ -18,6 +18,7 @@ import uuid
 
 import numpy as np
 
+from urdfkin.constants import ZERO_ROTATION
 from urdfkin.lie import so3
 
 from urdfkin.viz.meshes import MeshFile
@@ -221,7 +222,7 @@ def screw_axis(path: str, xi, near, length: float, radius: float, color: int, id
     xi = np.asarray(xi, float)
     w, v = xi[:3], xi[3:]
     near = np.asarray(near, float)
-    if np.linalg.norm(w) < 1e-9:
+    if np.linalg.norm(w) < ZERO_ROTATION:
         return arrow(path, near, v, length, radius, color, ids)
     w = w / np.linalg.norm(w)
     p0 = np.cross(w, v)  # axis point nearest the origin (|ω| = 1), App. B.3 / errata
