@@ -15,6 +15,7 @@ such list.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 from pathlib import Path
@@ -23,9 +24,23 @@ _FOLDERS: set[str] = set()
 
 
 def folder_stamp(folder) -> str:
-    """SHA-256 (hex) over the names and bytes of every ``*.py`` file directly in ``folder``."""
+    """SHA-256 (hex) over the names and bytes of every ``*.py`` file directly in ``folder``.
+
+    Memoised on the files' (name, mtime_ns, size): every kernel's locator asks for it at import."""
+    paths = sorted(Path(folder).glob("*.py"))
+    return _hash_files(tuple((str(p), *_stat(p)) for p in paths))
+
+
+def _stat(path: Path) -> tuple[int, int]:
+    st = path.stat()
+    return st.st_mtime_ns, st.st_size
+
+
+@functools.lru_cache(maxsize=16)
+def _hash_files(listing: tuple) -> str:
     h = hashlib.sha256()
-    for path in sorted(Path(folder).glob("*.py")):
+    for name, _, _ in listing:
+        path = Path(name)
         h.update(path.name.encode())
         h.update(b"\0")
         h.update(path.read_bytes())
