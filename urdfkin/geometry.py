@@ -44,6 +44,11 @@ RELATIONS = ("parallel", "coincident", "intersecting", "skew")
 _NUMBER_WORDS = {2: "two", 3: "three", 4: "four", 5: "five", 6: "six", 7: "seven"}
 
 
+def cross3(a, b) -> np.ndarray:
+    """a × b for two (3,) vectors: np.cross costs ~20 µs per call on single vectors, this ~2 µs."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 @dataclass(frozen=True)
 class AxisLine:
     """One joint axis in the base frame at q = 0: ``point`` (3,) m, ``direction`` (3,) unit, ``kind`` "R"/"P".
@@ -117,7 +122,7 @@ def axis_lines(chain: Chain) -> list[AxisLine]:
             lines.append(AxisLine(point, direction, "P"))
         else:
             direction = w / np.linalg.norm(w)
-            lines.append(AxisLine(np.cross(direction, v), direction, "R"))
+            lines.append(AxisLine(cross3(direction, v), direction, "R"))
     return lines
 
 
@@ -131,7 +136,7 @@ def robot_scale(chain: Chain, lines: list[AxisLine] | None = None) -> float:
 
 def _angle(a: np.ndarray, b: np.ndarray) -> float:
     """Angle in [0, π] between unit vectors, accurate near 0 and π (atan2 of |a × b| and a · b)."""
-    return float(np.arctan2(np.linalg.norm(np.cross(a, b)), a @ b))
+    return float(np.arctan2(np.linalg.norm(cross3(a, b)), a @ b))
 
 
 def is_parallel(a: AxisLine, b: AxisLine, tol: float = PARALLEL_TOL) -> bool:
@@ -154,7 +159,7 @@ def _normal_feet(a: AxisLine, b: AxisLine):
     da, db = a.direction, b.direction
     c = da @ db
     r = a.point - b.point
-    denom = float(np.sum(np.cross(da, db) ** 2))  # 1 − c², without the cancellation near parallel
+    denom = float(np.sum(cross3(da, db) ** 2))  # 1 − c², without the cancellation near parallel
     s = (c * (db @ r) - da @ r) / denom
     t = ((db @ r) - c * (da @ r)) / denom
     return a.point + s * da, b.point + t * db
@@ -178,7 +183,7 @@ def relate(a: AxisLine, b: AxisLine, *, scale: float, i: int = 0, j: int = 1) ->
         return PairRelation(i, j, "parallel", None, normal, gap, a.point.copy(), foot_j, angle, gap)
     foot_i, foot_j = feet
     gap = float(np.linalg.norm(foot_j - foot_i))
-    cross = np.cross(a.direction, b.direction)
+    cross = cross3(a.direction, b.direction)
     if gap <= tol and located:
         return PairRelation(i, j, "intersecting", 0.5 * (foot_i + foot_j), cross / np.linalg.norm(cross), 0.0,
                             foot_i, foot_j, angle, gap)

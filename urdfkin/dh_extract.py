@@ -1,0 +1,363 @@
+"""Chains → Denavit–Hartenberg tables (tutorial App. A), in both conventions: the inverse of :func:`urdfkin.from_dh`.
+
+:func:`to_dh` works from the screw axes (the joint axes as lines in the base frame at q = 0, see
+:mod:`urdfkin.geometry`), never from the URDF's link frames. The returned :class:`DHTable` satisfies
+
+    from_dh(t.params, convention=t.convention, joint_types=t.joint_types, base=t.base, tool=t.tool).fk(q)
+        == chain.fk(q)      for every q (same joint order, same signs of q)
+
+Conventions, written once here (columns (θ, d, a, α) as ``from_dh`` takes them; q_j adds to θ_j for a
+revolute joint, to d_j for a prismatic one):
+
+- **z along the joint's positive axis.** DH frame z_j points along +ω (revolute) or +v (prismatic) of
+  joint j, so q enters with a plus sign; a URDF axis "0 0 −1" shows up as a twist α of π, never as −q.
+- **x along the common normal, a ≥ 0.** x_j points from axis j to axis j + 1 along their common
+  normal, so every a is ≥ 0 (published tables with a < 0 have x reversed: (a, α) → (−a, −α), θ offsets
+  shifted by π). Intersecting axes (a = 0): x_j = z_j × z_{j+1} normalised, so α ∈ (0, π).
+- **Parallel axes** (common normal not unique): the normal through the previous DH origin on axis j,
+  so that d_j = 0 where it is free (Craig's and Spong's rule). **Coincident axes**: a = 0, α = 0 or π,
+  x kept (θ = 0), d = 0.
+- **Prismatic joints** have a direction but no line; the line is placed to make a's vanish: on the
+  next (or previous) axis when parallel to it, else through both neighbouring axes where possible,
+  else through one, else through its link frame's origin.
+- **Base.** DH frame 0 lies on axis 1 at the point nearest the base origin with x_0 the base x axis
+  projected perpendicular to axis 1 (the base y axis if x is nearly along it), so ``base`` is the
+  identity whenever joint 1 turns about the base z axis.
+- **Tool.** The last DH frame is placed as near the tool frame as the convention allows (the tutorial:
+  "link frame n is defined to be identical to the tool frame"). Standard: d_n reaches the tool origin's
+  foot on axis n, x_n points from there to the tool origin (a_n its distance; the tool's x projected
+  perpendicular to axis n if the origin is on the axis), α_n turns z_n towards the tool's z. Modified
+  (no a_n, α_n): the foot of the tool origin on axis n, x_n the tool's x projected. ``tool`` is what
+  remains (the identity for a tool frame DH can reach; a planar arm's tool length is its last a).
+- The two conventions share frames 0 … n − 1 and every other number: standard rows are
+  (θ_j, d_j, a_j, α_j), modified rows are (θ_j, d_j, a_{j−1}, α_{j−1}) with the first row's a, α = 0;
+  ``base`` is the same for both.
+
+Nearly parallel axes make DH ill-conditioned (their common normal lies ~offset/angle away, so d's
+become huge and cancel). Each such pair is taken exactly unless the rounding that the far normal
+would cost exceeds the error of treating the axes as parallel (``DHTable.notes`` says which, with
+the bound). Mimic couplings and helical joints have no DH table: InvalidInputError.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from urdfkin.chain import Chain
+from urdfkin.dh import A, ALPHA, D, THETA, _check_convention, dh_frames_at_rest, from_dh
+from urdfkin.errors import InvalidInputError
+from urdfkin.geometry import PARALLEL_TOL, AxisLine, axis_lines, cross3, is_parallel, robot_scale
+from urdfkin.lie import se3
+
+ROUNDING_PER_METRE = 1e-15
+"""FK rounding a DH table costs per metre of |d| or |a| (a few float64 ulps per product): the price of
+taking a nearly parallel pair exactly, weighed against the angle × robot size of calling it parallel."""
+
+ZERO_REL = 1e-13
+"""Table entries below this (radians, or this × robot size in metres) are written as exact zeros, and a
+common normal that short counts as a = 0: moves FK by far less than 1e-10."""
+
+MAX_PITCH = 1e-9
+"""Largest |ω · v| (m/rad) of a revolute twist; a larger pitch is a helical joint, which DH cannot express."""
+
+PROJECTION_MIN = 0.5
+"""A base (tool) x axis whose projection perpendicular to the first (last) joint axis is shorter than
+this is nearly along that axis; its y axis is projected instead (at least √3/2 long then)."""
+
+
+@dataclass
+class DHTable:
+    """A DH table with its fixed ends: T(q) = base · A_1(q_1) ⋯ A_n(q_n) · tool (see :mod:`urdfkin.dh`).
+
+    params: (n, 4) rows (θ_offset, d, a, α), metres and radians, as :func:`urdfkin.from_dh` takes them
+        (modified: a, α of row j are a_{j−1}, α_{j−1}).
+    convention: "standard" or "modified"; joint_types: n letters "R"/"P"; base, tool: (4, 4).
+    joint_names, lower, upper, name: carried over from the chain (q is unchanged, so are its limits).
+    relations: n − 1 words, how axes j, j + 1 were treated ("skew", "intersecting", "parallel",
+        "coincident"); notes: facts worth knowing (nearly parallel pairs and their error bounds).
+    """
+
+    params: np.ndarray
+    convention: str
+    joint_types: str
+    base: np.ndarray
+    tool: np.ndarray
+    joint_names: list[str] = field(default_factory=list)
+    lower: np.ndarray | None = None
+    upper: np.ndarray | None = None
+    name: str = "dh"
+    relations: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+    def to_chain(self) -> Chain:
+        """The table as a :class:`Chain` (:func:`urdfkin.from_dh`), same joint names and limits."""
+        return from_dh(self.params, convention=self.convention, joint_types=self.joint_types, base=self.base,
+                       tool=self.tool, joint_names=self.joint_names or None, lower=self.lower, upper=self.upper,
+                       name=self.name)
+
+    @property
+    def column_names(self) -> tuple[str, str, str, str]:
+        """The tutorial's names of the four columns for this convention."""
+        if self.convention == "modified":
+            return ("θ_j", "d_j", "a_{j-1}", "α_{j-1}")
+        return ("θ_j", "d_j", "a_j", "α_j")
+
+    def rows(self, degrees: bool = False) -> list[dict]:
+        """One dict per joint: j (from 1), joint, type, theta, d, a, alpha (angles in degrees if asked)."""
+        out = []
+        for j, (row, kind) in enumerate(zip(self.params, self.joint_types)):
+            theta, alpha = (np.degrees(row[THETA]), np.degrees(row[ALPHA])) if degrees else (row[THETA], row[ALPHA])
+            name = self.joint_names[j] if j < len(self.joint_names) else f"joint{j + 1}"
+            out.append({"j": j + 1, "joint": name, "type": kind, "variable": "theta" if kind == "R" else "d",
+                        "theta": float(theta), "d": float(row[D]), "a": float(row[A]), "alpha": float(alpha)})
+        return out
+
+    def to_dict(self, degrees: bool = False) -> dict:
+        """JSON-ready: convention, angle unit, column names, rows, base, tool, relations, notes."""
+        return {"robot": self.name, "convention": self.convention, "angles": "deg" if degrees else "rad",
+                "columns": list(self.column_names), "joint_types": self.joint_types,
+                "rows": self.rows(degrees), "base": self.base.tolist(), "tool": self.tool.tolist(),
+                "relations": list(self.relations), "notes": list(self.notes)}
+
+    def csv(self, degrees: bool = False) -> str:
+        """The rows as CSV (header j,joint,type,variable,theta,d,a,alpha); base and tool are not included."""
+        buffer = io.StringIO()
+        writer = csv.DictWriter(buffer, fieldnames=["j", "joint", "type", "variable", "theta", "d", "a", "alpha"],
+                                lineterminator="\n")
+        writer.writeheader()
+        for row in self.rows(degrees):
+            writer.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()})
+        return buffer.getvalue()
+
+    def markdown(self, degrees: bool = False) -> str:
+        """The table in Markdown with the tutorial's column names (the variable q_j written into θ or d),
+        then base and tool as 4×4 matrices."""
+        unit = "°" if degrees else "rad"
+        th, d, a, al = self.column_names
+        lines = [f"DH table of {self.name}, {self.convention} convention "
+                 f"({'Craig, proximal' if self.convention == 'modified' else 'distal'}); metres, angles in {unit}.", "",
+                 f"| j | joint | {th} | {d} (m) | {a} (m) | {al} ({unit}) |", "| ---: | --- | --- | --- | ---: | ---: |"]
+        for row in self.rows(degrees):
+            q = f"q{row['j']}"
+            theta, dist = _number(row["theta"]), _number(row["d"])
+            if row["type"] == "R":
+                theta = q if row["theta"] == 0 else f"{q} {'−' if row['theta'] < 0 else '+'} {_number(abs(row['theta']))}"
+            else:
+                dist = q if row["d"] == 0 else f"{q} {'−' if row['d'] < 0 else '+'} {_number(abs(row['d']))}"
+            lines.append(f"| {row['j']} | {row['joint']} | {theta} | {dist} | {_number(row['a'])} | {_number(row['alpha'])} |")
+        lines += ["", "T(q) = base · A_1(q_1) ⋯ A_n(q_n) · tool, with", "", "```", "base ="]
+        lines += [_matrix_row(r) for r in self.base] + ["tool ="] + [_matrix_row(r) for r in self.tool] + ["```"]
+        lines += [f"- {note}" for note in self.notes]
+        return "\n".join(lines)
+
+
+def _number(x: float) -> str:
+    return "0" if x == 0 else f"{x:.6g}"
+
+
+def _matrix_row(row) -> str:
+    return "  [" + ", ".join(f"{x + 0.0: .6f}" for x in row) + "]"  # + 0.0: no "-0.000000"
+
+
+def _signed_angle(a, b, axis) -> float:
+    """Angle (rad, (−π, π]) turning unit a into unit b about unit ``axis`` (a, b ⊥ axis)."""
+    return float(np.arctan2(cross3(a, b) @ axis, a @ b))
+
+
+def _perpendicular(v, axis) -> np.ndarray:
+    """v projected perpendicular to unit ``axis`` (not normalised)."""
+    return v - (v @ axis) * axis
+
+
+def _x_from_frame(R, axis) -> np.ndarray:
+    """The frame's x axis (column 0 of R) projected perpendicular to ``axis``, else its y axis; unit."""
+    for k in (0, 1):
+        x = _perpendicular(R[:, k], axis)
+        if np.linalg.norm(x) >= PROJECTION_MIN:
+            return x / np.linalg.norm(x)
+    raise AssertionError("unreachable: x or y of an orthonormal frame projects to ≥ √3/2")
+
+
+def _check_chain(chain: Chain) -> None:
+    c = chain.coupling
+    if chain.m != chain.n or not (np.array_equal(c.variable_index, np.arange(chain.m))
+                                  and np.all(c.multiplier == 1) and np.all(c.offset == 0)):
+        coupled = [name for k, name in enumerate(chain.factor_names)
+                   if c.variable_index[k] != k or c.multiplier[k] != 1 or c.offset[k] != 0]
+        raise InvalidInputError(
+            f"{chain.name}: mimic joints ({', '.join(coupled) or 'coupled factors'}) follow another joint's "
+            "variable; a DH table has one independent variable per row, so it cannot express them")
+    if chain.m == 0:
+        raise InvalidInputError(f"{chain.name}: the chain has no joints, so there is no DH table")
+    S = np.asarray(chain.screw_axes)
+    for k, xi in enumerate(S):
+        if chain.joint_types[k] == "R" and abs(xi[:3] @ xi[3:]) > MAX_PITCH:
+            raise InvalidInputError(f"{chain.name}: joint {chain.joint_names[k]!r} is helical (pitch "
+                                    f"{xi[:3] @ xi[3:]:.3g} m/rad); DH joints are pure rotations or translations")
+
+
+def _meet_lines(point: np.ndarray, u: np.ndarray, targets: list[AxisLine]) -> np.ndarray:
+    """A point p such that the line p + t u meets every line of ``targets`` (one or two lines not parallel
+    to u), as close to ``point`` as possible; returned as the line's point nearest the base origin."""
+    e1 = _perpendicular(np.eye(3)[int(np.argmin(np.abs(u)))], u)
+    e1 /= np.linalg.norm(e1)
+    e2 = cross3(u, e1)
+    E = np.stack([e1, e2])  # (2, 3): coordinates in the plane perpendicular to u
+    projected = [(E @ t.point, E @ t.direction / np.linalg.norm(E @ t.direction)) for t in targets]
+    p0 = E @ point
+    if len(projected) == 2:
+        (a, da), (b, db) = projected
+        M = np.column_stack([da, -db])
+        if abs(np.linalg.det(M)) > np.sin(PARALLEL_TOL):
+            s = np.linalg.solve(M, b - a)[0]
+            return (a + s * da) @ E
+    a, da = projected[0]
+    return (a + ((p0 - a) @ da) * da) @ E
+
+
+def dh_lines(chain: Chain) -> list[AxisLine]:
+    """The axis lines the DH frames use: :func:`urdfkin.geometry.axis_lines`, with each prismatic line
+    moved where it makes a's vanish (module docstring)."""
+    lines = list(axis_lines(chain))
+    for k, line in enumerate(lines):
+        if line.kind != "P":
+            continue
+        u = line.direction
+        nxt = lines[k + 1] if k + 1 < len(lines) and lines[k + 1].kind == "R" else None
+        prev = lines[k - 1] if k > 0 else None
+        if nxt is not None and is_parallel(line, nxt):
+            point = nxt.foot(np.zeros(3))
+        elif prev is not None and is_parallel(line, prev):
+            point = prev.foot(np.zeros(3))
+        else:
+            targets = [t for t in (prev, nxt) if t is not None]
+            point = _meet_lines(line.point, u, targets) if targets else line.point
+        point = point - (point @ u) * u
+        lines[k] = AxisLine(point, u, "P")
+    return lines
+
+
+def _common_normal(lp: AxisLine, ln: AxisLine, origin, x_prev, scale: float):
+    """DH normal from line ``lp`` (axis j, whose previous DH origin is ``origin``) to ``ln`` (axis j + 1).
+
+    Returns (foot on lp, x (3,), a ≥ 0, α, relation, note or None)."""
+    u, w = lp.direction, ln.direction
+    cross = cross3(u, w)
+    sin = float(np.linalg.norm(cross))
+    zero = ZERO_REL * scale
+    note = None
+    if sin > 0:
+        r = lp.point - ln.point
+        s = ((u @ w) * (w @ r) - u @ r) / sin**2
+        t = ((w @ r) - (u @ w) * (u @ r)) / sin**2
+        foot, far_foot = lp.point + s * u, ln.point + t * w
+        reach = max(np.linalg.norm(foot - origin), np.linalg.norm(far_foot - origin))
+        exact_cost, parallel_cost = ROUNDING_PER_METRE * (reach + scale), sin * scale
+        if exact_cost <= parallel_cost:
+            n = cross / sin
+            a = float((far_foot - foot) @ n)
+            x = n if a >= 0 else -n
+            a = abs(a) if abs(a) > zero else 0.0
+            if sin < np.sin(PARALLEL_TOL):
+                note = (f"{np.arcsin(sin):.2g} rad from parallel: taken exactly, common normal {reach:.3g} m "
+                        f"from the previous DH origin (FK rounding ≲ {exact_cost:.1g} m)")
+            return foot, x, a, _signed_angle(u, w, x), "intersecting" if a == 0 else "skew", note
+        note = (f"{np.arcsin(sin):.2g} rad from parallel: treated as parallel (FK error ≲ {parallel_cost:.1g} m; "
+                f"the exact common normal lies {reach:.3g} m away)")
+    offset = _perpendicular(_perpendicular(ln.point - origin, w), u)
+    a = float(np.linalg.norm(offset))
+    if a > zero:
+        x = offset / a
+        relation = "parallel"
+    else:
+        x = _perpendicular(x_prev, u)
+        x /= np.linalg.norm(x)
+        a, relation = 0.0, "coincident"
+    return origin.copy(), x, a, _signed_angle(u, w, x), relation, note
+
+
+def _clean(params: np.ndarray, scale: float) -> np.ndarray:
+    """Exact zeros for rounding-level entries, α = π rather than −π."""
+    P = params.copy()
+    P[:, [THETA, ALPHA]] = np.where(np.abs(P[:, [THETA, ALPHA]]) < ZERO_REL, 0.0, P[:, [THETA, ALPHA]])
+    P[:, [D, A]] = np.where(np.abs(P[:, [D, A]]) < ZERO_REL * scale, 0.0, P[:, [D, A]])
+    P[:, [THETA, ALPHA]] = np.where(P[:, [THETA, ALPHA]] <= -np.pi + ZERO_REL, np.pi, P[:, [THETA, ALPHA]])
+    return P
+
+
+def to_dh(chain: Chain, convention: str = "standard") -> DHTable:
+    """The DH table of ``chain`` (see the module docstring for every convention it fixes).
+
+    Args:
+        chain: a serial chain without mimic couplings or helical joints.
+        convention: "standard" (distal) or "modified" (proximal, Craig); "distal"/"proximal" also accepted.
+    Returns: a :class:`DHTable` whose :meth:`DHTable.to_chain` has the chain's FK at every q.
+    Raises: InvalidInputError for mimic couplings, helical joints or a chain without joints.
+    """
+    convention = _check_convention(convention)
+    _check_chain(chain)
+    lines = dh_lines(chain)
+    scale = robot_scale(chain)
+    n = len(lines)
+    M = np.asarray(chain.home, dtype=float)
+
+    u1 = lines[0].direction
+    origin = lines[0].foot(np.zeros(3))  # DH frame 0 origin; then, in turn, the previous DH origin on axis j
+    x_prev = _x_from_frame(np.eye(3), u1)
+    base = se3.from_rotation_translation(np.column_stack([x_prev, cross3(u1, x_prev), u1]), origin)
+
+    theta, d, a, alpha = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)  # a[j], alpha[j]: normal j → j + 1
+    relations, notes = [], []
+    for j in range(n - 1):
+        foot, x, a[j], alpha[j], relation, note = _common_normal(lines[j], lines[j + 1], origin, x_prev, scale)
+        u = lines[j].direction
+        theta[j] = _signed_angle(x_prev, x, u)
+        d[j] = float((foot - origin) @ u)
+        relations.append(relation)
+        if note:
+            notes.append(f"axes {j + 1}–{j + 2}: {note}")
+        origin = lines[j + 1].foot(foot + a[j] * x)
+        x_prev = x
+    # the last DH frame, as near the tool frame as the convention allows (module docstring)
+    u_last, tool_origin, tool_rotation = lines[-1].direction, M[:3, 3], M[:3, :3]
+    d[-1] = float((tool_origin - origin) @ u_last)
+    off_axis = _perpendicular(tool_origin - origin, u_last)
+    if convention == "standard" and np.linalg.norm(off_axis) > ZERO_REL * scale:
+        x_last = off_axis / np.linalg.norm(off_axis)
+        a[-1] = float(np.linalg.norm(off_axis))
+    else:
+        x_last = _x_from_frame(tool_rotation, u_last)
+    tool_z = _perpendicular(tool_rotation[:, 2], x_last)
+    if convention == "standard" and np.linalg.norm(tool_z) >= PROJECTION_MIN:
+        alpha[-1] = _signed_angle(u_last, tool_z / np.linalg.norm(tool_z), x_last)
+    x_prev = _perpendicular(x_prev, u_last)
+    theta[-1] = _signed_angle(x_prev / np.linalg.norm(x_prev), x_last, u_last)
+
+    if convention == "standard":
+        params = np.column_stack([theta, d, a, alpha])
+    else:
+        params = np.column_stack([theta, d, np.r_[0.0, a[:-1]], np.r_[0.0, alpha[:-1]]])
+    params = _clean(params, scale)
+    last_frame = dh_frames_at_rest(params, convention, base)[-1]
+    tool = se3.inverse(last_frame) @ M
+    tool[np.abs(tool) < ZERO_REL * max(scale, 1.0)] = 0.0
+    return DHTable(params, convention, chain.joint_types, base, tool, list(chain.joint_names),
+                   np.array(chain.lower), np.array(chain.upper), chain.name, relations, notes)
+
+
+ROUND_TRIP_SAMPLES = 20
+"""Random configurations per chain in :func:`round_trip_error` (FK only, so cheap)."""
+
+
+def round_trip_error(chain: Chain, samples: int = ROUND_TRIP_SAMPLES, seed: int = 0) -> float:
+    """Largest entry of |from_dh(to_dh(chain, c)).fk(q) − chain.fk(q)| (metres; rotation entries unitless)
+    over both conventions c, q = 0 and ``samples`` configurations drawn within the limits (±π where
+    unbounded). Raises InvalidInputError where :func:`to_dh` does (mimic chains)."""
+    Q = np.vstack([np.zeros(chain.n), chain.sample(samples, seed)])
+    expected = chain.fk(Q)
+    return max(float(np.max(np.abs(to_dh(chain, convention).to_chain().fk(Q) - expected)))
+               for convention in ("standard", "modified"))
