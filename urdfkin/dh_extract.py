@@ -36,7 +36,9 @@ revolute joint, to d_j for a prismatic one):
 Nearly parallel axes make DH ill-conditioned (their common normal lies ~offset/angle away, so d's
 become huge and cancel). Each such pair is taken exactly unless the rounding that the far normal
 would cost exceeds the error of treating the axes as parallel (``DHTable.notes`` says which, with
-the bound). Mimic couplings and helical joints have no DH table: InvalidInputError.
+the bound). A mimic joint alone on the chain (its leader elsewhere: θ = ±q + b) is taken at q = 0 with
+its sign folded into its axis; mimic joints that move together with one variable, multipliers other
+than ±1 and helical joints have no DH table: InvalidInputError.
 """
 
 from __future__ import annotations
@@ -52,6 +54,7 @@ from urdfkin.dh import A, ALPHA, D, THETA, _check_convention, dh_frames_at_rest,
 from urdfkin.errors import InvalidInputError
 from urdfkin.geometry import PARALLEL_TOL, AxisLine, axis_lines, cross3, is_parallel, robot_scale
 from urdfkin.lie import se3
+from urdfkin.text import markdown_text
 
 ROUNDING_PER_METRE = 1e-15
 """FK rounding a DH table costs per metre of |d| or |a| (a few float64 ulps per product): the price of
@@ -134,25 +137,38 @@ class DHTable:
         return buffer.getvalue()
 
     def markdown(self, degrees: bool = False) -> str:
-        """The table in Markdown with the tutorial's column names (the variable q_j written into θ or d),
-        then base and tool as 4×4 matrices."""
-        unit = "°" if degrees else "rad"
-        th, d, a, al = self.column_names
-        lines = [f"DH table of {self.name}, {self.convention} convention "
-                 f"({'Craig, proximal' if self.convention == 'modified' else 'distal'}); metres, angles in {unit}.", "",
-                 f"| j | joint | {th} | {d} (m) | {a} (m) | {al} ({unit}) |", "| ---: | --- | --- | --- | ---: | ---: |"]
-        for row in self.rows(degrees):
-            q = f"q{row['j']}"
-            theta, dist = _number(row["theta"]), _number(row["d"])
-            if row["type"] == "R":
-                theta = q if row["theta"] == 0 else f"{q} {'−' if row['theta'] < 0 else '+'} {_number(abs(row['theta']))}"
-            else:
-                dist = q if row["d"] == 0 else f"{q} {'−' if row['d'] < 0 else '+'} {_number(abs(row['d']))}"
-            lines.append(f"| {row['j']} | {row['joint']} | {theta} | {dist} | {_number(row['a'])} | {_number(row['alpha'])} |")
-        lines += ["", "T(q) = base · A_1(q_1) ⋯ A_n(q_n) · tool, with", "", "```", "base ="]
-        lines += [_matrix_row(r) for r in self.base] + ["tool ="] + [_matrix_row(r) for r in self.tool] + ["```"]
-        lines += [f"- {note}" for note in self.notes]
-        return "\n".join(lines)
+        """The table in Markdown (:func:`markdown`)."""
+        return markdown(self.to_dict(degrees))
+
+
+def markdown(table: dict) -> str:
+    """A DH table in Markdown from :meth:`DHTable.to_dict`: the tutorial's column names, the variable q_j
+    written into θ (revolute) or d (prismatic), then base and tool as 4×4 matrices and the notes."""
+    unit = "°" if table["angles"] == "deg" else "rad"
+    th, d, a, al = table["columns"]
+    modified = table["convention"] == "modified"
+    lines = [f"{markdown_text(table['robot'])}, {table['convention']} DH convention "
+             f"({'proximal, Craig' if modified else 'distal'}); metres, angles in {unit}.", "",
+             f"| j | joint | {th} | {d} (m) | {a} (m) | {al} ({unit}) |", "| ---: | --- | --- | --- | ---: | ---: |"]
+    for row in table["rows"]:
+        theta, dist = _number(row["theta"]), _number(row["d"])
+        if row["type"] == "R":
+            theta = _with_variable(row["j"], row["theta"])
+        else:
+            dist = _with_variable(row["j"], row["d"])
+        lines.append(f"| {row['j']} | {markdown_text(row['joint'])} | {theta} | {dist} | {_number(row['a'])} | "
+                     f"{_number(row['alpha'])} |")
+    lines += ["", "T(q) = base · A_1(q_1) ⋯ A_n(q_n) · tool, with", "", "```", "base ="]
+    lines += [_matrix_row(r) for r in table["base"]] + ["tool ="] + [_matrix_row(r) for r in table["tool"]] + ["```"]
+    lines += [f"- {markdown_text(note)}" for note in table["notes"]]
+    return "\n".join(lines)
+
+
+def _with_variable(j: int, offset: float) -> str:
+    """"q3", "q3 + 90", "q3 − 0.25": the joint variable and the table's constant."""
+    if offset == 0:
+        return f"q{j}"
+    return f"q{j} {'−' if offset < 0 else '+'} {_number(abs(offset))}"
 
 
 def _number(x: float) -> str:
@@ -182,22 +198,38 @@ def _x_from_frame(R, axis) -> np.ndarray:
     raise AssertionError("unreachable: x or y of an orthonormal frame projects to ≥ √3/2")
 
 
-def _check_chain(chain: Chain) -> None:
-    c = chain.coupling
-    if chain.m != chain.n or not (np.array_equal(c.variable_index, np.arange(chain.m))
-                                  and np.all(c.multiplier == 1) and np.all(c.offset == 0)):
-        coupled = [name for k, name in enumerate(chain.factor_names)
-                   if c.variable_index[k] != k or c.multiplier[k] != 1 or c.offset[k] != 0]
-        raise InvalidInputError(
-            f"{chain.name}: mimic joints ({', '.join(coupled) or 'coupled factors'}) follow another joint's "
-            "variable; a DH table has one independent variable per row, so it cannot express them")
+def _plain_chain(chain: Chain) -> Chain:
+    """``chain`` with one unit factor per variable and no offsets, its screw axes checked for DH.
+
+    A chain whose factors each follow a distinct variable as θ_i = ±q_i + b_i (a mimic joint whose leader
+    is off the chain) is the plain chain of its configuration q = 0: screw axes = the columns of its space
+    Jacobian there (sign included), home = FK(0). Several factors on one variable (a mimic pair on the
+    chain), a multiplier other than ±1 or a helical joint: InvalidInputError.
+    """
     if chain.m == 0:
         raise InvalidInputError(f"{chain.name}: the chain has no joints, so there is no DH table")
+    c = chain.coupling
+    if chain.m != chain.n or not np.array_equal(c.variable_index, np.arange(chain.m)):
+        followers = [name for k, name in enumerate(chain.factor_names)
+                     if np.count_nonzero(c.variable_index == c.variable_index[k]) > 1]
+        raise InvalidInputError(
+            f"{chain.name}: mimic joints ({', '.join(followers)}) move together with one variable; a DH table "
+            "has one independent variable per row, so it cannot express them (lock or drop the mimic joints)")
+    scaled = [name for name, mu in zip(chain.factor_names, c.multiplier) if abs(mu) != 1]
+    if scaled:
+        raise InvalidInputError(f"{chain.name}: mimic joints ({', '.join(scaled)}) turn by a multiple of their "
+                                "variable other than ±1; a DH joint moves by exactly q")
     S = np.asarray(chain.screw_axes)
     for k, xi in enumerate(S):
-        if chain.joint_types[k] == "R" and abs(xi[:3] @ xi[3:]) > MAX_PITCH:
-            raise InvalidInputError(f"{chain.name}: joint {chain.joint_names[k]!r} is helical (pitch "
+        if np.linalg.norm(xi[:3]) > 0.5 and abs(xi[:3] @ xi[3:]) > MAX_PITCH:
+            raise InvalidInputError(f"{chain.name}: joint {chain.factor_names[k]!r} is helical (pitch "
                                     f"{xi[:3] @ xi[3:]:.3g} m/rad); DH joints are pure rotations or translations")
+    if np.all(c.multiplier == 1) and not np.any(c.offset):
+        return chain
+    zero = np.zeros(chain.n)
+    return Chain(chain.jacobian(zero, "space").T, chain.fk(zero), chain.joint_names, chain.joint_types, chain.lower,
+                 chain.upper, name=chain.name, base=chain.base, tip=chain.tip, link_names=chain.link_names,
+                 link_homes=chain.link_poses(zero), continuous=chain.continuous)
 
 
 def _meet_lines(point: np.ndarray, u: np.ndarray, targets: list[AxisLine]) -> np.ndarray:
@@ -289,17 +321,30 @@ def _clean(params: np.ndarray, scale: float) -> np.ndarray:
     return P
 
 
+def _tidy(T: np.ndarray, scale: float) -> np.ndarray:
+    """A base or tool transform with rounding-level entries written exactly: rotation entries within
+    ZERO_REL of −1, 0 or 1, translations within ZERO_REL × scale of 0 (FK moves by ≲ 1e-13 · scale)."""
+    T = np.array(T)
+    R = T[:3, :3]
+    nearest = np.round(R)
+    R[np.abs(R - nearest) < ZERO_REL] = nearest[np.abs(R - nearest) < ZERO_REL]
+    t = T[:3, 3]
+    t[np.abs(t) < ZERO_REL * scale] = 0.0
+    return T + 0.0  # no −0.0
+
+
 def to_dh(chain: Chain, convention: str = "standard") -> DHTable:
     """The DH table of ``chain`` (see the module docstring for every convention it fixes).
 
     Args:
-        chain: a serial chain without mimic couplings or helical joints.
+        chain: a serial chain with one factor per variable (θ_i = ±q_i + b_i), no helical joints.
         convention: "standard" (distal) or "modified" (proximal, Craig); "distal"/"proximal" also accepted.
     Returns: a :class:`DHTable` whose :meth:`DHTable.to_chain` has the chain's FK at every q.
-    Raises: InvalidInputError for mimic couplings, helical joints or a chain without joints.
+    Raises: InvalidInputError for mimic joints sharing a variable, multipliers other than ±1, helical
+        joints or a chain without joints.
     """
     convention = _check_convention(convention)
-    _check_chain(chain)
+    chain = _plain_chain(chain)
     lines = dh_lines(chain)
     scale = robot_scale(chain)
     n = len(lines)
@@ -308,7 +353,7 @@ def to_dh(chain: Chain, convention: str = "standard") -> DHTable:
     u1 = lines[0].direction
     origin = lines[0].foot(np.zeros(3))  # DH frame 0 origin; then, in turn, the previous DH origin on axis j
     x_prev = _x_from_frame(np.eye(3), u1)
-    base = se3.from_rotation_translation(np.column_stack([x_prev, cross3(u1, x_prev), u1]), origin)
+    base = _tidy(se3.from_rotation_translation(np.column_stack([x_prev, cross3(u1, x_prev), u1]), origin), scale)
 
     theta, d, a, alpha = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)  # a[j], alpha[j]: normal j → j + 1
     relations, notes = [], []
@@ -343,8 +388,7 @@ def to_dh(chain: Chain, convention: str = "standard") -> DHTable:
         params = np.column_stack([theta, d, np.r_[0.0, a[:-1]], np.r_[0.0, alpha[:-1]]])
     params = _clean(params, scale)
     last_frame = dh_frames_at_rest(params, convention, base)[-1]
-    tool = se3.inverse(last_frame) @ M
-    tool[np.abs(tool) < ZERO_REL * max(scale, 1.0)] = 0.0
+    tool = _tidy(se3.inverse(last_frame) @ M, scale)
     return DHTable(params, convention, chain.joint_types, base, tool, list(chain.joint_names),
                    np.array(chain.lower), np.array(chain.upper), chain.name, relations, notes)
 

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from urdfkin.chain import ZERO_ROTATION, Chain
+from urdfkin.text import markdown_text
 
 PARALLEL_TOL = 1e-5
 """Largest angle (rad) between two axis directions called parallel. URDF angles are often written to
@@ -243,22 +244,32 @@ class ChainGeometry:
         }
 
     def markdown(self) -> str:
-        """The pair table in Markdown (axes numbered from 1), with the family and the tolerances."""
-        rows = [f"Kinematic family: **{self.family}**", "",
-                "| axes | relation | distance (m) | angle (°) | intersection / common normal |",
-                "| --- | --- | --- | --- | --- |"]
-        for p in self.pairs:
-            if p.relation == "intersecting":
-                where = "at " + _vector_text(p.point)
-            elif p.relation in ("skew", "parallel") and p.normal is not None:
-                where = "normal " + _vector_text(p.normal) + " from " + _vector_text(p.foot_i)
-            else:
-                where = ""
-            rows.append(f"| {p.i + 1}–{p.j + 1} | {p.relation} | {p.distance:.6g} | {np.degrees(p.angle):.4g} | {where} |")
-        t = self.tolerances
-        rows += ["", f"Tolerances: parallel ≤ {t['parallel_rad']:g} rad; intersecting ≤ {t['intersect_rel']:g} × "
-                     f"{self.scale:.4g} m (robot scale) = {t['intersect_m']:.3g} m."]
-        return "\n".join(rows)
+        """The pair table in Markdown (:func:`markdown`)."""
+        return markdown(self.to_dict())
+
+
+def markdown(geometry: dict) -> str:
+    """The family, the consecutive-pair table (axes numbered from 1) and the tolerances in Markdown, from
+    :meth:`ChainGeometry.to_dict` (so a report's JSON renders the same)."""
+    rows = [f"Kinematic family: **{markdown_text(geometry['family'])}**", "",
+            "| axes | relation | distance (m) | angle (°) | intersection / common normal |",
+            "| --- | --- | ---: | ---: | --- |"]
+    for p in geometry["pairs"]:
+        if p["relation"] == "intersecting":
+            where = "at " + _vector_text(p["point"])
+        elif p["relation"] in ("skew", "parallel") and p["normal"] is not None:
+            where = "normal " + _vector_text(p["normal"]) + " from " + _vector_text(p["foot_i"])
+        else:
+            where = ""
+        rows.append(f"| {p['i'] + 1}–{p['j'] + 1} | {p['relation']} | {p['distance']:.6g} | "
+                    f"{np.degrees(p['angle']):.4g} | {where} |")
+    for w in geometry["spherical_wrists"]:
+        rows += ["", f"Axes {', '.join(str(k + 1) for k in w['axes'])} pass through {_vector_text(w['point'])}."]
+    t = geometry["tolerances"]
+    rows += ["", f"Tolerances: parallel ≤ {t['parallel_rad']:g} rad; intersecting or coincident ≤ "
+                 f"{t['intersect_rel']:g} × {geometry['scale']:.4g} m (robot scale) = {t['intersect_m']:.3g} m. "
+                 "Prismatic axes have a direction only (never intersecting)."]
+    return "\n".join(rows)
 
 
 def _vector_text(v) -> str:

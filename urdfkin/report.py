@@ -1,7 +1,9 @@
 """``urdfkin analyze``: a Markdown and a JSON report of one chain of one robot.
 
 Contents: the chain (joints, types, limits, mimic coupling), the screw-axis table (ω, v, axis point,
-pitch) in the base frame at θ = 0 (every joint value zero), the home pose M = T_base_tip at θ = 0
+pitch) in the base frame at θ = 0 (every joint value zero), the axis geometry and kinematic family
+(:func:`urdfkin.geometry.describe`), the DH tables in both conventions (:func:`urdfkin.to_dh`, or why
+there is none), the home pose M = T_base_tip at θ = 0
 and, when a mimic joint has an offset (so q = 0 is not θ = 0), the pose FK(q = 0), the validation against Pinocchio and yourdfpy, the
 manipulability and condition number at home and over sampled configurations, and the extent of the
 sampled workspace (tip positions).
@@ -23,10 +25,13 @@ from pathlib import Path
 import numpy as np
 
 from urdfkin import defaults
+from urdfkin import dh_extract, geometry
+from urdfkin.errors import InvalidInputError
 from urdfkin.lie import screws
 from urdfkin.model.loading import load_robot
 from urdfkin.model.validation import DEFAULT_SAMPLES as DEFAULT_VALIDATION_SAMPLES
 from urdfkin.model.validation import DEFAULT_TOL, jsonable, validate
+from urdfkin.text import markdown_text as _md
 
 DEFAULT_OUT_DIR = defaults.ANALYSIS_OUT_DIR
 DEFAULT_ROBOT = defaults.ANALYSIS_ROBOT
@@ -52,6 +57,14 @@ def manipulability(J) -> tuple[np.ndarray, np.ndarray]:
     s = np.where(s > SINGULAR_RTOL * s[..., :1], s, 0.0)  # rounding noise at a singularity is 0
     cond = np.where(s[..., -1] > 0, s[..., 0] / np.where(s[..., -1] > 0, s[..., -1], 1.0), np.inf)
     return np.prod(s, axis=-1), cond
+
+
+def _dh_tables(chain) -> dict:
+    """{"standard": table, "modified": table} (:meth:`DHTable.to_dict`, radians), or {"error": why not}."""
+    try:
+        return {c: dh_extract.to_dh(chain, c).to_dict() for c in ("standard", "modified")}
+    except InvalidInputError as exc:
+        return {"error": str(exc)}
 
 
 def _stats(x: np.ndarray) -> dict:
@@ -128,6 +141,8 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
             for f, i, mu, off, s, p, h in zip(chain.factor_names, chain.coupling.variable_index, chain.coupling.multiplier,
                                               chain.coupling.offset, S, screws.axis_point(S), screws.pitch(S))
         ],
+        "geometry": geometry.describe(chain).to_dict(),
+        "dh": _dh_tables(chain),
         "home": chain.home,
         # T_base_tip at q = 0: differs from the home pose when a mimic joint has an offset (θ = offset there)
         "fk_q0": chain.fk(np.zeros(chain.n)) if np.any(chain.coupling.offset != 0) else None,
@@ -174,14 +189,6 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
     return report
 
 
-def _md(text) -> str:
-    """URDF-supplied text (names, paths, messages) made inert in Markdown: no HTML, no table breaks."""
-    text = str(text)
-    for raw, safe in (("&", "&amp;"), ("<", "&lt;"), (">", "&gt;"), ("|", "\\|"), ("`", "\\`"), ("\n", " ")):
-        text = text.replace(raw, safe)
-    return text
-
-
 def _num(x, digits: int = 4, unbounded: str = "∞") -> str:
     """A number for the Markdown tables; ``None`` (JSON's stand-in for an infinite value) is ``unbounded``."""
     if x is None:
@@ -216,6 +223,14 @@ def markdown(r: dict) -> str:
         pitch = "∞ (prismatic)" if s["pitch"] is None else _num(s["pitch"])
         lines.append(f"| {_md(s['factor'])} | {_md(s['variable'])} | {_num(s['multiplier'], 3)}·q + {_num(s['offset'], 3)} | "
                      f"{_vec(s['omega'])} | {_vec(s['v'])} | {_vec(s['axis_point'])} | {pitch} |")
+    lines += ["", "## Axis geometry (base frame, at θ = 0)", "", geometry.markdown(r["geometry"])]
+    lines += ["", "## Denavit–Hartenberg tables", ""]
+    if "error" in r["dh"]:
+        lines.append(f"No DH table: {_md(r['dh']['error'])}")
+    else:
+        lines += ["Extracted from the screw axes (`urdfkin.to_dh`; conventions in `urdfkin.dh_extract`): "
+                  "`urdfkin.from_dh(params, convention, joint_types, base, tool)` has this chain's FK.", ""]
+        lines += [dh_extract.markdown(r["dh"]["standard"]), "", dh_extract.markdown(r["dh"]["modified"])]
     lines += ["", "## Home pose M = T_base_tip at θ = 0 (every joint value zero)", "", "```"]
     lines += ["  ".join(f"{c:10.6f}" for c in row) for row in r["home"]]
     lines += ["```"]

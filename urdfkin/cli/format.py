@@ -12,9 +12,10 @@ def _finite_or_none(values) -> list:
     return [float(v) if np.isfinite(v) else None for v in np.asarray(values, dtype=float)]
 
 
-def chain_info(chain) -> dict:
-    """The ``info --json`` document: keys robot, base, tip, joint_names, joint_types, screw_axes
-    (rows (ω, v), base frame, q = 0), axis_points, pitches, home, lower, upper (null = unbounded)."""
+def chain_info(chain, family: str | None = None) -> dict:
+    """The ``info --json`` document: keys robot, base, tip, joint_names, joint_types, family (the kinematic
+    family, :func:`urdfkin.geometry.describe`), screw_axes (rows (ω, v), base frame, q = 0), axis_points,
+    pitches, home, lower, upper (null = unbounded)."""
     S = chain.screw_axes
     return {
         "robot": chain.name,
@@ -22,6 +23,7 @@ def chain_info(chain) -> dict:
         "tip": chain.tip,
         "joint_names": list(chain.joint_names),
         "joint_types": chain.joint_types,
+        "family": family,
         "screw_axes": S.tolist(),
         "axis_points": [None if np.any(np.isnan(p)) else p.tolist() for p in screws.axis_point(S)],
         "pitches": _finite_or_none(screws.pitch(S)),
@@ -41,8 +43,11 @@ def _matrix(M) -> str:
     return "\n".join("  " + " ".join(_fmt(v) for v in row) for row in np.asarray(M))
 
 
-def info_text(chain) -> str:
-    lines = [f"robot: {chain.name}", f"chain: {chain.base} -> {chain.tip}, {chain.n} joint{'' if chain.n == 1 else 's'}, {chain.joint_types or '(none)'}", ""]
+def info_text(chain, family: str | None = None) -> str:
+    lines = [f"robot: {chain.name}", f"chain: {chain.base} -> {chain.tip}, {chain.n} joint{'' if chain.n == 1 else 's'}, {chain.joint_types or '(none)'}"]
+    if family is not None:
+        lines.append(f"family: {family}")
+    lines.append("")
     lines.append(f"{'joint':<24} {'type':<4} {'lower':>9} {'upper':>9}")
     for name, kind, lo, hi in zip(chain.joint_names, chain.joint_types, chain.lower, chain.upper):
         lines.append(f"{name:<24} {kind:<4} {_fmt(lo)} {_fmt(hi)}")

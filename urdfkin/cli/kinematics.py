@@ -45,8 +45,11 @@ def cmd_info(args) -> int:
         tips = list_tips(args.robot, base=args.base)
         print_json({"robot": args.robot, "tips": tips}) if args.json else print("\n".join(tips))
         return EXIT_OK
+    from urdfkin.geometry import describe
+
     chain = load_chain(args)
-    print_json(fmt.chain_info(chain)) if args.json else print(fmt.info_text(chain))
+    family = describe(chain).family
+    print_json(fmt.chain_info(chain, family)) if args.json else print(fmt.info_text(chain, family))
     return EXIT_OK
 
 

@@ -119,8 +119,8 @@ def _sweep_dh(result: RobotSweep, tip: str, chain, seed: int, tol: float) -> Non
     try:
         error = round_trip_error(chain, seed=seed)
     except InvalidInputError:
-        if chain.m == chain.n and chain.m:
-            raise  # only mimic couplings may stop a DH table here
+        if chain.m == chain.n and all(abs(mu) == 1 for mu in chain.coupling.multiplier):
+            raise  # only mimic couplings (shared or scaled variables) may stop a DH table here
         result.dh_mimic += 1
         return
     result.dh_chains += 1
