@@ -33,10 +33,14 @@ revolute joint, to d_j for a prismatic one):
   (θ_j, d_j, a_j, α_j), modified rows are (θ_j, d_j, a_{j−1}, α_{j−1}) with the first row's a, α = 0;
   ``base`` is the same for both.
 
-Nearly parallel axes make DH ill-conditioned (their common normal lies ~offset/angle away, so d's
-become huge and cancel). Each such pair is taken exactly unless the rounding that the far normal
-would cost exceeds the error of treating the axes as parallel (``DHTable.notes`` says which, with
-the bound). A mimic joint alone on the chain (its leader elsewhere: θ = ±q + b) is taken at q = 0 with
+Nearly parallel axes make DH ill-conditioned: their common normal lies ~offset/angle away, so d's
+become huge and cancel. Such a pair (0 < angle < PARALLEL_TOL) is
+taken exactly or as parallel (error ~angle × robot size): by an estimate of the two costs (the far
+normal's rounding ~2e-16 × its distance), and, when the chain has such pairs, the tables built all
+three ways (by estimate, all exact, all parallel) are compared on a few configurations and the best
+is kept; ``DHTable.notes`` and ``measured_error`` say which and how much. Float64 DH cannot do well
+on every such pair: ~1e-9 m for axes 1e-8 rad apart with a 0.1 m offset on a 0.5 m arm (no
+example-robot-data chain comes near: worst round trip 7e-13). A mimic joint alone on the chain (its leader elsewhere: θ = ±q + b) is taken at q = 0 with
 its sign folded into its axis; mimic joints that move together with one variable, multipliers other
 than ±1 and helical joints have no DH table: InvalidInputError.
 """
@@ -56,9 +60,20 @@ from urdfkin.geometry import PARALLEL_TOL, AxisLine, axis_lines, cross3, is_para
 from urdfkin.lie import se3
 from urdfkin.text import markdown_text
 
-ROUNDING_PER_METRE = 1e-15
-"""FK rounding a DH table costs per metre of |d| or |a| (a few float64 ulps per product): the price of
-taking a nearly parallel pair exactly, weighed against the angle × robot size of calling it parallel."""
+ROUNDING_PER_METRE = 2e-16
+"""FK rounding a DH table costs per metre of |d| (measured ~1e-16 in float64 on pairs whose common
+normal lies 1e4-1e6 m away; doubled): the price of taking a nearly parallel pair exactly, weighed
+against ~angle × robot size, the error of calling it parallel."""
+
+NOTE_ERROR = 1e-12
+"""A table whose measured FK error (nearly parallel axes) exceeds this (m) says so in ``DHTable.notes``."""
+
+ROUNDING_ANGLE = 1e-12
+"""Directions closer than this (rad) differ by float rounding only: such a pair is taken by the cost
+estimate alone (as parallel unless the lines nearly meet; FK error ≲ 1e-12 × robot size), unremarked."""
+
+DECISION_SAMPLES = 8
+"""Random configurations (with q = 0) on which the ways of taking nearly parallel pairs are compared."""
 
 ZERO_REL = 1e-13
 """Table entries below this (radians, or this × robot size in metres) are written as exact zeros, and a
@@ -81,7 +96,9 @@ class DHTable:
     convention: "standard" or "modified"; joint_types: n letters "R"/"P"; base, tool: (4, 4).
     joint_names, lower, upper, name: carried over from the chain (q is unchanged, so are its limits).
     relations: n − 1 words, how axes j, j + 1 were treated ("skew", "intersecting", "parallel",
-        "coincident"); notes: facts worth knowing (nearly parallel pairs and their error bounds).
+        "coincident"); notes: facts worth knowing (nearly parallel pairs, how they were taken, the error);
+    measured_error: where nearly parallel pairs forced a choice, the FK error (m, largest entry of the
+        4×4 difference) of this table measured at q = 0 and DECISION_SAMPLES configurations; else None.
     """
 
     params: np.ndarray
@@ -95,6 +112,7 @@ class DHTable:
     name: str = "dh"
     relations: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+    measured_error: float | None = None
 
     def to_chain(self) -> Chain:
         """The table as a :class:`Chain` (:func:`urdfkin.from_dh`), same joint names and limits."""
@@ -124,7 +142,7 @@ class DHTable:
         return {"robot": self.name, "convention": self.convention, "angles": "deg" if degrees else "rad",
                 "columns": list(self.column_names), "joint_types": self.joint_types,
                 "rows": self.rows(degrees), "base": self.base.tolist(), "tool": self.tool.tolist(),
-                "relations": list(self.relations), "notes": list(self.notes)}
+                "relations": list(self.relations), "notes": list(self.notes), "measured_error": self.measured_error}
 
     def csv(self, degrees: bool = False) -> str:
         """The rows as CSV (header j,joint,type,variable,theta,d,a,alpha); base and tool are not included."""
@@ -273,33 +291,39 @@ def dh_lines(chain: Chain) -> list[AxisLine]:
     return lines
 
 
-def _common_normal(lp: AxisLine, ln: AxisLine, origin, x_prev, scale: float):
+NEAR_POLICIES = ("cost", "exact", "parallel")
+"""How a nearly parallel pair is taken: by the cheaper estimated cost, always exactly, always as parallel."""
+
+
+def _common_normal(lp: AxisLine, ln: AxisLine, origin, x_prev, scale: float, policy: str):
     """DH normal from line ``lp`` (axis j, whose previous DH origin is ``origin``) to ``ln`` (axis j + 1).
 
-    Returns (foot on lp, x (3,), a ≥ 0, α, relation, note or None)."""
+    Returns (foot on lp, x (3,), a ≥ 0, α, relation, near): ``near`` describes a nearly parallel pair
+    (ROUNDING_ANGLE ≤ angle < PARALLEL_TOL) and how ``policy`` took it (None for other pairs)."""
     u, w = lp.direction, ln.direction
     cross = cross3(u, w)
     sin = float(np.linalg.norm(cross))
     zero = ZERO_REL * scale
-    note = None
+    near = None
     if sin > 0:
         r = lp.point - ln.point
         s = ((u @ w) * (w @ r) - u @ r) / sin**2
         t = ((w @ r) - (u @ w) * (u @ r)) / sin**2
         foot, far_foot = lp.point + s * u, ln.point + t * w
         reach = max(np.linalg.norm(foot - origin), np.linalg.norm(far_foot - origin))
-        exact_cost, parallel_cost = ROUNDING_PER_METRE * (reach + scale), sin * scale
-        if exact_cost <= parallel_cost:
+        exact = sin >= np.sin(PARALLEL_TOL) or policy == "exact" or (
+            policy == "cost" and ROUNDING_PER_METRE * (reach + scale) <= sin * scale)
+        angle = f"{np.arctan2(sin, abs(u @ w)):.2g} rad from parallel"
+        if exact:
             n = cross / sin
             a = float((far_foot - foot) @ n)
             x = n if a >= 0 else -n
             a = abs(a) if abs(a) > zero else 0.0
-            if sin < np.sin(PARALLEL_TOL):
-                note = (f"{np.arcsin(sin):.2g} rad from parallel: taken exactly, common normal {reach:.3g} m "
-                        f"from the previous DH origin (FK rounding ≲ {exact_cost:.1g} m)")
-            return foot, x, a, _signed_angle(u, w, x), "intersecting" if a == 0 else "skew", note
-        note = (f"{np.arcsin(sin):.2g} rad from parallel: treated as parallel (FK error ≲ {parallel_cost:.1g} m; "
-                f"the exact common normal lies {reach:.3g} m away)")
+            if ROUNDING_ANGLE <= sin < np.sin(PARALLEL_TOL):
+                near = f"{angle}, taken exactly (its common normal lies {reach:.3g} m from the previous DH origin)"
+            return foot, x, a, _signed_angle(u, w, x), "intersecting" if a == 0 else "skew", near
+        if sin >= ROUNDING_ANGLE:
+            near = f"{angle}, treated as parallel (the exact common normal lies {reach:.3g} m away)"
     offset = _perpendicular(_perpendicular(ln.point - origin, w), u)
     a = float(np.linalg.norm(offset))
     if a > zero:
@@ -309,7 +333,7 @@ def _common_normal(lp: AxisLine, ln: AxisLine, origin, x_prev, scale: float):
         x = _perpendicular(x_prev, u)
         x /= np.linalg.norm(x)
         a, relation = 0.0, "coincident"
-    return origin.copy(), x, a, _signed_angle(u, w, x), relation, note
+    return origin.copy(), x, a, _signed_angle(u, w, x), relation, near
 
 
 def _clean(params: np.ndarray, scale: float) -> np.ndarray:
@@ -347,24 +371,46 @@ def to_dh(chain: Chain, convention: str = "standard") -> DHTable:
     chain = _plain_chain(chain)
     lines = dh_lines(chain)
     scale = robot_scale(chain)
+    table = _table(chain, lines, convention, scale, "cost")
+    if not table.relations or all(note is None for note in table.notes):
+        table.notes = []
+        return table
+    # nearly parallel pairs: keep whichever way of taking them reproduces the chain best, measured
+    Q = np.vstack([np.zeros(chain.n), chain.sample(DECISION_SAMPLES, 0)])
+    expected = chain.fk(Q)
+    best = None
+    for policy in NEAR_POLICIES:
+        candidate = table if policy == "cost" else _table(chain, lines, convention, scale, policy)
+        error = float(np.max(np.abs(candidate.to_chain().fk(Q) - expected)))
+        if best is None or error < best.measured_error:
+            candidate.measured_error = error
+            best = candidate
+    best.notes = [f"axes {j + 1}–{j + 2}: {note}" for j, note in enumerate(best.notes) if note is not None]
+    if best.measured_error > NOTE_ERROR:
+        best.notes.append(f"FK error of this table (nearly parallel axes), measured at q = 0 and {DECISION_SAMPLES} "
+                          f"random configurations: {best.measured_error:.1g}")
+    return best
+
+
+def _table(chain: Chain, lines: list[AxisLine], convention: str, scale: float, policy: str) -> DHTable:
+    """The DH table from the axis lines, nearly parallel pairs taken by ``policy`` (NEAR_POLICIES); its
+    ``notes`` hold, per pair, the nearly-parallel remark or None."""
     n = len(lines)
     M = np.asarray(chain.home, dtype=float)
-
     u1 = lines[0].direction
     origin = lines[0].foot(np.zeros(3))  # DH frame 0 origin; then, in turn, the previous DH origin on axis j
     x_prev = _x_from_frame(np.eye(3), u1)
     base = _tidy(se3.from_rotation_translation(np.column_stack([x_prev, cross3(u1, x_prev), u1]), origin), scale)
 
     theta, d, a, alpha = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)  # a[j], alpha[j]: normal j → j + 1
-    relations, notes = [], []
+    relations, near = [], []
     for j in range(n - 1):
-        foot, x, a[j], alpha[j], relation, note = _common_normal(lines[j], lines[j + 1], origin, x_prev, scale)
+        foot, x, a[j], alpha[j], relation, remark = _common_normal(lines[j], lines[j + 1], origin, x_prev, scale, policy)
         u = lines[j].direction
         theta[j] = _signed_angle(x_prev, x, u)
         d[j] = float((foot - origin) @ u)
         relations.append(relation)
-        if note:
-            notes.append(f"axes {j + 1}–{j + 2}: {note}")
+        near.append(remark)
         origin = lines[j + 1].foot(foot + a[j] * x)
         x_prev = x
     # the last DH frame, as near the tool frame as the convention allows (module docstring)
@@ -390,7 +436,7 @@ def to_dh(chain: Chain, convention: str = "standard") -> DHTable:
     last_frame = dh_frames_at_rest(params, convention, base)[-1]
     tool = _tidy(se3.inverse(last_frame) @ M, scale)
     return DHTable(params, convention, chain.joint_types, base, tool, list(chain.joint_names),
-                   np.array(chain.lower), np.array(chain.upper), chain.name, relations, notes)
+                   np.array(chain.lower), np.array(chain.upper), chain.name, relations, near)
 
 
 ROUND_TRIP_SAMPLES = 20

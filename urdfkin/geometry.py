@@ -210,7 +210,7 @@ class ChainGeometry:
 
     lines: m :class:`AxisLine`; pairs: m − 1 :class:`PairRelation` of consecutive axes (k, k + 1);
     spherical_wrists: (i, i + 1, i + 2, point (3,)) for three consecutive revolute axes through one point,
-    no two of them parallel; parallel_runs: maximal runs (tuples of ≥ 2 consecutive indices) of mutually
+    the middle one parallel to neither neighbour (the outer two may coincide, as at a wrist's home); parallel_runs: maximal runs (tuples of ≥ 2 consecutive indices) of mutually
     parallel axes; family: the kinematic family in words ("6R, spherical wrist"); scale: robot_scale (m);
     tolerances: {"parallel_rad", "intersect_rel", "intersect_m"}; joint_types: "R"/"P" per factor;
     mimic: whether some factors follow another joint's variable.
@@ -289,8 +289,8 @@ def _spherical_wrists(lines: list[AxisLine], scale: float) -> list[tuple]:
         triple = lines[k:k + 3]
         if any(line.kind != "R" for line in triple):
             continue
-        if any(is_parallel(a, b) for a, b in ((triple[0], triple[1]), (triple[1], triple[2]), (triple[0], triple[2]))):
-            continue
+        if is_parallel(triple[0], triple[1]) or is_parallel(triple[1], triple[2]):
+            continue  # the outer two may be coincident (a wrist at its home singularity)
         point, worst = common_point(triple)
         if worst <= tol:
             out.append((k, k + 1, k + 2, point))
