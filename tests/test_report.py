@@ -137,3 +137,33 @@ def test_a_page_over_its_limits_leaves_the_report_written(tmp_path, monkeypatch)
     r = analyze("pincher", out_dir=tmp_path, samples=5, validation_samples=3)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report.json", "report.md"]
     assert r["page"]["error"] and "No page was written" in (tmp_path / "report.md").read_text()
+
+
+def test_report_holds_the_axis_geometry_and_both_dh_tables(pincher_report):
+    """The pincher (errata): axes 1, 2 meet at the origin, 2 ∥ 3 ∥ 4 at 10.5 cm; both DH tables rebuild
+    the chain (urdfkin.from_dh) with its FK."""
+    out, r, _ = pincher_report
+    md = (out / "report.md").read_text()
+    assert "## Axis geometry" in md and "## Denavit–Hartenberg tables" in md
+    assert "Kinematic family: **4R" in md and "| j | joint | θ_j | d_j (m) | a_{j-1} (m) | α_{j-1} (rad) |" in md
+    g = r["geometry"]
+    assert [p["relation"] for p in g["pairs"]] == ["intersecting", "parallel", "parallel"]
+    assert [p["distance"] for p in g["pairs"][1:]] == pytest.approx([0.105, 0.105])
+    assert g["tolerances"]["parallel_rad"] == urdfkin.geometry.PARALLEL_TOL
+    chain = urdfkin.load("pincher")
+    Q = chain.sample(10, 0)
+    for convention in ("standard", "modified"):
+        t = r["dh"][convention]
+        params = [[row["theta"], row["d"], row["a"], row["alpha"]] for row in t["rows"]]
+        rebuilt = urdfkin.from_dh(params, convention=convention, joint_types=t["joint_types"],
+                                  base=np.array(t["base"]), tool=np.array(t["tool"]))
+        np.testing.assert_allclose(rebuilt.fk(Q), chain.fk(Q), atol=1e-12)
+
+
+def test_report_of_a_mimic_chain_says_why_there_is_no_dh_table(tmp_path):
+    path = Path(__file__).parent / "urdf_cases" / "mimic.urdf"
+    r = analyze(path, "tool", out_dir=tmp_path, samples=5, validation_samples=2, html=False)
+    md = (tmp_path / "report.md").read_text()
+    assert (r["n"], len(r["screw_axes"])) == (2, 4)  # j2 follows j1, j4 follows j3
+    assert set(r["dh"]) == {"error"} and "mimic" in r["dh"]["error"] and "No DH table: " in md
+    assert "mimic" in r["geometry"]["family"] and len(r["geometry"]["pairs"]) == 3

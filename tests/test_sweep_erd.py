@@ -106,3 +106,19 @@ def test_nan_error_is_the_worst_error(monkeypatch):
     assert r.worst_error == np.inf and r.chains == 2 and r.passed == 0
     assert r.failed_chains == {"ee_link": np.inf, "tool0": np.inf}
     assert summary([r])["worst_error"] == np.inf
+
+
+def test_dh_table_of_every_chain_round_trips(swept):
+    """from_dh(to_dh(chain)) has the chain's FK (both conventions, q = 0 and 20 random q) for every chain
+    without shared mimic variables; those are counted, never silently skipped."""
+    results, _ = swept
+    for r in results:
+        if r.reason is None:
+            assert r.dh_chains + r.dh_mimic == r.chains, r.robot
+            assert not r.dh_failed and r.dh_worst_error < TOL, (r.robot, r.dh_failed, r.dh_worst_error)
+    s = summary(results)
+    assert s["dh_chains"] == s["dh_passed"] >= 450 and s["dh_worst_error"] < TOL
+    by_name = {r.robot: r for r in results}
+    assert by_name["ur5"].dh_chains == by_name["ur5"].chains and by_name["romeo"].dh_mimic > 0
+    docs = DOCS_TABLE.read_text(encoding="utf-8")
+    assert f"**DH round trip: {s['dh_passed']} of {s['dh_chains']} chains within {TOL:g}" in docs

@@ -370,7 +370,7 @@ def to_dh(chain: Chain, convention: str = "standard") -> DHTable:
     convention = _check_convention(convention)
     chain = _plain_chain(chain)
     lines = dh_lines(chain)
-    scale = robot_scale(chain)
+    scale = robot_scale(chain, lines)  # revolute points only: the moved prismatic lines do not count
     table = _table(chain, lines, convention, scale, "cost")
     if not table.relations or all(note is None for note in table.notes):
         table.notes = []
