@@ -23,7 +23,7 @@ _LAZY = {
     "load_robot": "model.loading",
     "from_dh": "dh",
     "to_dh": "dh_extract",
-    "DHTable": "dh_extract",
+    "DHTable": "dh_table",
     "LinkChain": "links",
     "PlanarView": "planar",
     "is_planar": "planar",
@@ -33,8 +33,8 @@ _LAZY = {
 }
 
 # subpackages and modules reachable as attributes after a bare ``import urdfkin`` (urdfkin.ik.solve ...)
-_SUBMODULES = ("ik", "control", "viz", "lie", "kernels", "model", "dh", "dh_extract", "geometry", "links", "planar",
-               "constants")
+_SUBMODULES = ("ik", "control", "viz", "lie", "kernels", "model", "dh", "dh_extract", "dh_table", "geometry", "links",
+               "planar", "constants")
 
 __all__ = ["Chain", "Coupling", "UrdfkinError", "__version__", *_LAZY, *_SUBMODULES]
 

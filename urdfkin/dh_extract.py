@@ -34,31 +34,29 @@ revolute joint, to d_j for a prismatic one):
   ``base`` is the same for both.
 
 Nearly parallel axes make DH ill-conditioned: their common normal lies ~offset/angle away, so d's
-become huge and cancel. Such a pair (0 < angle < PARALLEL_TOL) is
-taken exactly or as parallel (error ~angle × robot size): by an estimate of the two costs (the far
-normal's rounding ~2e-16 × its distance), and, when the chain has such pairs, the tables built all
-three ways (by estimate, all exact, all parallel) are compared on a few configurations and the best
-is kept; ``DHTable.notes`` and ``measured_error`` say which and how much. Float64 DH cannot do well
-on every such pair: ~1e-9 m for axes 1e-8 rad apart with a 0.1 m offset on a 0.5 m arm (no
-example-robot-data chain comes near: worst round trip 7e-13). A mimic joint alone on the chain (its leader elsewhere: θ = ±q + b) is taken at q = 0 with
-its sign folded into its axis; mimic joints that move together with one variable, multipliers other
-than ±1 and helical joints have no DH table: InvalidInputError.
+become huge and cancel. Such a pair (0 < angle < PARALLEL_TOL) is taken exactly or as parallel
+(error ~angle × robot size) by an estimate of the two costs (the far normal's rounding ~2e-16 × its
+distance); when a chain has such pairs, the tables built three ways (by the estimate, all exact, all
+parallel) are compared on a few configurations and the best is kept; ``DHTable.notes`` and
+``measured_error`` say which and how much. Float64 DH cannot do well on every such pair: ~1e-9 m for
+axes 1e-8 rad apart with a 0.1 m offset on a 0.5 m arm (no example-robot-data chain comes near:
+worst round trip 7e-13).
+
+A mimic joint alone on the chain (its leader elsewhere: θ = ±q + b) is taken at q = 0 with its sign
+folded into its axis; mimic joints that move together with one variable, multipliers other than ±1
+and helical joints have no DH table: InvalidInputError.
 """
 
 from __future__ import annotations
 
-import csv
-import io
-from dataclasses import dataclass, field
-
 import numpy as np
 
 from urdfkin.chain import Chain
-from urdfkin.dh import A, ALPHA, D, THETA, _check_convention, dh_frames_at_rest, from_dh
+from urdfkin.dh import A, ALPHA, D, THETA, _check_convention, dh_frames_at_rest
+from urdfkin.dh_table import DHTable
 from urdfkin.errors import InvalidInputError
-from urdfkin.geometry import PARALLEL_TOL, AxisLine, axis_lines, cross3, is_parallel, robot_scale
+from urdfkin.geometry import PARALLEL_TOL, AxisLine, axis_lines, cross3, has_mimic, is_parallel, robot_scale
 from urdfkin.lie import se3
-from urdfkin.text import markdown_text
 
 ROUNDING_PER_METRE = 2e-16
 """FK rounding a DH table costs per metre of |d| (measured ~1e-16 in float64 on pairs whose common
@@ -85,116 +83,6 @@ MAX_PITCH = 1e-9
 PROJECTION_MIN = 0.5
 """A base (tool) x axis whose projection perpendicular to the first (last) joint axis is shorter than
 this is nearly along that axis; its y axis is projected instead (at least √3/2 long then)."""
-
-
-@dataclass
-class DHTable:
-    """A DH table with its fixed ends: T(q) = base · A_1(q_1) ⋯ A_n(q_n) · tool (see :mod:`urdfkin.dh`).
-
-    params: (n, 4) rows (θ_offset, d, a, α), metres and radians, as :func:`urdfkin.from_dh` takes them
-        (modified: a, α of row j are a_{j−1}, α_{j−1}).
-    convention: "standard" or "modified"; joint_types: n letters "R"/"P"; base, tool: (4, 4).
-    joint_names, lower, upper, name: carried over from the chain (q is unchanged, so are its limits).
-    relations: n − 1 words, how axes j, j + 1 were treated ("skew", "intersecting", "parallel",
-        "coincident"); notes: facts worth knowing (nearly parallel pairs, how they were taken, the error);
-    measured_error: where nearly parallel pairs forced a choice, the FK error (m, largest entry of the
-        4×4 difference) of this table measured at q = 0 and DECISION_SAMPLES configurations; else None.
-    """
-
-    params: np.ndarray
-    convention: str
-    joint_types: str
-    base: np.ndarray
-    tool: np.ndarray
-    joint_names: list[str] = field(default_factory=list)
-    lower: np.ndarray | None = None
-    upper: np.ndarray | None = None
-    name: str = "dh"
-    relations: list[str] = field(default_factory=list)
-    notes: list[str] = field(default_factory=list)
-    measured_error: float | None = None
-
-    def to_chain(self) -> Chain:
-        """The table as a :class:`Chain` (:func:`urdfkin.from_dh`), same joint names and limits."""
-        return from_dh(self.params, convention=self.convention, joint_types=self.joint_types, base=self.base,
-                       tool=self.tool, joint_names=self.joint_names or None, lower=self.lower, upper=self.upper,
-                       name=self.name)
-
-    @property
-    def column_names(self) -> tuple[str, str, str, str]:
-        """The tutorial's names of the four columns for this convention."""
-        if self.convention == "modified":
-            return ("θ_j", "d_j", "a_{j-1}", "α_{j-1}")
-        return ("θ_j", "d_j", "a_j", "α_j")
-
-    def rows(self, degrees: bool = False) -> list[dict]:
-        """One dict per joint: j (from 1), joint, type, theta, d, a, alpha (angles in degrees if asked)."""
-        out = []
-        for j, (row, kind) in enumerate(zip(self.params, self.joint_types)):
-            theta, alpha = (np.degrees(row[THETA]), np.degrees(row[ALPHA])) if degrees else (row[THETA], row[ALPHA])
-            name = self.joint_names[j] if j < len(self.joint_names) else f"joint{j + 1}"
-            out.append({"j": j + 1, "joint": name, "type": kind, "variable": "theta" if kind == "R" else "d",
-                        "theta": float(theta), "d": float(row[D]), "a": float(row[A]), "alpha": float(alpha)})
-        return out
-
-    def to_dict(self, degrees: bool = False) -> dict:
-        """JSON-ready: convention, angle unit, column names, rows, base, tool, relations, notes."""
-        return {"robot": self.name, "convention": self.convention, "angles": "deg" if degrees else "rad",
-                "columns": list(self.column_names), "joint_types": self.joint_types,
-                "rows": self.rows(degrees), "base": self.base.tolist(), "tool": self.tool.tolist(),
-                "relations": list(self.relations), "notes": list(self.notes), "measured_error": self.measured_error}
-
-    def csv(self, degrees: bool = False) -> str:
-        """The rows as CSV (header j,joint,type,variable,theta,d,a,alpha); base and tool are not included."""
-        buffer = io.StringIO()
-        writer = csv.DictWriter(buffer, fieldnames=["j", "joint", "type", "variable", "theta", "d", "a", "alpha"],
-                                lineterminator="\n")
-        writer.writeheader()
-        for row in self.rows(degrees):
-            writer.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()})
-        return buffer.getvalue()
-
-    def markdown(self, degrees: bool = False) -> str:
-        """The table in Markdown (:func:`markdown`)."""
-        return markdown(self.to_dict(degrees))
-
-
-def markdown(table: dict) -> str:
-    """A DH table in Markdown from :meth:`DHTable.to_dict`: the tutorial's column names, the variable q_j
-    written into θ (revolute) or d (prismatic), then base and tool as 4×4 matrices and the notes."""
-    unit = "°" if table["angles"] == "deg" else "rad"
-    th, d, a, al = table["columns"]
-    modified = table["convention"] == "modified"
-    lines = [f"{markdown_text(table['robot'])}, {table['convention']} DH convention "
-             f"({'proximal, Craig' if modified else 'distal'}); metres, angles in {unit}.", "",
-             f"| j | joint | {th} | {d} (m) | {a} (m) | {al} ({unit}) |", "| ---: | --- | --- | --- | ---: | ---: |"]
-    for row in table["rows"]:
-        theta, dist = _number(row["theta"]), _number(row["d"])
-        if row["type"] == "R":
-            theta = _with_variable(row["j"], row["theta"])
-        else:
-            dist = _with_variable(row["j"], row["d"])
-        lines.append(f"| {row['j']} | {markdown_text(row['joint'])} | {theta} | {dist} | {_number(row['a'])} | "
-                     f"{_number(row['alpha'])} |")
-    lines += ["", "T(q) = base · A_1(q_1) ⋯ A_n(q_n) · tool, with", "", "```", "base ="]
-    lines += [_matrix_row(r) for r in table["base"]] + ["tool ="] + [_matrix_row(r) for r in table["tool"]] + ["```"]
-    lines += [f"- {markdown_text(note)}" for note in table["notes"]]
-    return "\n".join(lines)
-
-
-def _with_variable(j: int, offset: float) -> str:
-    """"q3", "q3 + 90", "q3 − 0.25": the joint variable and the table's constant."""
-    if offset == 0:
-        return f"q{j}"
-    return f"q{j} {'−' if offset < 0 else '+'} {_number(abs(offset))}"
-
-
-def _number(x: float) -> str:
-    return "0" if x == 0 else f"{x:.6g}"
-
-
-def _matrix_row(row) -> str:
-    return "  [" + ", ".join(f"{x + 0.0: .6f}" for x in row) + "]"  # + 0.0: no "-0.000000"
 
 
 def _signed_angle(a, b, axis) -> float:
@@ -242,7 +130,7 @@ def _plain_chain(chain: Chain) -> Chain:
         if np.linalg.norm(xi[:3]) > 0.5 and abs(xi[:3] @ xi[3:]) > MAX_PITCH:
             raise InvalidInputError(f"{chain.name}: joint {chain.factor_names[k]!r} is helical (pitch "
                                     f"{xi[:3] @ xi[3:]:.3g} m/rad); DH joints are pure rotations or translations")
-    if np.all(c.multiplier == 1) and not np.any(c.offset):
+    if not has_mimic(chain):
         return chain
     zero = np.zeros(chain.n)
     return Chain(chain.jacobian(zero, "space").T, chain.fk(zero), chain.joint_names, chain.joint_types, chain.lower,

@@ -276,7 +276,8 @@ def _vector_text(v) -> str:
     return "(" + ", ".join(f"{x:.4g}" if abs(x) > 5e-13 else "0" for x in v) + ")"
 
 
-def _is_mimic(chain: Chain) -> bool:
+def has_mimic(chain: Chain) -> bool:
+    """Whether some factor of ``chain`` is not simply θ_i = q_i (mimic joints: shared, scaled or offset)."""
     c = chain.coupling
     return not (chain.m == chain.n and np.array_equal(c.variable_index, np.arange(chain.m))
                 and np.all(c.multiplier == 1) and np.all(c.offset == 0))
@@ -311,14 +312,15 @@ def _parallel_runs(lines: list[AxisLine]) -> list[tuple]:
     return runs
 
 
-def _family(joint_types: str, lines, wrists, runs, mimic: bool) -> str:
+def _family(joint_types: str, n: int, wrists, runs, mimic: bool) -> str:
+    """The family in words from the factors' types, the number n of joint variables and the relations."""
     m = len(joint_types)
     if m == 0:
         return "no joints"
     label = f"{m}R" if set(joint_types) == {"R"} else (f"{m}P" if set(joint_types) == {"P"} else joint_types)
-    parts = [label + (" redundant" if m > 6 else "")]
+    parts = [label + (" redundant" if n > 6 else "")]
     if mimic:
-        parts.append("mimic-coupled")
+        parts.append(f"mimic-coupled ({n} variable{'s' if n != 1 else ''})")
     if m >= 2 and runs == [tuple(range(m))]:
         parts.append("all axes parallel (planar)" if set(joint_types) == {"R"} else "all axes parallel")
         return ", ".join(parts)
@@ -349,7 +351,7 @@ def describe(chain: Chain) -> ChainGeometry:
     wrists = _spherical_wrists(lines, scale)
     runs = _parallel_runs(lines)
     types = "".join(line.kind for line in lines)
-    mimic = _is_mimic(chain)
+    mimic = has_mimic(chain)
     tolerances = {"parallel_rad": PARALLEL_TOL, "intersect_rel": INTERSECT_REL_TOL, "intersect_m": INTERSECT_REL_TOL * scale}
-    return ChainGeometry(lines, pairs, wrists, runs, _family(types, lines, wrists, runs, mimic), scale, tolerances,
+    return ChainGeometry(lines, pairs, wrists, runs, _family(types, chain.n, wrists, runs, mimic), scale, tolerances,
                          types, mimic, list(chain.factor_names))

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from urdfkin import defaults
-from urdfkin import dh_extract, geometry
+from urdfkin import dh_extract, dh_table, geometry
 from urdfkin.errors import InvalidInputError
 from urdfkin.lie import screws
 from urdfkin.model.loading import load_robot
@@ -230,7 +230,7 @@ def markdown(r: dict) -> str:
     else:
         lines += ["Extracted from the screw axes (`urdfkin.to_dh`; conventions in `urdfkin.dh_extract`): "
                   "`urdfkin.from_dh(params, convention, joint_types, base, tool)` has this chain's FK.", ""]
-        lines += [dh_extract.markdown(r["dh"]["standard"]), "", dh_extract.markdown(r["dh"]["modified"])]
+        lines += [dh_table.markdown(r["dh"]["standard"]), "", dh_table.markdown(r["dh"]["modified"])]
     lines += ["", "## Home pose M = T_base_tip at θ = 0 (every joint value zero)", "", "```"]
     lines += ["  ".join(f"{c:10.6f}" for c in row) for row in r["home"]]
     lines += ["```"]

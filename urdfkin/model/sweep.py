@@ -205,8 +205,8 @@ def markdown_table(results: list[RobotSweep], *, samples: int, seed: int, tol: f
         "",
         f"DH round trip: each chain's DH table (`urdfkin.to_dh`, standard and modified conventions) turned "
         f"back into a chain (`urdfkin.from_dh`) and compared with it at q = 0 and {ROUND_TRIP_SAMPLES} random "
-        f"configurations (largest FK difference); chains with mimic joints have no DH table and are counted "
-        f"apart.",
+        f"configurations (largest FK difference); chains whose mimic joints share or scale a variable have no "
+        f"DH table and are counted apart.",
         "",
         f"**{s['robots_read']} robots read, {s['chains']} chains, {s['chains_passed']} agree within {tol:g}; "
         f"worst error against Pinocchio {_fmt(s['worst_error'])}, against yourdfpy {_fmt(s['worst_yourdfpy'])}.** "
