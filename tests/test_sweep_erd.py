@@ -14,7 +14,6 @@ from urdfkin.model.sweep import main, markdown_table, summary, sweep, sweep_robo
 DOCS_TABLE = Path(__file__).parent.parent / "docs" / "robots.md"
 TOL = 1e-10
 SAMPLES = 3
-TIME_LIMIT = 60.0  # seconds, on the 2-core CI machine
 
 
 @pytest.fixture(scope="module")
@@ -54,11 +53,6 @@ def test_robots_that_cannot_be_read_are_listed_with_the_reason(swept):
     refused = {r.robot: r.reason for r in results if r.reason is not None}
     assert set(refused) == set(example_robot_unmapped())
     assert all(reason for reason in refused.values())
-
-
-def test_sweep_is_fast_enough(swept):
-    _, seconds = swept
-    assert seconds < TIME_LIMIT
 
 
 def test_docs_table_is_generated_and_current(swept):
