@@ -76,6 +76,11 @@ def origin_matrix(joint) -> np.ndarray:
     return T
 
 
+def as_read(lower, upper) -> tuple[float, float]:
+    """Limits as urdfkin reads them: lower > upper means no limit (README, urdfkin.model.quirks)."""
+    return (-math.inf, math.inf) if lower > upper else (float(lower), float(upper))
+
+
 def assert_matches_pinocchio(doc: UrdfDocument, source: Path | bytes):
     """Pinocchio's model of the same file (or text) has our moving joints, parents, nq, placements,
     axes and limits."""
@@ -106,7 +111,7 @@ def assert_matches_pinocchio(doc: UrdfDocument, source: Path | bytes):
             assert np.allclose(column, expected, atol=1e-9), name
         if joint.type in ("revolute", "prismatic"):
             iq = model.joints[i].idx_q
-            assert (model.lowerPositionLimit[iq], model.upperPositionLimit[iq]) == (joint.lower, joint.upper), name
+            assert as_read(model.lowerPositionLimit[iq], model.upperPositionLimit[iq]) == (joint.lower, joint.upper), name
 
 
 def assert_matches_yourdfpy(doc: UrdfDocument, source: Path | bytes):
@@ -124,7 +129,7 @@ def assert_matches_yourdfpy(doc: UrdfDocument, source: Path | bytes):
         if ours.type in intake.AXIS_TYPES:
             assert np.allclose(theirs.axis / np.linalg.norm(theirs.axis), ours.axis, atol=1e-12), ours.name
         if ours.type in intake.LIMITED_TYPES:
-            assert (theirs.limit.lower or 0.0, theirs.limit.upper or 0.0) == (ours.lower, ours.upper), ours.name
+            assert as_read(theirs.limit.lower or 0.0, theirs.limit.upper or 0.0) == (ours.lower, ours.upper), ours.name
         if ours.mimic is not None:
             assert (theirs.mimic.joint, theirs.mimic.multiplier or 1.0, theirs.mimic.offset or 0.0) == tuple(ours.mimic)
 
@@ -443,6 +448,7 @@ def mutated_urdf(draw) -> bytes:
 
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(mutated_urdf())
+@pytest.mark.filterwarnings("ignore::urdfkin.errors.UrdfQuirkWarning")  # mutations make quirks too
 def test_fuzz_intake_returns_document_or_urdfkin_error(data):
     """Never another exception; and whatever intake accepts, Pinocchio and yourdfpy read the same way."""
     try:
@@ -451,8 +457,8 @@ def test_fuzz_intake_returns_document_or_urdfkin_error(data):
         assert str(err).startswith("fuzz")
         return
     assert_consistent(doc)
-    assert_matches_pinocchio(doc, data)
-    assert_matches_yourdfpy(doc, data)
+    assert_matches_pinocchio(doc, doc.data)  # the checked bytes, as open_robot hands them on
+    assert_matches_yourdfpy(doc, doc.data)
 
 
 def test_too_many_degrees_of_freedom_is_refused_before_pinocchio():

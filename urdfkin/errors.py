@@ -227,3 +227,54 @@ class DuplicateElementError(UrdfStructureError):
 
 class InvalidGeometryError(UrdfStructureError):
     """A <visual> or <collision> <geometry> that is not exactly one box, cylinder, sphere or mesh."""
+
+
+# warnings
+# A URDF construct that the URDF spec does not allow but that Pinocchio's reader, yourdfpy and other
+# engines read, and whose meaning is unambiguous, is read with one UrdfQuirkWarning naming the file,
+# the line and what was tolerated (see urdfkin.model.quirks).
+
+
+class UrdfkinWarning(UserWarning):
+    """Base class of every warning urdfkin issues (the CLI prints each as one ``urdfkin: warning:`` line)."""
+
+
+class UrdfQuirkWarning(UrdfkinWarning):
+    """A URDF construct outside the spec that was read anyway: ``source`` (the file), ``line``, ``what``."""
+
+    def __init__(self, source: str, line: int | None, what: str):
+        self.source = source
+        self.line = line
+        self.what = what
+        where = source if line is None else f"{source}: line {line}"
+        super().__init__(f"{where}: {what}")
+
+
+# xacro errors
+# Raised by urdfkin.model.xacro, which expands a .xacro file in a subprocess with time and memory
+# limits, its includes and $(find pkg) confined to the file's folder and the package directories.
+
+
+class XacroError(UrdfSourceError):
+    """A .xacro file that cannot be expanded into URDF: ``source`` (the file), ``problem``."""
+
+
+class XacroUnavailableError(XacroError):
+    """The expander (the ``xacrodoc`` package, installed by ``pip install 'urdfkin[xacro]'``) is missing."""
+
+
+class XacroOutsideRootsError(XacroError):
+    """An ``<xacro:include>`` (or another file the expansion opens) outside the file's folder and the
+    package directories."""
+
+
+class XacroPackageNotFoundError(XacroError):
+    """``$(find pkg)`` names a package that is in none of the package directories."""
+
+
+class XacroLimitError(XacroError):
+    """The expansion ran past its time or memory limit, or produced more text than the size limit."""
+
+
+class XacroExpansionError(XacroError):
+    """xacro itself refused the file (bad syntax, an undefined property or argument ...)."""

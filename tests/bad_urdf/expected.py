@@ -80,7 +80,6 @@ REFUSED = {
     "nan_damping.urdf": (E.NonFiniteValueError, "joint 'elbow' <dynamics>", "damping='nan'"),
     # joint and link semantics
     "zero_axis.urdf": (E.ZeroAxisError, "joint 'elbow' <axis>", "axis of a revolute joint is zero"),
-    "lower_above_upper.urdf": (E.InvertedLimitError, "joint 'elbow' <limit>", "lower limit 1.5 is above upper limit -1.5"),
     "revolute_without_limit.urdf": (E.MissingLimitError, "joint 'elbow'", "revolute joint needs <limit>"),
     "prismatic_without_limit.urdf": (E.MissingLimitError, "joint 'elbow'", "prismatic joint needs <limit>"),
     "limit_without_effort.urdf": (E.MissingFieldError, "joint 'elbow' <limit>", "'effort'"),

@@ -113,7 +113,6 @@ F['nan_color.urdf'] = robot('  <material name="grey"><color rgba="0.5 nan 0.5 1"
 F['nan_damping.urdf'] = robot(arm(extra='    <dynamics damping="nan" friction="0"/>\n'))
 # --- joint semantics
 F['zero_axis.urdf'] = robot(arm(axis='0 0 0'))
-F['lower_above_upper.urdf'] = robot(arm(limit='    <limit lower="1.5" upper="-1.5" effort="10" velocity="2"/>\n'))
 F['revolute_without_limit.urdf'] = robot(arm(limit=''))
 F['prismatic_without_limit.urdf'] = robot(arm(t='prismatic', limit=''))
 F['limit_without_effort.urdf'] = robot(arm(limit='    <limit lower="-1" upper="1" velocity="2"/>\n'))

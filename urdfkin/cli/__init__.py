@@ -1,18 +1,21 @@
 """The ``urdfkin`` command. ``main(argv)`` returns the exit code, so tests can call it directly.
 
 Exit codes: 0 success, 1 a check or a solve that did not succeed (validate, ik), 2 bad input.
-Every error is one ``urdfkin: error: …`` line on stderr (a traceback only with ``--debug``).
+Every error is one ``urdfkin: error: …`` line on stderr (a traceback only with ``--debug``); every
+warning of urdfkin's (a :class:`~urdfkin.errors.UrdfkinWarning`, e.g. a URDF quirk that was tolerated)
+one ``urdfkin: warning: …`` line.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 
 from urdfkin import __version__
 from urdfkin.cli import bench, checks, ik, kinematics, outputs
 from urdfkin.cli.args import EXIT_BAD_INPUT, EXIT_BROKEN_PIPE, Parser, UsageError, is_number
-from urdfkin.errors import UrdfkinError
+from urdfkin.errors import UrdfkinError, UrdfkinWarning
 
 # One module per group of commands; each registers its sub-commands with a ``handler``.
 COMMAND_MODULES = (kinematics, checks, ik, outputs, bench)
@@ -47,8 +50,10 @@ def main(argv=None) -> int:
     if debug:  # accepted anywhere on the line, not only before the command
         argv = ["--debug"] + [a for a in argv if a != "--debug"]
     try:
-        args = _parse(argv)
-        return args.handler(args)
+        with warnings.catch_warnings():
+            warnings.showwarning = _one_line_warnings(warnings.showwarning)
+            args = _parse(argv)
+            return args.handler(args)
     except SystemExit as exc:  # --help
         return int(exc.code or 0)
     except BrokenPipeError:  # the reader (e.g. `| head`) stopped reading: not an error of ours
@@ -68,6 +73,20 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("urdfkin: error: interrupted", file=sys.stderr)
         return 130
+
+
+def _one_line_warnings(fallback):
+    """A ``warnings.showwarning`` that prints urdfkin's warnings as one ``urdfkin: warning: …`` line on
+    stderr, and hands the others to ``fallback`` (Python's own)."""
+
+    def show(message, category, filename, lineno, file=None, line=None) -> None:
+        if issubclass(category, UrdfkinWarning):
+            lines = str(message).splitlines()
+            print(f"urdfkin: warning: {lines[0] if lines else category.__name__}", file=sys.stderr)
+        else:
+            fallback(message, category, filename, lineno, file, line)
+
+    return show
 
 
 def _silence_stdout() -> None:

@@ -36,6 +36,13 @@ Rules, beyond well-formed XML (URDF spec: https://wiki.ros.org/urdf/XML):
 - the text is UTF-8 (or ASCII) and has no processing instruction: urdfdom's TinyXML2 reads no other
   encoding and fails on ``<?target ...?>`` (the ``<?xml ...?>`` declaration is fine).
 
+Real-world quirks that Pinocchio and yourdfpy read and whose meaning is clear (whitespace before the
+declaration, a repeated identical element, a non-geometry element after the shape in ``<geometry>``,
+a four-number mesh scale ending in 1, ``lower > upper`` meaning "no limit") are read with one
+:class:`~urdfkin.errors.UrdfQuirkWarning` each: see :mod:`urdfkin.model.quirks` for the rules.  The
+document keeps the text it was read from (:attr:`UrdfDocument.data`), so that what is checked here is
+what Pinocchio and yourdfpy build.
+
 Known difference with urdfdom: XML normalises tabs and newlines in attribute values to spaces, so
 ``xyz="1<TAB>0 0"`` is accepted here while urdfdom (which does not normalise) refuses it.
 """
@@ -55,6 +62,7 @@ from typing import NamedTuple
 import numpy as np
 
 from urdfkin import errors as E
+from urdfkin.model import quirks as Q
 from urdfkin.model.xml_safe import Node as _Node, parse_xml as _parse_xml
 
 DEFAULT_MAX_BYTES = 20 * 1024 * 1024
@@ -130,6 +138,9 @@ class UrdfDocument:
     ``parent``: link -> parent link; ``parent_joint``: link -> its parent :class:`JointSpec` (the root
     has neither); ``children``: link -> child links (every link, leaves map to ());
     ``ignored_mimics``: (joint, reason) pairs of ``<mimic>`` elements that were ignored.
+    ``data``: the UTF-8 text that was checked, with the repairs of tolerated quirks applied (see
+    :mod:`urdfkin.model.quirks`): hand *these* bytes to Pinocchio and yourdfpy, never the file again.
+    ``tolerated``: one message per tolerated quirk (each was also issued as a UrdfQuirkWarning).
     """
 
     path: Path | None
@@ -143,6 +154,13 @@ class UrdfDocument:
     children: Mapping[str, tuple[str, ...]]
     leaves: tuple[str, ...]
     ignored_mimics: tuple[tuple[str, str], ...] = ()
+    data: bytes = b""
+    tolerated: tuple[str, ...] = ()
+
+    @property
+    def text(self) -> str:
+        """:attr:`data` as a str (what ``pin.buildModelFromXML`` takes)."""
+        return self.data.decode("utf-8")
 
     def joint(self, name: str) -> JointSpec:
         """The joint called ``name`` (UnknownFrameError, with near names, if there is none)."""
@@ -200,13 +218,16 @@ def parse_urdf(data: bytes | str, *, source: str = "<string>", path: Path | None
             data = data.encode("utf-8")
         except UnicodeEncodeError as exc:
             raise E.UrdfXmlError(source, f"text is not encodable as UTF-8: {exc.reason}") from None
-    root = _parse_xml(data, source, max_links)
-    doc = _Builder(source, max_depth, ignore_broken_mimic).build(root, path)
+    quirks = Q.Quirks(source)
+    data, lines_removed = Q.strip_before_declaration(data, quirks)
+    root = _parse_xml(data, source, max_links, line_offset=lines_removed)
+    doc = _Builder(source, max_depth, ignore_broken_mimic, quirks, data).build(root, path)
     dofs = sum(JOINT_DOFS[j.type] for j in doc.joints)
     if dofs > max_dofs:
         raise E.TooManyDofsError(source, f"robot {doc.name!r}",
                                  f"{dofs} joint degrees of freedom, more than max_dofs = {max_dofs}")
-    return doc
+    quirks.warn()
+    return dataclasses.replace(doc, data=quirks.repaired(data), tolerated=quirks.messages())
 
 
 # ----------------------------------------------------------------------------------- structure
@@ -220,12 +241,19 @@ def _at(owner: str, node: _Node) -> str:
 class _Builder:
     """Checks the kept XML tree and builds the UrdfDocument; one instance per document."""
 
-    def __init__(self, source: str, max_depth: int, ignore_broken_mimic: bool):
+    def __init__(self, source: str, max_depth: int, ignore_broken_mimic: bool, quirks: Q.Quirks | None = None,
+                 data: bytes = b""):
         self.src, self.max_depth, self.ignore_broken_mimic = source, max_depth, ignore_broken_mimic
+        self.quirks = Q.Quirks(source) if quirks is None else quirks
+        self.data = data  # the parsed bytes, where the repairs of tolerated quirks are located
 
     # ---- fields
-    def numbers(self, where: str, node: _Node, attr: str, count: int, default=None, required=False):
-        """The ``count`` finite numbers of attribute ``attr`` of ``node`` (a list), or ``default``."""
+    def numbers(self, where: str, node: _Node, attr: str, count: int, default=None, required=False,
+                extra_ok=None):
+        """The ``count`` finite numbers of attribute ``attr`` of ``node`` (a list), or ``default``.
+
+        ``extra_ok(values)``: when given, ``count + 1`` numbers are returned (not refused) if it is true
+        of them (the caller tolerates the quirk)."""
         text = node.attrib.get(attr)
         if text is None:
             if required:
@@ -233,7 +261,7 @@ class _Builder:
             return None if default is None else list(default)
         shown = f"{attr}={text[:60]!r}"
         tokens = [t for t in text.split(" ") if t]  # urdfdom splits on spaces only
-        if len(tokens) != count:
+        if len(tokens) != count and not (extra_ok is not None and len(tokens) == count + 1):
             raise E.BadNumberError(self.src, where, f"{shown}: expected {count} number(s), found {len(tokens)}")
         values = []
         for tok in tokens:
@@ -246,6 +274,8 @@ class _Builder:
             if not _DECIMAL.fullmatch(tok):
                 raise E.BadNumberError(self.src, where, f"{shown}: {tok[:30]!r} is not a plain decimal number")
             values.append(value)
+        if len(values) != count and not extra_ok(values):
+            raise E.BadNumberError(self.src, where, f"{shown}: expected {count} number(s), found {len(tokens)}")
         return values
 
     def scalar(self, where, node, attr, default=None, required=False) -> float | None:
@@ -253,11 +283,16 @@ class _Builder:
         return None if v is None else float(v[0])
 
     def once(self, owner: str, node: _Node, tag: str, required: bool = False) -> _Node | None:
-        """The single child ``<tag>`` of ``node`` (None if absent and not required)."""
+        """The single child ``<tag>`` of ``node`` (None if absent and not required).  Repetitions
+        identical to the first are tolerated (every reader takes the first); a different one is not."""
         found = [c for c in node.children if c.tag == tag]
-        if len(found) > 1:
-            raise E.DuplicateElementError(self.src, _at(owner, found[1]),
-                                          f"second <{tag}> (the first is at line {found[0].line})")
+        for other in found[1:]:
+            if not Q.identical(found[0], other):
+                raise E.DuplicateElementError(self.src, _at(owner, other),
+                                              f"second <{tag}> (the first is at line {found[0].line}), "
+                                              "different from the first")
+            self.quirks.tolerate(other.line, f"{owner} <{tag}>: repeated <{tag}> identical to the first "
+                                             f"(line {found[0].line}) ignored")
         if not found and required:
             raise E.MissingFieldError(self.src, f"{owner} (line {node.line})", f"missing <{tag}>")
         return found[0] if found else None
@@ -274,8 +309,21 @@ class _Builder:
         while todo:
             label, n = todo.pop()
             for attr, count in _GEOMETRY_NUMBERS.get(n.tag, {}).items():
-                self.numbers(_at(label, n), n, attr, count)
+                if n.tag == "mesh" and attr == "scale":
+                    self.mesh_scale(label, n)
+                else:
+                    self.numbers(_at(label, n), n, attr, count)
             todo.extend((f"{label} <{n.tag}>", c) for c in n.children)
+
+    def mesh_scale(self, label: str, node: _Node) -> None:
+        """A mesh scale: three numbers, or four of which the first three are meant (tolerated, repaired)."""
+        values = self.numbers(_at(label, node), node, "scale", 3, extra_ok=Q.four_number_scale)
+        if values is not None and len(values) == 4:
+            start, end = Q.attribute_span(self.data, node, "scale")
+            kept = " ".join(node.attrib["scale"].split()[:3])
+            self.quirks.repairs.append((start, end, kept.encode("utf-8")))
+            self.quirks.tolerate(node.line, f"{label} <mesh>: scale {node.attrib['scale']!r} has four numbers; "
+                                            f"the first three ({kept}) are used")
 
     def origin(self, owner: str, node: _Node) -> tuple[list[float], list[float]]:
         o = self.once(owner, node, "origin")
@@ -292,10 +340,18 @@ class _Builder:
                 self.once(sub, child, "origin")
                 geometry = self.once(sub, child, "geometry", required=True)
                 shapes = geometry.children
+                if len(shapes) > 1 and shapes[0].tag in _SHAPES and not any(s.tag in _SHAPES for s in shapes[1:]):
+                    # the one shape first, then e.g. a <material>: urdfdom and yourdfpy read the first element
+                    extra = ", ".join(f"<{s.tag}>" for s in shapes[1:])
+                    self.quirks.tolerate(shapes[1].line, f"{sub} <geometry>: {extra} after the "
+                                                         f"<{shapes[0].tag}> ignored (not a geometry)")
+                    shapes = shapes[:1]
                 if len(shapes) != 1 or shapes[0].tag not in _SHAPES:
                     found = ", ".join(f"<{s.tag}>" for s in shapes) or "nothing"
+                    first = (" (the shape must come first: urdfdom and yourdfpy read the first element as the "
+                             "shape)" if sum(s.tag in _SHAPES for s in shapes) == 1 else "")
                     raise E.InvalidGeometryError(self.src, _at(sub, geometry), f"needs exactly one of "
-                                                 f"{', '.join(_SHAPES)}; found {found}")
+                                                 f"{', '.join(_SHAPES)}; found {found}{first}")
                 for attr in _SHAPES[shapes[0].tag]:
                     if not shapes[0].attrib.get(attr, "").strip():
                         raise E.MissingFieldError(self.src, _at(f"{sub} <geometry>", shapes[0]),
@@ -355,9 +411,12 @@ class _Builder:
             self.scalar(where, limit, "effort", required=True)
             self.scalar(where, limit, "velocity", required=True)
             if jtype in LIMITED_TYPES:
-                if lo > hi:
-                    raise E.InvertedLimitError(self.src, where, f"lower limit {lo} is above upper limit {hi}")
                 lower, upper = lo, hi
+                if lo > hi:  # Pinocchio and yourdfpy keep the inverted numbers; PyBullet reads "no limit"
+                    self.quirks.tolerate(limit.line, f"{owner} <limit>: lower limit {lo:g} is above upper limit {hi:g}: "
+                                                     f"read as no limit ({Q.INVERTED_LIMIT_CONVENTION}); if "
+                                                     "they are limits, swap them in the file")
+                    lower, upper = -math.inf, math.inf
         elif jtype in LIMITED_TYPES:
             raise E.MissingLimitError(self.src, f"{owner} (line {node.line})",
                                       f"a {jtype} joint needs <limit> (lower, upper, effort, velocity)")

@@ -23,16 +23,20 @@ _TOP_LEVEL_KEPT = frozenset({"link", "joint", "material"})
 
 
 class Node:
-    """An XML element kept for validation: tag, attributes, children, line of its start tag."""
+    """An XML element kept for validation: tag, attributes, children, line of its start tag and the
+    byte offset of its ``<`` in the parsed bytes (where :mod:`urdfkin.model.quirks` repairs it)."""
 
-    __slots__ = ("tag", "attrib", "children", "line")
+    __slots__ = ("tag", "attrib", "children", "line", "offset")
 
-    def __init__(self, tag: str, attrib: dict[str, str], line: int):
-        self.tag, self.attrib, self.children, self.line = tag, attrib, [], line
+    def __init__(self, tag: str, attrib: dict[str, str], line: int, offset: int = -1):
+        self.tag, self.attrib, self.children, self.line, self.offset = tag, attrib, [], line, offset
 
 
-def parse_xml(data: bytes, source: str, max_links: int) -> Node:
-    """Parse with expat, refusing DTD features; keep only <robot> and its link/joint/material subtrees."""
+def parse_xml(data: bytes, source: str, max_links: int, line_offset: int = 0) -> Node:
+    """Parse with expat, refusing DTD features; keep only <robot> and its link/joint/material subtrees.
+
+    ``line_offset``: lines removed in front of ``data`` (blank lines before the ``<?xml?>``
+    declaration), added to every line number reported, so that lines are those of the file."""
     if not data.strip():
         raise E.UrdfXmlError(source, "the file is empty, not XML")
     if data.startswith(_UTF16_BOMS):
@@ -43,8 +47,11 @@ def parse_xml(data: bytes, source: str, max_links: int) -> Node:
     root: list[Node] = []
     counts = {"elements": 0, "link": 0, "joint": 0}
 
+    def line() -> int:
+        return parser.CurrentLineNumber + line_offset
+
     def unsafe(problem: str):
-        raise E.UrdfUnsafeXmlError(source, problem, parser.CurrentLineNumber)
+        raise E.UrdfUnsafeXmlError(source, problem, line())
 
     def doctype(name, system_id, public_id, has_internal_subset):
         if has_internal_subset or system_id or public_id:
@@ -54,11 +61,11 @@ def parse_xml(data: bytes, source: str, max_links: int) -> Node:
     def xml_decl(version, encoding, standalone):
         if encoding and encoding.lower().replace("_", "-") not in _ENCODINGS:
             raise E.UrdfXmlError(source, f"encoding {encoding!r} refused: URDF files are UTF-8 "
-                                         "(urdfdom reads no other)", parser.CurrentLineNumber)
+                                         "(urdfdom reads no other)", line())
 
     def processing_instruction(target, _data):
         raise E.UrdfXmlError(source, f"processing instruction <?{target} ...?> refused: urdfdom "
-                                     "(Pinocchio's reader) fails on it", parser.CurrentLineNumber)
+                                     "(Pinocchio's reader) fails on it", line())
 
     def entity(name, *_):
         unsafe(f"entity declaration {name!r} refused")
@@ -71,12 +78,12 @@ def parse_xml(data: bytes, source: str, max_links: int) -> Node:
             unsafe(f"elements nested more than {MAX_XML_NESTING} deep")
         parent = stack[-1] if stack else None
         if not stack:
-            node = Node(tag, attrib, parser.CurrentLineNumber)
+            node = Node(tag, attrib, line(), parser.CurrentByteIndex)
             root.append(node)
         elif parent is None or (parent is root[0] and tag not in _TOP_LEVEL_KEPT):
             node = None  # subtree irrelevant to kinematics (gazebo, transmission...): counted, not kept
         else:
-            node = Node(tag, attrib, parser.CurrentLineNumber)
+            node = Node(tag, attrib, line(), parser.CurrentByteIndex)
             parent.children.append(node)
             if parent is root[0] and tag in counts:
                 counts[tag] += 1
@@ -96,5 +103,5 @@ def parse_xml(data: bytes, source: str, max_links: int) -> Node:
         parser.Parse(data, True)
     except expat.ExpatError as exc:
         raise E.UrdfXmlError(source, f"not valid XML: {expat.ErrorString(exc.code)} at column "
-                                     f"{exc.offset}", exc.lineno) from None
+                                     f"{exc.offset}", exc.lineno + line_offset) from None
     return root[0]
