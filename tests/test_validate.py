@@ -214,14 +214,14 @@ def test_a_name_that_is_both_a_joint_and_a_link_is_the_link_for_yourdfpy_too():
 
 
 def test_pinocchio_mimic_problem_keeps_the_first_line(monkeypatch):
-    real = pin.buildModelFromUrdf
+    real = pin.buildModelFromXML  # open_robot builds from the checked bytes
 
-    def build(path, *args, mimic=False):
+    def build(xml, *args, mimic=False):
         if mimic:
             raise ValueError("no mimic here\nIn file: some.cpp\nline 12")
-        return real(path, *args)
+        return real(xml, *args)
 
-    monkeypatch.setattr(pin, "buildModelFromUrdf", build)
+    monkeypatch.setattr(pin, "buildModelFromXML", build)
     report = validate(CASES / "mimic.urdf", "tool", samples=2)
     assert report.passed and report.pinocchio_mimic is False
     assert report.pinocchio_mimic_problem == "no mimic here"

@@ -2,7 +2,8 @@
 before it loads Pinocchio)."""
 
 VALIDATION_TOL = 1e-10
-"""Largest absolute FK / Jacobian error that validation accepts."""
+"""Largest FK / Jacobian error that validation accepts, relative to the chain's length scale L (its
+reach at the sampled configurations): positions within 1e-10 · L meters, rotations within 1e-10."""
 VALIDATION_SAMPLES = 100
 """Random configurations within the limits that validation compares."""
 ANALYSIS_ROBOT = "pincher"

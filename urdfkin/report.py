@@ -157,7 +157,7 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
         from urdfkin.viz.limits import ExportLimitError
 
         try:
-            exported = export_html(robot, page, tip=chain.tip, base=chain.base, locked=locked or None,
+            exported = export_html(loaded.robot, page, tip=chain.tip,  # the robot as read and checked base=chain.base, locked=locked or None,
                                    on_mesh_error="skip", title=f"{chain.name}: {chain.base} → {chain.tip}")
             report["page"] = {"file": str(page), "bytes": exported.bytes, "warnings": list(exported.warnings)}
         except ExportLimitError as exc:  # the page is optional: the report is still written
@@ -225,8 +225,10 @@ def markdown(r: dict) -> str:
         lines += ["  ".join(f"{c:10.6f}" for c in row) for row in r["fk_q0"]]
         lines += ["```"]
     lines += ["", "## Validation", "",
-              f"{v['samples']} random configurations (seed {v['seed']}), tolerance {v['tol']:g}: "
-              f"**{'passed' if v['passed'] else 'FAILED'}**.", "",
+              f"{v['samples']} random configurations (seed {v['seed']}), tolerance {v['tol']:g} relative to the "
+              f"chain's length scale L = {_err(v['length_scale'])} m (its reach at those configurations: "
+              f"positions within {_err(v['position_tol'])} m, rotations within {v['tol']:g}); worst relative "
+              f"error {_err(v['max_relative_error'])}: **{'passed' if v['passed'] else 'FAILED'}**.", "",
               "| quantity | max abs error |", "| --- | ---: |",
               f"| FK position (Pinocchio framesForwardKinematics) | {_err(v['fk_position_max_error'])} |",
               f"| FK rotation | {_err(v['fk_rotation_max_error'])} |",

@@ -84,10 +84,18 @@ def jacobian_text(chain, J, frame: str) -> str:
     return head + "\n" + _matrix(J)
 
 
+def _g(x) -> str:
+    """A number in 3 significant digits; None (JSON's stand-in for inf or NaN) as "inf"."""
+    return "inf" if x is None else f"{x:.3g}"
+
+
 def validate_text(data: dict) -> str:
-    lines = [f"{data.get('robot')}: {data.get('base')} -> {data.get('tip')}, {data.get('samples')} samples, tolerance {data.get('tol')}"]
+    lines = [f"{data.get('robot')}: {data.get('base')} -> {data.get('tip')}, {data.get('samples')} samples, "
+             f"tolerance {_g(data.get('tol'))} relative to the length scale L = {_g(data.get('length_scale'))} m "
+             f"(positions within {_g(data.get('position_tol'))} m)"]
     for key in ("fk_position_max_error", "fk_rotation_max_error", "jacobian_space_max_error",
-                "jacobian_body_max_error", "jacobian_world_aligned_max_error", "yourdfpy_max_error"):
+                "jacobian_body_max_error", "jacobian_world_aligned_max_error", "yourdfpy_max_error",
+                "max_relative_error"):
         value = data.get(key)
         lines.append(f"  {key:<36} " + (f"{value:.3e}" if isinstance(value, (int, float)) else str(value)))
     for problem in data.get("yourdfpy_problems") or []:

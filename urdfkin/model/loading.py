@@ -1,8 +1,9 @@
 """``urdfkin.load``: a robot reference (name or URDF path) → a :class:`Chain` base → tip.
 
 The data path: :func:`urdfkin.model.robots.resolve_robot` (names → files) → :func:`urdfkin.model.intake.read_urdf`
-(safe reading and structural checks; Pinocchio never sees a file intake refused) →
-``pin.buildModelFromUrdf`` (no meshes, no geometry) → :mod:`urdfkin.model.convert` (plan the path, read the
+(safe reading and structural checks; Pinocchio never sees a file intake refused; a ``.xacro`` is
+expanded first, :mod:`urdfkin.model.xacro`) → ``pin.buildModelFromXML`` of the checked bytes (no meshes,
+no geometry) → :mod:`urdfkin.model.convert` (plan the path, read the
 screw axes) → :class:`UrdfChain`.
 
 Defaults:
@@ -26,7 +27,9 @@ import pinocchio as pin
 from urdfkin.model import convert
 from urdfkin.chain import Chain
 from urdfkin.errors import AmbiguousTipError, InvalidInputError, UrdfReadError
-from urdfkin.model.intake import ONE_DOF_TYPES, UrdfDocument, read_urdf
+from urdfkin.model.intake import ONE_DOF_TYPES, UrdfDocument
+from urdfkin.model.quirks import read_limits_as_intake
+from urdfkin.model.sources import read_source
 from urdfkin.model.robots import KIND_EXAMPLE_ROBOT_DATA, KIND_TUTORIAL, RobotSource, resolve_robot
 
 TUTORIAL_DEFAULT_TIP = "tool"
@@ -157,18 +160,21 @@ def open_robot(robot, *, ignore_broken_mimic: bool | None = None) -> RobotModel:
         return robot
     source = robot if isinstance(robot, RobotSource) else resolve_robot(robot)
     ignore = _default_ignore_broken_mimic(source, ignore_broken_mimic)
-    document = read_urdf(source.urdf_path, ignore_broken_mimic=ignore)  # before Pinocchio sees the file
+    document = read_source(source, ignore_broken_mimic=ignore)  # before Pinocchio sees the text
     path = os.fspath(source.urdf_path)
     root_args = (pin.JointModelFreeFlyer(),) if source.free_flyer else ()
+    xml = document.text  # the bytes intake checked, not the file again: what is checked is what is built
     try:
-        model = pin.buildModelFromUrdf(path)
+        model = pin.buildModelFromXML(xml)
         problem = None
         try:
-            check_model, mimic = pin.buildModelFromUrdf(path, *root_args, mimic=True), True
+            check_model, mimic = pin.buildModelFromXML(xml, *root_args, mimic=True), True
         except (ValueError, RuntimeError) as err:  # e.g. "The parent joint of the mimic joint is not in the kinematic tree"
-            check_model, mimic, problem = pin.buildModelFromUrdf(path, *root_args), False, str(err)
+            check_model, mimic, problem = pin.buildModelFromXML(xml, *root_args), False, str(err)
     except (ValueError, RuntimeError) as err:
         raise UrdfReadError(f"{path}: Pinocchio cannot build a model of it: {err}") from err
+    for m in (model, check_model):
+        read_limits_as_intake(m, document)  # lower > upper: no limit, as intake read it
     if not convert.mimic_table(document):
         problem = None
     return RobotModel(source, document, ignore, model, check_model, mimic, problem)

@@ -1,10 +1,11 @@
 """Robot references to URDF files: tutorial arms, example-robot-data robots and file paths.
 
-A *robot reference* is what a user types: ``"pincher"``, ``"ur5"`` or ``"path/to/arm.urdf"``.
+A *robot reference* is what a user types: ``"pincher"``, ``"ur5"``, ``"path/to/arm.urdf"`` or
+``"path/to/arm.urdf.xacro"`` (expanded by :mod:`urdfkin.model.xacro` when it is read).
 :func:`resolve_robot` turns it into a :class:`RobotSource` (the URDF file and the folders that
 ``package://`` URIs are resolved against); it reads no XML and builds no model.
 
-Priority: a bare name (no path separator, no ``.urdf``/``.xml`` suffix) that is a tutorial arm
+Priority: a bare name (no path separator, no ``.urdf``/``.xml``/``.xacro`` suffix) that is a tutorial arm
 (:data:`TUTORIAL_ARMS`) or an example-robot-data robot means that robot; anything else is a path
 (``./pincher`` is the file even where ``pincher`` is also a robot's name).  The example-robot-data table is derived from the loader *classes* of
 ``example_robot_data.robots_loader.ROBOTS`` (their ``path``, ``urdf_subpath``, ``urdf_filename``,
@@ -30,10 +31,12 @@ TUTORIAL_ARMS: tuple[str, ...] = ("planar_2r", "planar_3r", "planar_redundant", 
 
 ARMS_PACKAGE = "urdfkin.arms"
 URDF_SUFFIX = ".urdf"
+XACRO_SUFFIX = ".xacro"
 
 KIND_TUTORIAL = "tutorial"
 KIND_EXAMPLE_ROBOT_DATA = "example-robot-data"
 KIND_FILE = "file"
+KIND_XACRO = "xacro"
 
 # example-robot-data passes join(model_path, "../..") to Pinocchio as its package directory: its
 # URDFs say package://example-robot-data/robots/<robot>_description/... and model_path ends in
@@ -50,9 +53,11 @@ class RobotSource:
         urdf_path: absolute path of the URDF file.
         package_dirs: absolute folders against which ``package://`` URIs are resolved
             (``pin.buildGeomFromUrdf(..., package_dirs)``), most specific first.
-        kind: ``"tutorial"``, ``"example-robot-data"`` or ``"file"``.
+        kind: ``"tutorial"``, ``"example-robot-data"``, ``"file"`` or ``"xacro"``.
         free_flyer: whether the example-robot-data loader adds a free-flyer root joint; validation
             then moves the base through that joint too (always ``False`` for tutorial arms and files).
+        xacro_args: for a ``.xacro`` file, the ``(name, value)`` pairs given to its ``<xacro:arg>`` elements; its
+            ``package_dirs`` are then where ``$(find pkg)`` and includes may look (with its folder).
     """
 
     name: str
@@ -60,6 +65,7 @@ class RobotSource:
     package_dirs: tuple[Path, ...]
     kind: str
     free_flyer: bool = False
+    xacro_args: tuple[tuple[str, str], ...] = ()
 
 
 SOURCE_TREE_ARMS = Path(__file__).resolve().parent.parent / "urdf"
@@ -105,12 +111,14 @@ def robot_names() -> list[str]:
     return list(TUTORIAL_ARMS) + [n for n in example_robot_names() if n not in TUTORIAL_ARMS]
 
 
-def resolve_robot(robot: str | os.PathLike) -> RobotSource:
+def resolve_robot(robot: str | os.PathLike, *, package_dirs=(), xacro_args=None) -> RobotSource:
     """Resolve a robot reference: an existing file, a tutorial arm or an example-robot-data name.
 
     Args:
         robot: a path (``str`` or ``os.PathLike``; ``~`` is expanded) to a URDF file, or a name.
             An ``os.PathLike`` is always taken as a path, never as a name.
+        package_dirs, xacro_args: for a ``.xacro`` file only (see :func:`xacro_source`);
+            ``xacro_args`` for anything else is an InvalidInputError.
 
     Returns:
         The :class:`RobotSource`.  For a file: ``name`` is the file stem, ``package_dirs`` its
@@ -127,6 +135,10 @@ def resolve_robot(robot: str | os.PathLike) -> RobotSource:
     if not os.fspath(robot).strip():
         raise InvalidInputError("robot must be a name or a path, got an empty string")
     path = Path(robot).expanduser()
+    if path.suffix.lower() == XACRO_SUFFIX and path.is_file():
+        return xacro_source(path, package_dirs=package_dirs, xacro_args=xacro_args)
+    if xacro_args:
+        raise InvalidInputError(f"{os.fspath(robot)}: xacro arguments apply only to a .xacro file")
     # A bare known name ("pincher", "ur5") means the robot, even if a file of that name happens to
     # lie in the current folder; anything that reads as a path (separator, .urdf suffix) is a path.
     if isinstance(robot, str) and not _reads_as_path(robot, path):
@@ -157,7 +169,40 @@ def _reads_as_path(robot: str | os.PathLike, path: Path) -> bool:
         return True
     text = os.fspath(robot)
     has_separator = os.sep in text or (os.altsep is not None and os.altsep in text)
-    return has_separator or path.suffix.lower() in (URDF_SUFFIX, ".xml")
+    return has_separator or path.suffix.lower() in (URDF_SUFFIX, ".xml", XACRO_SUFFIX)
+
+
+def xacro_source(path: str | os.PathLike, *, package_dirs=(), xacro_args=None) -> RobotSource:
+    """The RobotSource of the ``.xacro`` file at ``path``: name = the file name without ``.xacro`` and
+    ``.urdf``; ``package_dirs`` = the given folders (canonical) where ``$(find pkg)``, includes and
+    meshes may look besides the file's folder; ``xacro_args``: a mapping name → value (str).
+
+    Raises UrdfReadError (not a file) and InvalidInputError (bad arguments)."""
+    urdf = Path(path).expanduser().resolve()
+    if not urdf.is_file():
+        raise UrdfReadError(f"{os.fspath(path)}: is not a file")
+    args = dict(xacro_args or {})
+    for key, value in args.items():
+        if not isinstance(key, str) or not key.strip() or not isinstance(value, str):
+            raise InvalidInputError(f"xacro argument {key!r}: name and value must be strings (name:=value)")
+    dirs = []
+    for d in package_dirs:
+        if not isinstance(d, (str, os.PathLike)):
+            raise InvalidInputError(f"package_dirs: expected folder paths, got {type(d).__name__}")
+        folder = Path(d).expanduser().resolve()
+        if not folder.is_dir():
+            raise InvalidInputError(f"package directory {os.fspath(d)}: is not a folder")
+        dirs.append(folder)
+    name = urdf.name[: -len(XACRO_SUFFIX)]
+    name = name[: -len(URDF_SUFFIX)] if name.lower().endswith(URDF_SUFFIX) else name
+    return RobotSource(name or urdf.stem, urdf, tuple(dict.fromkeys(dirs)), KIND_XACRO, free_flyer=False,
+                       xacro_args=tuple(sorted(args.items())))
+
+
+def ros_package_path(env=None) -> list[Path]:
+    """The folders of ``ROS_PACKAGE_PATH`` (``os.pathsep``-separated; empty entries dropped)."""
+    env = os.environ if env is None else env
+    return [Path(p) for p in env.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p.strip()]
 
 
 def _file_source(path: Path) -> RobotSource:

@@ -66,7 +66,7 @@ def sweep_robot(name: str, *, samples: int = DEFAULT_SWEEP_SAMPLES, seed: int = 
     result = RobotSweep(name)
     try:
         robot = open_robot(name)
-        urdf = open_urdf(robot.source.urdf_path)
+        urdf = open_urdf(robot.document.data)  # the bytes intake checked
     except (UrdfkinError, ValueError, RuntimeError, OSError) as err:
         result.reason = f"{type(err).__name__}: {err}"
         result.seconds = time.perf_counter() - start
@@ -165,7 +165,8 @@ def markdown_table(results: list[RobotSweep], *, samples: int, seed: int, tol: f
         f"each leaf link with a moving joint between it and the base) of every example-robot-data "
         f"robot, converted by `urdfkin.load` and compared with Pinocchio (FK, space/body/world-aligned "
         f"Jacobians) at {samples} random configurations per chain (seed {seed}; every other joint, free flyer "
-        f"included, random too) and with an independent yourdfpy reading. Tolerance {tol:g}.",
+        f"included, random too) and with an independent yourdfpy reading. Tolerance {tol:g}, relative to "
+        f"each chain's length scale (positions in meters divided by its reach).",
         "",
         f"**{s['robots_read']} robots read, {s['chains']} chains, {s['chains_passed']} agree within {tol:g}; "
         f"worst error against Pinocchio {_fmt(s['worst_error'])}, against yourdfpy {_fmt(s['worst_yourdfpy'])}.** "

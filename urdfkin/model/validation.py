@@ -18,6 +18,16 @@ into their leader's column; when Pinocchio cannot build the model with mimic sup
 example-robot-data's romeo), the followers are written into q and their columns summed with their
 multipliers, and the report says so (``pinocchio_mimic``).  Errors are max absolute differences;
 a non-finite difference (NaN or inf anywhere) makes the error inf, and the report fails.
+
+The tolerance is relative to the chain's size, since round-off grows with it (a mobile base's
+±999,999 m virtual joints put the tip 10⁶ m away, where every engine differs by ~1e-10 m): the
+**length scale** L (meters) is the largest distance, at the sampled configurations, of the tip or any
+link frame of the chain from the base origin, and of the base and the tip from Pinocchio's world
+origin.  Position errors, and the linear-velocity rows of revolute Jacobian columns (m/rad), are
+divided by L; rotation errors, the angular rows and the prismatic columns (unitless) are taken as they
+are (the yourdfpy check likewise, see :mod:`urdfkin.model.yourdfpy_check`).  ``passed`` is
+``max_relative_error <= tol``: with the default 1e-10, a 1 m arm passes within 1e-10 m, a 1 mm one
+within 1e-13 m and a 10⁶ m one within 1e-4 m.
 """
 
 from __future__ import annotations
@@ -34,7 +44,7 @@ from urdfkin.chain import Chain
 from urdfkin.errors import InvalidInputError
 from urdfkin.model.loading import LoadedRobot, UrdfChain, load_robot, open_robot
 from urdfkin.lie.screws import pin_jacobian_to_ours
-from urdfkin.model.yourdfpy_check import YourdfpyCheck, yourdfpy_check
+from urdfkin.model.yourdfpy_check import YourdfpyCheck, scaled, yourdfpy_check
 
 DEFAULT_TOL = defaults.VALIDATION_TOL
 DEFAULT_SAMPLES = defaults.VALIDATION_SAMPLES
@@ -84,9 +94,12 @@ def _check_tol(tol) -> float:
 class ValidationReport:
     """Maximum absolute errors of the chain against Pinocchio and yourdfpy (meters, radians, unitless).
 
+    ``tol``: the relative tolerance; ``length_scale``: L in meters (module docstring);
+    ``max_relative_error``: the worst error with lengths divided by L, what ``tol`` is compared with.
     ``pinocchio_mimic``: None if the chain's robot has no mimic joint, else whether Pinocchio was built
     with mimic support; ``pinocchio_mimic_problem``: the first line of Pinocchio's message why not.
-    ``passed``: every error finite and within ``tol``, and yourdfpy agrees (a NaN error fails).
+    ``passed``: every error finite, ``max_relative_error`` within ``tol``, and yourdfpy agrees (a NaN
+    error fails).
     """
 
     robot: str
@@ -106,6 +119,13 @@ class ValidationReport:
     yourdfpy_problems: list[str] = field(default_factory=list)
     pinocchio_mimic: bool | None = None
     pinocchio_mimic_problem: str | None = None
+    length_scale: float = 1.0
+    max_relative_error: float = 0.0
+
+    @property
+    def position_tol(self) -> float:
+        """The tolerance on positions in meters: tol · L."""
+        return self.tol * self.length_scale
 
     @property
     def fk_max_error(self) -> float:
@@ -123,14 +143,18 @@ class ValidationReport:
 
     @property
     def passed(self) -> bool:
-        err = self.max_error
-        return bool(np.isfinite(err) and err <= self.tol and not self.yourdfpy_problems)
+        err = self.max_relative_error
+        return bool(np.isfinite(self.max_error) and np.isfinite(err) and err <= self.tol
+                    and not self.yourdfpy_problems)
 
     def to_dict(self) -> dict:
         """JSON-ready dict: the CLI's keys (robot, tip, samples, fk_max_error, jacobian_*_max_error,
-        yourdfpy_max_error, passed) and the details; a non-finite error becomes None."""
+        yourdfpy_max_error, passed), ``tol_kind`` ("relative"), ``position_tol`` (m) and the details;
+        a non-finite error becomes None."""
         d = asdict(self)
         d["fk_max_error"] = self.fk_max_error
+        d["tol_kind"] = "relative"
+        d["position_tol"] = self.position_tol
         d["passed"] = self.passed
         return jsonable(d)
 
@@ -163,7 +187,8 @@ def _as_loaded(robot_or_chain, tip, base, locked) -> LoadedRobot:
 
 
 def pinocchio_reference(loaded: LoadedRobot, q_pin: np.ndarray) -> dict[str, np.ndarray]:
-    """Pinocchio's T_base_tip (4, 4) and the chain's three Jacobians (6, n), rows (ω; v), at q_pin (nq,)."""
+    """Pinocchio's T_base_tip (4, 4) ("fk"), the chain's three Jacobians (6, n), rows (ω; v), and the
+    world positions of the base and the tip (2, 3) ("world_positions"), at q_pin (nq,)."""
     model, data = loaded.model, loaded.data
     G = loaded.velocity_map()
     pin.framesForwardKinematics(model, data, q_pin)
@@ -180,6 +205,7 @@ def pinocchio_reference(loaded: LoadedRobot, q_pin: np.ndarray) -> dict[str, np.
 
     return {
         "fk": T,
+        "world_positions": np.array([T_world_base[:3, 3], data.oMf[loaded.tip_frame_id].translation]),
         "space": se3.adjoint(T_base_world) @ jac(pin.ReferenceFrame.WORLD),
         "body": jac(pin.ReferenceFrame.LOCAL),
         "world_aligned": rotate @ jac(pin.ReferenceFrame.LOCAL_WORLD_ALIGNED),
@@ -196,7 +222,8 @@ def validate(robot_or_chain, tip: str | None = None, *, base: str | None = None,
             :func:`urdfkin.load`), a chain from :func:`urdfkin.load`, or a :class:`LoadedRobot`.
         samples: random configurations (≥ 1); the chain's home configuration q = 0 is not among them.
         seed: seed of the random generator (chain q and the background joints).
-        tol: tolerance for ``passed``.
+        tol: relative tolerance for ``passed`` (lengths relative to the length scale, see the module
+            docstring).
         yourdfpy_urdf: an already parsed ``yourdfpy.URDF`` of the same file (saves re-reading it).
     """
     samples, tol = _check_samples(samples), _check_tol(tol)
@@ -208,17 +235,27 @@ def validate(robot_or_chain, tip: str | None = None, *, base: str | None = None,
     for frame in ("space", "body", "world_aligned"):
         ours[frame] = chain.jacobian(qs, frame)
     diffs = {k: [] for k in ("position", "rotation", "space", "body", "world_aligned")}
+    # distances from the base origin of the tip and every link frame, then from the world origin
+    reach = [np.linalg.norm(chain.link_poses(qs)[..., :3, 3], axis=-1).ravel(),
+             np.linalg.norm(ours["fk"][:, :3, 3], axis=-1)]
     for k, q in enumerate(qs):
         ref = pinocchio_reference(loaded, loaded.pinocchio_q(q, loaded.random_background(rng)))
+        reach.append(np.linalg.norm(ref["world_positions"], axis=-1))
         diffs["position"].append(np.abs(ours["fk"][k, :3, 3] - ref["fk"][:3, 3]))
         diffs["rotation"].append(np.abs(ours["fk"][k, :3, :3] - ref["fk"][:3, :3]))
         for frame in ("space", "body", "world_aligned"):
             diffs[frame].append(np.abs(ours[frame][k] - ref[frame]))
     worst = {k: worst_error(*v) for k, v in diffs.items()}  # NaN anywhere → inf
+    length = worst_error(*reach)
+    relative = {"position": scaled(worst["position"], length), "rotation": worst["rotation"]}
+    column_scale = np.ones((6, chain.n))  # (ω; v) rows: v of a revolute column is a length (m/rad)
+    column_scale[3:, np.array([t == "R" for t in chain.joint_types], dtype=bool)] = length
+    for frame in ("space", "body", "world_aligned"):
+        relative[frame] = worst_error(*(scaled(d, column_scale) for d in diffs[frame]))
 
     robot = loaded.robot
     check: YourdfpyCheck = yourdfpy_check(
-        chain, yourdfpy_urdf if yourdfpy_urdf is not None else robot.source.urdf_path,
+        chain, yourdfpy_urdf if yourdfpy_urdf is not None else robot.document.data,  # the checked bytes
         locked=chain.locked,
         ignore_broken_mimic=robot.ignore_broken_mimic, tol=tol,
         base=loaded.plan.base, tip=loaded.plan.tip_link,  # the links urdfkin resolved the names to
@@ -233,4 +270,6 @@ def validate(robot_or_chain, tip: str | None = None, *, base: str | None = None,
         yourdfpy_max_error=check.max_error, yourdfpy_problems=list(check.problems),
         pinocchio_mimic=robot.check_mimic if has_mimic else None,
         pinocchio_mimic_problem=first_line(robot.check_mimic_problem) if has_mimic else None,
+        length_scale=length,
+        max_relative_error=worst_error(*relative.values(), check.max_relative_error),
     )

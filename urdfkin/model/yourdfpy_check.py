@@ -12,10 +12,17 @@ are normalised here).  Held joints (``locked``, and mimic followers of locked le
 value.  :func:`yourdfpy_check` compares the result with a :class:`~urdfkin.chain.Chain`: screw axes,
 home pose, link homes, factor and variable names, mimic coupling, limits.  Every disagreement is
 reported (``problems``), never hidden.  Units: meters, radians.
+
+Tolerances are relative to the chain's size: lengths (home and link-home translations, the ``v`` of
+revolute screw axes) are compared relative to the chain's length scale at home (the largest distance of
+a link frame from the base origin, :func:`home_length_scale`), limits relative to max(1, |limit|), the
+rest (rotations, unit axes, mimic numbers) absolutely.  A ``<limit>`` with lower > upper reads as no
+limit, as intake reads it (:mod:`urdfkin.model.quirks`).
 """
 
 from __future__ import annotations
 
+import io
 import os
 from dataclasses import dataclass, field
 
@@ -47,21 +54,26 @@ class YourdfpyReading:
 @dataclass
 class YourdfpyCheck:
     """Result of the comparison: ``max_error`` (max abs difference of all numbers compared, inf when
-    the structure differs), ``problems`` (one line per disagreement), ``passed``."""
+    the structure differs), ``max_relative_error`` (the same, lengths divided by the length scale and
+    limits by max(1, |limit|)), ``problems`` (one line per disagreement), ``passed``."""
 
     max_error: float
     problems: list[str] = field(default_factory=list)
     tol: float = DEFAULT_TOL
+    max_relative_error: float | None = None
 
     @property
     def passed(self) -> bool:
-        return bool(not self.problems and np.isfinite(self.max_error) and self.max_error <= self.tol)
+        rel = self.max_error if self.max_relative_error is None else self.max_relative_error
+        return bool(not self.problems and np.isfinite(rel) and rel <= self.tol)
 
 
-def open_urdf(path) -> yourdfpy.URDF:
-    """yourdfpy's reading of the file at ``path`` (no meshes, no scene graph)."""
+def open_urdf(urdf) -> yourdfpy.URDF:
+    """yourdfpy's reading (no meshes, no scene graph) of ``urdf``: the URDF text as bytes (e.g. intake's
+    checked ``document.data``), or the path of a file."""
+    source = io.BytesIO(urdf) if isinstance(urdf, (bytes, bytearray)) else os.fspath(urdf)
     return yourdfpy.URDF.load(
-        os.fspath(path), build_scene_graph=False, load_meshes=False,
+        source, build_scene_graph=False, load_meshes=False,
         build_collision_scene_graph=False, load_collision_meshes=False,
     )
 
@@ -85,7 +97,7 @@ def _motion(joint, value: float) -> np.ndarray:
 
 
 def read_chain(urdf, base: str, tip: str, locked=None, *, ignore_broken_mimic: bool = False) -> YourdfpyReading:
-    """Read the chain ``base`` → ``tip`` (link or joint names) from ``urdf`` (a path or a yourdfpy.URDF).
+    """Read the chain ``base`` → ``tip`` (link or joint names) from ``urdf`` (bytes, a path or a yourdfpy.URDF).
 
     A name is a link if there is a link of that name (even when a joint has it too), else a joint
     standing for its child link — the same rule as :func:`urdfkin.model.convert.resolve_frame`."""
@@ -142,7 +154,8 @@ def read_chain(urdf, base: str, tip: str, locked=None, *, ignore_broken_mimic: b
         j = joints[name]
         if j.type == "continuous" or j.limit is None:
             return -np.inf, np.inf
-        return float(j.limit.lower or 0.0), float(j.limit.upper or 0.0)
+        lower, upper = float(j.limit.lower or 0.0), float(j.limit.upper or 0.0)
+        return (-np.inf, np.inf) if lower > upper else (lower, upper)  # lower > upper: no limit
 
     lim = np.array([limits(v) for v in variables], dtype=float).reshape(-1, 2)
     m = len(names)
@@ -164,36 +177,85 @@ def _max_abs(a, b) -> float:
     return float(np.max(np.where(np.isnan(diff), np.inf, diff)))
 
 
+def home_length_scale(chain) -> float:
+    """The chain's length scale at home (meters): the largest distance from the base origin of the tip
+    and of every link frame on the chain at q = 0 (0.0 when they all sit at the origin)."""
+    points = np.concatenate([np.asarray(chain.link_homes, float).reshape(-1, 4, 4)[:, :3, 3],
+                             np.asarray(chain.home, float)[None, :3, 3]])
+    return float(np.max(np.linalg.norm(points, axis=1)))
+
+
+def scaled(error, scale) -> np.ndarray:
+    """``error / scale`` elementwise, with 0 / 0 = 0 (an exact zero where the scale is zero) and
+    x / 0 = inf; NaN stays NaN."""
+    error, scale = np.asarray(error, dtype=float), np.asarray(scale, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = error / scale
+    return np.where((error == 0) & (scale == 0), 0.0, np.where((scale == 0) & (error != 0), np.inf, out))
+
+
+def _abs_diff(a, b) -> np.ndarray | None:
+    """|a - b| elementwise (equal infinities agree, NaN → inf), None when the shapes differ."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if a.shape != b.shape:
+        return None
+    with np.errstate(invalid="ignore"):
+        diff = np.where(a == b, 0.0, np.abs(a - b))
+    return np.where(np.isnan(diff), np.inf, diff)
+
+
+def _worst(x) -> float:
+    return float(np.max(x)) if x is not None and np.size(x) else (0.0 if x is not None else np.inf)
+
+
 def yourdfpy_check(chain, urdf, *, locked=None, ignore_broken_mimic: bool = False, tol: float = DEFAULT_TOL,
                    base: str | None = None, tip: str | None = None) -> YourdfpyCheck:
-    """Compare ``chain`` with yourdfpy's reading of ``urdf`` (path or yourdfpy.URDF) from ``base`` to
-    ``tip`` (default ``chain.base`` and ``chain.tip``; pass the links urdfkin resolved them to) with the
-    same ``locked`` joints.  Returns a :class:`YourdfpyCheck`."""
+    """Compare ``chain`` with yourdfpy's reading of ``urdf`` (URDF bytes, a path or a yourdfpy.URDF)
+    from ``base`` to ``tip`` (default ``chain.base`` and ``chain.tip``; pass the links urdfkin resolved
+    them to) with the same ``locked`` joints.  ``tol`` is relative (see the module docstring).
+    Returns a :class:`YourdfpyCheck`."""
     base = chain.base if base is None else base
     tip = chain.tip if tip is None else tip
     try:
         r = read_chain(urdf, base, tip, locked, ignore_broken_mimic=ignore_broken_mimic)
     except (KeyError, ValueError) as err:
-        return YourdfpyCheck(np.inf, [f"yourdfpy cannot read the chain {base} → {tip}: {err}"], tol)
+        return YourdfpyCheck(np.inf, [f"yourdfpy cannot read the chain {base} → {tip}: {err}"], tol, np.inf)
     problems = []
     if list(r.factor_names) != list(chain.factor_names):
         problems.append(f"joints on the chain: yourdfpy {r.factor_names}, urdfkin {chain.factor_names}")
     if list(r.variables) != list(chain.joint_names):
         problems.append(f"joint variables: yourdfpy {r.variables}, urdfkin {chain.joint_names}")
-    errors = {
-        "screw axes": _max_abs(r.screw_axes, chain.screw_axes),
-        "home pose": _max_abs(r.home, chain.home),
-        "link homes": _max_abs(r.link_homes, chain.link_homes),
-        "mimic multipliers": _max_abs(r.multiplier, chain.coupling.multiplier),
-        "mimic offsets": _max_abs(r.offset, chain.coupling.offset),
-        "lower limits": _max_abs(r.lower, chain.lower),
-        "upper limits": _max_abs(r.upper, chain.upper),
+    length = home_length_scale(chain)
+    S = np.asarray(chain.screw_axes, dtype=float)
+    revolute = np.linalg.norm(S[:, :3], axis=1) > 0  # a prismatic axis has ω = 0, its v is a unit vector
+    screw_scale = np.ones_like(S)
+    screw_scale[:, 3:] = np.where(revolute, length, 1.0)[:, None]
+    pose_scale = np.ones((4, 4))
+    pose_scale[:3, 3] = length  # translations are lengths, rotations unitless
+
+    def limit_scale(v):
+        return np.maximum(1.0, np.where(np.isfinite(v), np.abs(np.asarray(v, dtype=float)), 1.0))
+
+    pairs = {  # what -> (|yourdfpy - urdfkin| or None when the shapes differ, scale)
+        "screw axes": (_abs_diff(r.screw_axes, S), screw_scale),
+        "home pose": (_abs_diff(r.home, chain.home), pose_scale),
+        "link homes": (_abs_diff(r.link_homes, chain.link_homes), pose_scale),
+        "mimic multipliers": (_abs_diff(r.multiplier, chain.coupling.multiplier), 1.0),
+        "mimic offsets": (_abs_diff(r.offset, chain.coupling.offset), 1.0),
+        "lower limits": (_abs_diff(r.lower, chain.lower), limit_scale(chain.lower)),
+        "upper limits": (_abs_diff(r.upper, chain.upper), limit_scale(chain.upper)),
     }
+    errors, relative = {}, {}
+    for what, (diff, scale) in pairs.items():
+        errors[what] = _worst(diff)
+        relative[what] = _worst(None if diff is None else scaled(diff, np.broadcast_to(scale, diff.shape)))
     if not np.array_equal(r.variable_index, chain.coupling.variable_index):
-        errors["mimic variable index"] = np.inf
-    for what, err in errors.items():
+        errors["mimic variable index"] = relative["mimic variable index"] = np.inf
+    for what, err in relative.items():
         if not err <= tol:
-            problems.append(f"{what}: yourdfpy and urdfkin differ by {err:.3g} (tolerance {tol:g})")
-    values = np.array(list(errors.values()), dtype=float)
-    worst = float(np.max(values)) if values.size else 0.0  # np.max keeps a NaN (max() would drop it)
-    return YourdfpyCheck(worst if np.isfinite(worst) else np.inf, problems, tol)
+            problems.append(f"{what}: yourdfpy and urdfkin differ by {errors[what]:.3g} (relative {err:.3g}, "
+                            f"tolerance {tol:g} relative to the length scale {length:.3g} m)")
+    worst = float(np.max(list(errors.values()))) if errors else 0.0  # np.max keeps a NaN (max() would drop it)
+    worst_rel = float(np.max(list(relative.values()))) if relative else 0.0
+    return YourdfpyCheck(worst if np.isfinite(worst) else np.inf, problems, tol,
+                         worst_rel if np.isfinite(worst_rel) else np.inf)

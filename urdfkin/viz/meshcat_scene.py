@@ -34,7 +34,7 @@ from urdfkin.errors import InvalidInputError
 from urdfkin.viz import scene_parts as parts
 from urdfkin.viz.limits import DEFAULT_LIMITS, Budget, ExportLimits
 from urdfkin.viz.meshes import MeshError, load_mesh, mesh_roots
-from urdfkin.viz.urdf_visuals import read_visuals
+from urdfkin.viz.urdf_visuals import document_visuals
 
 ROOT = "/meshcat/urdfkin"
 DEFAULT_FPS = 30.0
@@ -137,7 +137,7 @@ def pose_robot(robot, *, tip=None, base=None, locked=None, q=None, trajectory=No
         tip, base, locked = robot.tip, robot.base, robot.locked
     else:
         opened = open_robot(robot)
-    _, visuals = read_visuals(opened.source.urdf_path, limits=limits, ignore_broken_mimic=opened.ignore_broken_mimic)
+    visuals = document_visuals(opened.document, limits=limits)  # the checked bytes, not the file again
     roots = mesh_roots(opened.source, package_dirs)
     try:
         loaded = opened.chain(tip, base, locked)

@@ -8,7 +8,8 @@ if its canonical path (symlinks resolved) lies inside one of the **mesh roots** 
 - the ``package_dirs`` passed in (the CLI's ``--package-dir``);
 - the entries of ``ROS_PACKAGE_PATH``;
 - the directory of the URDF file (not the directory above it);
-- for example-robot-data robots, the package directories of its loader.
+- for example-robot-data robots, the package directories of its loader; for a ``.xacro`` file, the
+  package directories it was expanded with.
 
 ``package://pkg/rest`` looks for the package ``pkg`` as ``root/pkg`` or as a root named ``pkg``, and must
 also stay inside that package directory (``package://pkg/../other/x.stl`` is refused even when ``other``
@@ -24,9 +25,11 @@ never read), both parsed here into triangles, and ``.dae``
 from __future__ import annotations
 
 import array
+import errno
 import io
 import os
 import re
+import stat
 import urllib.parse
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
@@ -35,6 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from urdfkin.errors import UrdfkinError
+from urdfkin.model.robots import KIND_EXAMPLE_ROBOT_DATA, KIND_XACRO, ros_package_path
 
 from urdfkin.viz.limits import DEFAULT_LIMITS, Budget, ExportLimits
 
@@ -117,12 +121,6 @@ def _inside(path: Path, root: Path) -> bool:
     return path == root or path.is_relative_to(root)
 
 
-def ros_package_path(env=None) -> list[Path]:
-    """The directories of ``ROS_PACKAGE_PATH`` (``os.pathsep``-separated; empty entries dropped)."""
-    env = os.environ if env is None else env
-    return [Path(p) for p in env.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p.strip()]
-
-
 def make_roots(dirs: Iterable, base_dir=None) -> MeshRoots:
     """MeshRoots from directories (missing ones and files are dropped, duplicates merged)."""
     out: list[Path] = []
@@ -144,15 +142,13 @@ def mesh_roots(source=None, package_dirs: Sequence = (), *, use_ros_package_path
         package_dirs: directories the user gave (``--package-dir``).
         use_ros_package_path: include ``ROS_PACKAGE_PATH`` (from ``env``, default ``os.environ``).
     """
-    from urdfkin.model.robots import KIND_EXAMPLE_ROBOT_DATA
-
     dirs = list(package_dirs)
     if use_ros_package_path:
         dirs += ros_package_path(env)
     base_dir = None
     if source is not None:
         base_dir = Path(source.urdf_path).parent
-        if source.kind == KIND_EXAMPLE_ROBOT_DATA:
+        if source.kind in (KIND_EXAMPLE_ROBOT_DATA, KIND_XACRO):  # a xacro's package dirs hold its meshes too
             dirs += list(source.package_dirs)
     return make_roots(dirs, base_dir)
 
@@ -289,18 +285,54 @@ def mesh_format(filename: str) -> str:
 
 
 def read_bounded(path: Path, limit: int, filename: str, error=MeshTooLargeError) -> bytes:
-    """The bytes of ``path``, refusing (``error``) a file larger than ``limit`` bytes."""
+    """The bytes of the checked file ``path`` (canonical, from :func:`resolve`), refusing (``error``) a
+    file larger than ``limit`` bytes.
+
+    The file is opened without following a symbolic link (``O_NOFOLLOW``), and the opened file must be
+    the one checked: a regular file with the device and inode that ``lstat`` gave, and (where
+    ``/proc/self/fd`` exists) at the checked path.  A file swapped for a symlink, or a folder on its
+    path swapped for one, between the check and the open is refused (MeshOutsideRootsError)."""
+    changed = f"{path} changed after it was checked"
     try:
-        size = path.stat().st_size
-        if size > limit:
-            raise error(filename, f"{size} bytes, more than the limit of {limit}")
-        with path.open("rb") as f:
-            data = f.read(limit + 1)
+        checked = os.lstat(path)
     except OSError as exc:
         raise MeshNotFoundError(filename, f"cannot read {path}: {exc.strerror or exc}") from None
+    if not stat.S_ISREG(checked.st_mode):
+        raise MeshOutsideRootsError(filename, f"{changed} (it is no longer a regular file); refused")
+    if checked.st_size > limit:
+        raise error(filename, f"{checked.st_size} bytes, more than the limit of {limit}")
+    try:
+        fd = os.open(path, os.O_RDONLY | _NOFOLLOW | getattr(os, "O_CLOEXEC", 0))
+    except OSError as exc:
+        if exc.errno == errno.ELOOP:
+            raise MeshOutsideRootsError(filename, f"{changed} (it is now a symbolic link); refused") from None
+        raise MeshNotFoundError(filename, f"cannot read {path}: {exc.strerror or exc}") from None
+    with os.fdopen(fd, "rb") as f:
+        opened = os.fstat(f.fileno())
+        if (opened.st_dev, opened.st_ino) != (checked.st_dev, checked.st_ino) or not stat.S_ISREG(opened.st_mode):
+            raise MeshOutsideRootsError(filename, f"{changed} (another file was opened); refused")
+        where = _opened_path(f.fileno())
+        if where is not None and where != os.fspath(path):
+            raise MeshOutsideRootsError(filename, f"{changed} (the file opened is {where}); refused")
+        try:
+            data = f.read(limit + 1)
+        except OSError as exc:
+            raise MeshNotFoundError(filename, f"cannot read {path}: {exc.strerror or exc}") from None
     if len(data) > limit:
         raise error(filename, f"grew beyond the limit of {limit} bytes while read")
     return data
+
+
+_NOFOLLOW = getattr(os, "O_NOFOLLOW", 0)
+_PROC_FD = Path("/proc/self/fd")
+
+
+def _opened_path(fd: int) -> str | None:
+    """Where the open file ``fd`` is, from ``/proc/self/fd`` (Linux), or None where that is unknown."""
+    try:
+        return os.readlink(_PROC_FD / str(fd))
+    except OSError:
+        return None
 
 
 STL_HEADER, STL_RECORD = 84, 50

@@ -128,7 +128,19 @@ def read_visuals(path, *, limits: ExportLimits = DEFAULT_LIMITS,
     if len(data) > limits.max_urdf_bytes:
         raise UrdfTooLargeError(source, "file grew beyond the limit while read")
     doc = intake.parse_urdf(data, source=source, path=path, ignore_broken_mimic=ignore_broken_mimic)
-    root = parse_xml(data, source, len(doc.links))  # the same bytes intake accepted
+    return doc, document_visuals(doc, limits=limits)
+
+
+def document_visuals(doc: intake.UrdfDocument, *, limits: ExportLimits = DEFAULT_LIMITS) -> list[Visual]:
+    """The visuals (file order) of an intake document, read from the bytes intake checked
+    (``doc.data``, tolerated quirks repaired), never from the file again.
+
+    ExportTooLargeError for more than ``limits.max_visuals`` visuals; visuals without geometry are dropped."""
+    source = doc.source
+    if len(doc.data) > limits.max_urdf_bytes:
+        raise UrdfTooLargeError(source, f"URDF text is {len(doc.data)} bytes, more than the limit of "
+                                        f"{limits.max_urdf_bytes}")
+    root = parse_xml(doc.data, source, len(doc.links))  # the same bytes intake accepted
     materials = {}
     for node in root.children:
         if node.tag == "material" and _material_rgba(node) is not None:
@@ -146,4 +158,4 @@ def read_visuals(path, *, limits: ExportLimits = DEFAULT_LIMITS,
             vis = _visual(link, index, child, materials)
             if vis is not None:
                 visuals.append(vis)
-    return doc, visuals
+    return visuals
