@@ -61,14 +61,45 @@ def positive_float(text: str) -> float:
 
 
 def add_robot(p, optional=False):
-    """The robot argument with --tip and --base."""
+    """The robot argument with --tip, --base, --package-dir and --xacro-arg."""
     if optional:
         p.add_argument("robot", nargs="?", default=defaults.ANALYSIS_ROBOT,
-                       help=f"tutorial arm, example-robot-data name or URDF path (default: {defaults.ANALYSIS_ROBOT})")
+                       help=f"tutorial arm, example-robot-data name, URDF or .xacro path (default: {defaults.ANALYSIS_ROBOT})")
     else:
-        p.add_argument("robot", help="tutorial arm name (pincher, planar_3r, …), example-robot-data name (ur5, panda, …) or a URDF path")
+        p.add_argument("robot", help="tutorial arm name (pincher, planar_3r, …), example-robot-data name (ur5, panda, …), "
+                                     "a URDF path or a .xacro path")
     p.add_argument("--tip", help="tip frame (default: the robot's only leaf, or 'tool' for the tutorial arms)")
     p.add_argument("--base", help="base link (default: the URDF root link)")
+    p.add_argument("--package-dir", action="append", default=[], metavar="DIR",
+                   help="folder holding ROS packages: where package:// and relative mesh paths, and a .xacro's "
+                        "includes and $(find pkg), may be read besides the file's folder (repeatable)")
+    p.add_argument("--xacro-arg", action="append", default=[], metavar="NAME:=VALUE",
+                   help="value of a <xacro:arg> of a .xacro robot (repeatable)")
+
+
+def xacro_args(values) -> dict[str, str]:
+    """``["name:=value", ...]`` from --xacro-arg → {name: value}; UsageError for anything else."""
+    out = {}
+    for text in values:
+        name, sep, value = text.partition(":=")
+        if not sep or not name.strip():
+            raise UsageError(f"--xacro-arg: expected NAME:=VALUE, got {text!r}")
+        out[name.strip()] = value
+    return out
+
+
+def robot_ref(args):
+    """What the library is given for args.robot: the name or path as typed, or for a ``.xacro`` file
+    its RobotSource with --package-dir and --xacro-arg (expanded when the robot is read)."""
+    given = xacro_args(getattr(args, "xacro_arg", None) or [])
+    if str(args.robot).lower().endswith(".xacro"):
+        from urdfkin.model.robots import resolve_robot
+
+        return resolve_robot(args.robot, package_dirs=tuple(getattr(args, "package_dir", None) or ()),
+                             xacro_args=given)
+    if given:
+        raise UsageError("--xacro-arg applies only to a .xacro robot")
+    return args.robot
 
 
 def add_q(p):
@@ -136,7 +167,7 @@ def load_chain(args):
     (no numba import, no compile wait)."""
     from urdfkin.model.loading import load
 
-    return load(args.robot, tip=args.tip, base=args.base)
+    return load(robot_ref(args), tip=args.tip, base=args.base)
 
 
 def print_json(obj) -> None:

@@ -12,6 +12,7 @@ from urdfkin.cli.args import (
     positive_float,
     positive_int,
     print_json,
+    robot_ref,
     seed,
 )
 
@@ -23,7 +24,9 @@ def register(sub) -> None:
                    help=f"random configurations within the limits (default {defaults.VALIDATION_SAMPLES})")
     p.add_argument("--seed", type=seed, default=0, help="random seed (default 0)")
     p.add_argument("--tol", type=positive_float, default=defaults.VALIDATION_TOL,
-                   help=f"largest accepted absolute error (default {defaults.VALIDATION_TOL:g})")
+                   help=f"largest accepted error relative to the chain's length scale L, its reach at the "
+                        f"sampled configurations: positions within tol·L meters, rotations within tol "
+                        f"(default {defaults.VALIDATION_TOL:g})")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.set_defaults(handler=cmd_validate)
 
@@ -34,7 +37,7 @@ def register(sub) -> None:
 def cmd_validate(args) -> int:
     from urdfkin.model.validation import validate
 
-    report = validate(args.robot, tip=args.tip, base=args.base, samples=args.samples, seed=args.seed, tol=args.tol)
+    report = validate(robot_ref(args), tip=args.tip, base=args.base, samples=args.samples, seed=args.seed, tol=args.tol)
     data = report.to_dict()
     print_json(data) if args.json else print(fmt.validate_text(data))
     return EXIT_OK if data["passed"] else EXIT_FAILED

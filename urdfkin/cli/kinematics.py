@@ -12,6 +12,7 @@ from urdfkin.cli.args import (
     joint_values,
     load_chain,
     print_json,
+    robot_ref,
 )
 
 
@@ -42,7 +43,7 @@ def cmd_info(args) -> int:
     if args.list_tips:
         from urdfkin.model.loading import list_tips
 
-        tips = list_tips(args.robot, base=args.base)
+        tips = list_tips(robot_ref(args), base=args.base)
         print_json({"robot": args.robot, "tips": tips}) if args.json else print("\n".join(tips))
         return EXIT_OK
     chain = load_chain(args)

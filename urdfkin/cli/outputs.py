@@ -14,6 +14,7 @@ from urdfkin.cli.args import (
     load_chain,
     positive_int,
     progress,
+    robot_ref,
     seed,
 )
 
@@ -33,7 +34,6 @@ def register(sub) -> None:
     p.add_argument("--q", nargs="+", default=None, help="configuration shown (default: rest)")
     p.add_argument("--deg", action="store_true", help="revolute joint values are in degrees")
     p.add_argument("--trajectory", help=".npy or .csv file, one configuration per row, animated in the page")
-    p.add_argument("--package-dir", action="append", default=[], help="extra root for package:// and relative mesh paths (repeatable)")
     p.add_argument("--link-frames", action="store_true", help="also draw every link frame")
     p.set_defaults(handler=cmd_export_html)
 
@@ -49,7 +49,7 @@ def cmd_analyze(args) -> int:
     if os.path.exists(args.out) and not os.path.isdir(args.out):
         raise UsageError(f"--out {args.out}: exists and is not a directory")
     try:
-        result = analyze(args.robot, tip=args.tip, base=args.base, out_dir=args.out, samples=args.samples,
+        result = analyze(robot_ref(args), tip=args.tip, base=args.base, out_dir=args.out, samples=args.samples,
                          seed=args.seed, progress=progress)
     except OSError as exc:
         raise UsageError(f"--out {args.out}: cannot write the report: {exc.strerror or exc}") from None
@@ -66,7 +66,7 @@ def cmd_export_html(args) -> int:
     if args.q is not None and args.trajectory is not None:
         raise UsageError("--q and --trajectory exclude each other (a page shows one configuration or one animation)")
     q = trajectory = None
-    robot = args.robot  # without q or a trajectory a robot with several leaves is drawn whole
+    robot = robot_ref(args)  # without q or a trajectory a robot with several leaves is drawn whole
     if args.q is not None or args.trajectory is not None:
         robot = chain = load_chain(args)
         if args.q is not None:
