@@ -129,6 +129,14 @@ def test_include_through_a_symlink_out_of_the_roots_is_refused(tree):
         expand_xacro(robot, limits=FAST)
 
 
+def test_globbed_include_outside_the_roots_is_refused(tree):
+    write(tree["root"] / "secret" / "stolen.xacro", f'<robot {XACRO_NS}><link name="stolen"/></robot>')
+    robot = write(tree["root"] / "robot" / "glob.urdf.xacro",
+                  f'<robot name="arm" {XACRO_NS}><xacro:include filename="../secret/*.xacro"/><link name="base"/></robot>')
+    with pytest.raises(E.XacroOutsideRootsError, match="is outside the file's folder"):
+        expand_xacro(robot, limits=FAST)
+
+
 def test_optional_include_outside_the_roots_is_refused_too(tree):
     secret = write(tree["root"] / "secret" / "stolen.xacro", f'<robot {XACRO_NS}><link name="stolen"/></robot>')
     robot = write(tree["root"] / "robot" / "opt.urdf.xacro",

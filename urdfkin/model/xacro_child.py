@@ -108,7 +108,7 @@ def install_hook(roots):
                 if not inside(path):
                     refuse("outside", f"{shown(path)} is outside the file's folder and the package "
                                       f"directories ({', '.join(roots)})")
-            elif event in ("os.listdir", "os.scandir", "glob.glob"):
+            elif event in ("os.listdir", "os.scandir", "glob.glob", "glob.glob/2"):
                 path = args[0] if args and args[0] is not None else "."
                 if isinstance(path, int) or inside(path):
                     return
