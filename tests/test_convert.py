@@ -244,7 +244,8 @@ def test_intake_refuses_before_pinocchio_sees_the_file(tmp_path, monkeypatch):
     def pinocchio_must_not_run(*args, **kwargs):
         raise AssertionError("Pinocchio was handed a file intake refuses")
 
-    monkeypatch.setattr(pin, "buildModelFromUrdf", pinocchio_must_not_run)
+    for name in ("buildModelFromUrdf", "buildModelFromXML"):
+        monkeypatch.setattr(pin, name, pinocchio_must_not_run)
     with pytest.raises(MissingLimitError):
         urdfkin.load(bad)
 
@@ -288,14 +289,14 @@ def test_fallback_mimic_with_a_continuous_leader_beyond_pi():
 
 
 def test_runtime_error_from_the_mimic_build_falls_back(monkeypatch):
-    real = pin.buildModelFromUrdf
+    real = pin.buildModelFromXML  # open_robot builds from intake's checked bytes
 
-    def build(path, *args, mimic=False):
+    def build(xml, *args, mimic=False):
         if mimic:
             raise RuntimeError("mimic build failed\n  at some C++ frame")
-        return real(path, *args)
+        return real(xml, *args)
 
-    monkeypatch.setattr(pin, "buildModelFromUrdf", build)
+    monkeypatch.setattr(pin, "buildModelFromXML", build)
     robot = open_robot(MIMIC)
     assert robot.check_mimic is False and "mimic build failed" in robot.check_mimic_problem
     assert urdfkin.validate(robot.chain("tool"), samples=3).passed  # the fallback writes the followers
