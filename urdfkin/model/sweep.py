@@ -75,7 +75,7 @@ def sweep_robot(name: str, *, samples: int = DEFAULT_SWEEP_SAMPLES, seed: int = 
     result = RobotSweep(name)
     try:
         robot = open_robot(name)
-        urdf = open_urdf(robot.source.urdf_path)
+        urdf = open_urdf(robot.document.data)  # the bytes intake checked
     except (UrdfkinError, ValueError, RuntimeError, OSError) as err:
         result.reason = f"{type(err).__name__}: {err}"
         result.seconds = time.perf_counter() - start
@@ -201,7 +201,8 @@ def markdown_table(results: list[RobotSweep], *, samples: int, seed: int, tol: f
         f"each leaf link with a moving joint between it and the base) of every example-robot-data "
         f"robot, converted by `urdfkin.load` and compared with Pinocchio (FK, space/body/world-aligned "
         f"Jacobians) at {samples} random configurations per chain (seed {seed}; every other joint, free flyer "
-        f"included, random too) and with an independent yourdfpy reading. Tolerance {tol:g}.",
+        f"included, random too) and with an independent yourdfpy reading. Tolerance {tol:g}, relative to "
+        f"each chain's length scale (positions in meters divided by its reach).",
         "",
         f"DH round trip: each chain's DH table (`urdfkin.to_dh`, standard and modified conventions) turned "
         f"back into a chain (`urdfkin.from_dh`) and compared with it at q = 0 and {ROUND_TRIP_SAMPLES} random "
