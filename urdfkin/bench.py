@@ -32,6 +32,7 @@ import tracemalloc
 import numpy as np
 
 from urdfkin.chain import CHUNK_SIZE
+from urdfkin.wording import counted
 
 REPEATS = 5
 BATCH_N = 100_000
@@ -68,9 +69,9 @@ def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str |
         say(f"no tip given: measuring the first leaf, {err.candidates[0]} (others: {', '.join(err.candidates[1:])})")
         loaded = load_robot(robot, err.candidates[0])
     chain = loaded.chain
-    say(f"bench {what}: {chain.name} {chain.base} -> {chain.tip} ({chain.n} joints)")
+    say(f"bench {what}: {chain.name} {chain.base} -> {chain.tip} ({counted(chain.n, 'joint')})")
     machine = machine_info()
-    machine["chain"] = f"{chain.name}: {chain.base} -> {chain.tip}, {chain.n} joints {chain.joint_types}"
+    machine["chain"] = f"{chain.name}: {chain.base} -> {chain.tip}, {counted(chain.n, 'joint')} {chain.joint_types}"
     t = time.perf_counter()
     compiled = chain_module.load_kernels()
     if compiled:  # each kernel compiles, or loads from numba's cache, on its first call
@@ -146,7 +147,7 @@ class PinocchioSide:
             fid = link_frame_id(reduced, chain.name, loaded.plan.tip_link)
             self.model, self.frame_id, self.reduced = reduced, fid, True
             if self._fk_error(chain) <= CHECK_TOL:
-                self.description = f"URDF model reduced to the chain's {reduced.nv} joints"
+                self.description = f"URDF model reduced to the chain's {counted(reduced.nv, 'joint')}"
             else:  # should not happen; compare against the model as loaded
                 self.model, self.frame_id, self.reduced = full, loaded.tip_frame_id, False
                 self.description += " (the reduced model disagreed with the chain)"

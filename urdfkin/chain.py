@@ -27,6 +27,7 @@ import numpy as np
 from urdfkin.lie import se3, so3
 from urdfkin.lie._arrays import as_float_array
 from urdfkin.errors import InvalidInputError
+from urdfkin.wording import counted
 
 JACOBIAN_FRAMES = ("space", "body", "world_aligned")
 
@@ -230,7 +231,7 @@ class Chain:
             raise InvalidInputError("q: complex joint values (the imaginary part would be dropped)")
         if a.ndim == 0 or a.shape[-1] != self.n:
             raise InvalidInputError(
-                f"q: {self.name} has {self.n} joint variables ({', '.join(self.joint_names)}), got shape {a.shape}"
+                f"q: {self.name} has {counted(self.n, 'joint variable')} ({', '.join(self.joint_names)}), got shape {a.shape}"
             )
         if not np.all(np.isfinite(a)):
             raise InvalidInputError("q: contains NaN or inf")
@@ -468,7 +469,7 @@ class Chain:
         return rng.uniform(lo, hi, size=(count, self.n))
 
     def __repr__(self) -> str:
-        return f"Chain({self.name!r}: {self.base} → {self.tip}, {self.n} joints {self.joint_types})"
+        return f"Chain({self.name!r}: {self.base} → {self.tip}, {counted(self.n, 'joint')} {self.joint_types})"
 
 
 _PACKED_ATTRIBUTES = frozenset({"screw_axes", "home", "link_homes", "coupling"})

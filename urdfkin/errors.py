@@ -1,8 +1,9 @@
 """Errors raised by urdfkin.
 
-Every error a user can provoke with bad input is a subclass of :class:`UrdfkinError`.  Errors about
-values passed to the Python API (wrong shapes, NaN, a matrix that is not a rigid transform) also
-derive from :class:`ValueError`, so ``except ValueError`` keeps working for callers that expect it.
+Every error a user can provoke with bad input is a subclass of :class:`UrdfkinError` and of
+:class:`ValueError` (wrong shapes, NaN, a matrix that is not a rigid transform, a URDF that cannot be
+read or is malformed, a tip that leaves the chain ambiguous ...), so ``except ValueError`` catches them
+all. Every unknown name (robot, frame, joint, link) is also a :class:`LookupError`, as ``KeyError`` is.
 
 Each error carries the data that explains it as attributes (``robot``, ``element``, ``valid`` ...)
 and a one-line message that names the robot or file, the element and the problem.
@@ -22,7 +23,11 @@ class InvalidInputError(UrdfkinError, ValueError):
     """A value given to the API has the wrong shape, is not finite, or is out of its domain."""
 
 
-class UnknownRobotError(UrdfkinError):
+class UnknownNameError(UrdfkinError, LookupError, ValueError):
+    """A name (robot, frame, joint, link) that is not there: a LookupError, and bad input (ValueError)."""
+
+
+class UnknownRobotError(UnknownNameError):
     """A robot name that is neither a tutorial arm, an example-robot-data robot, nor a file."""
 
     def __init__(self, name: str, valid: Iterable[str] = ()):
@@ -35,11 +40,11 @@ class UnknownRobotError(UrdfkinError):
         super().__init__(msg)
 
 
-class UrdfReadError(UrdfkinError):
+class UrdfReadError(UrdfkinError, ValueError):
     """A URDF file that cannot be read or parsed at all (missing, unreadable, not XML)."""
 
 
-class UrdfStructureError(UrdfkinError):
+class UrdfStructureError(UrdfkinError, ValueError):
     """A URDF whose structure is invalid: names the file, the element and the problem."""
 
     def __init__(self, source: str, element: str, problem: str):
@@ -49,21 +54,21 @@ class UrdfStructureError(UrdfkinError):
         super().__init__(f"{source}: {element}: {problem}")
 
 
-class UnknownFrameError(UrdfkinError, ValueError):
+class UnknownFrameError(UnknownNameError):
     """A tip or base frame that the robot does not have; lists the nearest valid names."""
 
     def __init__(self, robot: str, frame: str, valid: Iterable[str]):
         self.robot = robot
         self.frame = frame
         self.valid = sorted(valid)
-        hint = nearest_names(frame, self.valid)
+        hint = nearest_names(frame, self.valid) or nearest_names(frame, self.valid, cutoff=0.0)
         msg = f"{robot}: no frame named {frame!r}"
         if hint:
             msg += f" (nearest: {', '.join(hint)})"
         super().__init__(msg)
 
 
-class AmbiguousTipError(UrdfkinError):
+class AmbiguousTipError(UrdfkinError, ValueError):
     """A robot with several leaves and no tip given; lists the candidate tips."""
 
     def __init__(self, robot: str, candidates: Iterable[str]):
@@ -75,7 +80,7 @@ class AmbiguousTipError(UrdfkinError):
         )
 
 
-class UnsupportedJointError(UrdfkinError):
+class UnsupportedJointError(UrdfkinError, ValueError):
     """A joint on the chain that a serial POE chain cannot represent (floating, planar, spherical...)."""
 
     def __init__(self, robot: str, joint: str, problem: str):
@@ -85,18 +90,19 @@ class UnsupportedJointError(UrdfkinError):
         super().__init__(f"{robot}: joint {joint!r}: {problem}")
 
 
-class ChainError(UrdfkinError):
+class ChainError(UrdfkinError, ValueError):
     """A base/tip pair that does not form a chain (the base is not an ancestor of the tip...)."""
 
 
-def nearest_names(name: str, valid: Iterable[str], n: int = 3) -> list[str]:
-    """Up to ``n`` names of ``valid`` closest to ``name``, ignoring case, then names that start
-    with it (for 'did you mean' hints)."""
+def nearest_names(name: str, valid: Iterable[str], n: int = 3, cutoff: float = 0.5) -> list[str]:
+    """Up to ``n`` names of ``valid`` closest to ``name`` (difflib ratio at least ``cutoff``; 0 gives the
+    ``n`` closest whatever they are), ignoring case, then names that start with it (for 'did you mean'
+    hints)."""
     valid = list(valid)
     by_lower = {}
     for v in valid:
         by_lower.setdefault(v.lower(), v)
-    close = difflib.get_close_matches(name.lower(), list(by_lower), n=n, cutoff=0.5)
+    close = difflib.get_close_matches(name.lower(), list(by_lower), n=n, cutoff=cutoff)
     prefixed = [v for v in valid if v.lower().startswith(name.lower()) and name]
     out = list(dict.fromkeys([by_lower[c] for c in close] + prefixed))
     return out[:n]
@@ -152,7 +158,7 @@ class DuplicateNameError(UrdfStructureError):
     """Two links, or two joints, share a name."""
 
 
-class UnknownLinkError(UrdfStructureError):
+class UnknownLinkError(UrdfStructureError, LookupError):
     """A joint's parent or child names a link that does not exist."""
 
 

@@ -27,6 +27,7 @@ from urdfkin.lie._arrays import as_float_array
 from urdfkin.chain import Chain
 from urdfkin.errors import InvalidInputError
 from urdfkin.planar import embed_se2
+from urdfkin.wording import counted
 
 JOINT_TYPES = "RP"
 
@@ -44,7 +45,7 @@ def check_joint_types(joint_types, n: int) -> str:
     if not isinstance(joint_types, str):
         raise InvalidInputError(f"joint_types: must be a string of 'R'/'P' letters, got {joint_types!r}")
     if len(joint_types) != n:
-        raise InvalidInputError(f"joint_types: {joint_types!r} has {len(joint_types)} letters for {n} joints")
+        raise InvalidInputError(f"joint_types: {joint_types!r} has {len(joint_types)} letters for {counted(n, 'joint')}")
     bad = sorted(set(joint_types) - set(JOINT_TYPES))
     if bad:
         raise InvalidInputError(
@@ -145,7 +146,7 @@ class LinkChain:
         except (TypeError, ValueError):
             raise InvalidInputError(f"q: not an array of numbers: {q!r}") from None
         if a.ndim == 0 or a.shape[-1] != self.n:
-            raise InvalidInputError(f"q: {self.name} has {self.n} joint variables, got shape {a.shape}")
+            raise InvalidInputError(f"q: {self.name} has {counted(self.n, 'joint variable')}, got shape {a.shape}")
         if not np.all(np.isfinite(a)):
             raise InvalidInputError("q: contains NaN or inf")
         return a
@@ -211,7 +212,7 @@ class LinkChain:
         )
 
     def __repr__(self) -> str:
-        return f"LinkChain({self.name!r}: {self.base} → {self.tip}, {self.n} joints {self.joint_types})"
+        return f"LinkChain({self.name!r}: {self.base} → {self.tip}, {counted(self.n, 'joint')} {self.joint_types})"
 
 
 def planar_link_chain(fixed, joint_types=None, directions=None, **kwargs) -> LinkChain:

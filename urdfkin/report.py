@@ -27,6 +27,7 @@ from urdfkin.lie import screws
 from urdfkin.model.loading import load_robot
 from urdfkin.model.validation import DEFAULT_SAMPLES as DEFAULT_VALIDATION_SAMPLES
 from urdfkin.model.validation import DEFAULT_TOL, jsonable, validate
+from urdfkin.wording import counted
 
 DEFAULT_OUT_DIR = defaults.ANALYSIS_OUT_DIR
 DEFAULT_ROBOT = defaults.ANALYSIS_ROBOT
@@ -35,6 +36,10 @@ PROGRESS_EVERY = 250
 """Configurations between two progress messages while sampling."""
 SINGULAR_RTOL = 1e-12
 """A singular value below this fraction of the largest one counts as 0 (a singular configuration)."""
+ROUND_OFF_ULPS = 64
+"""report.md prints a screw-axis, pose or workspace entry as 0 when it is within this many units of
+round-off (eps · the chain's largest screw-axis or home entry, at least 1) of 0: 2.22e-16 and 1.97e-31
+are noise of the URDF's rpy → matrix products, not geometry. report.json keeps the values as computed."""
 
 REPORT_MD, REPORT_JSON = "report.md", "report.json"
 REPORT_HTML = "report.html"
@@ -101,9 +106,9 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
     say(f"loading {robot}")
     loaded = load_robot(robot, tip, base=base, locked=locked)
     chain = loaded.chain
-    say(f"validating {chain.base} → {chain.tip} against Pinocchio and yourdfpy ({validation_samples} configurations)")
+    say(f"validating {chain.base} → {chain.tip} against Pinocchio and yourdfpy ({counted(validation_samples, 'configuration')})")
     check = validate(loaded, samples=validation_samples, seed=seed, tol=tol)
-    say(f"sampling {samples} configurations")
+    say(f"sampling {counted(samples, 'configuration')}")
     qs = chain.sample(int(samples), np.random.default_rng(seed))
     home = _dexterity(chain, np.zeros((1, chain.n)), None)
     sampled = _dexterity(chain, qs, progress)
@@ -182,16 +187,39 @@ def _md(text) -> str:
     return text
 
 
-def _num(x, digits: int = 4, unbounded: str = "∞") -> str:
-    """A number for the Markdown tables; ``None`` (JSON's stand-in for an infinite value) is ``unbounded``."""
+def _num(x, digits: int = 4, unbounded: str = "∞", zero_below: float = 0.0, small: bool = True) -> str:
+    """A number for the Markdown tables; ``None`` (JSON's stand-in for an infinite value) is ``unbounded``;
+    ``|x| <= zero_below`` (round-off, see ROUND_OFF_ULPS) is 0; other values too small for ``digits``
+    decimals in e-notation with ``small``, else rounded (never "-0.0000")."""
     if x is None:
         return unbounded
-    x = float(x) + 0.0  # no "-0.0000"
-    return f"{x:.{digits}f}" if abs(x) >= 10 ** -digits or x == 0 else f"{x:.2e}"
+    x = float(x)
+    x = 0.0 if abs(x) <= zero_below else x + 0.0  # + 0.0: no "-0.0000"
+    if small and x != 0 and round(x, digits) == 0:
+        return f"{x:.2e}"
+    return f"{round(x, digits) + 0.0:.{digits}f}"
 
 
-def _vec(v) -> str:
-    return "—" if v is None else "(" + ", ".join(_num(c) for c in v) + ")"
+def _vec(v, zero_below: float = 0.0) -> str:
+    return "—" if v is None else "(" + ", ".join(_num(c, zero_below=zero_below) for c in v) + ")"
+
+
+def _matrix_lines(T, zero_below: float) -> list[str]:
+    """Rows of a 4×4 pose, 6 decimals, round-off printed as 0 (never "-0.000000")."""
+    return ["  ".join(_num(c, 6, zero_below=zero_below, small=False).rjust(10) for c in row) for row in T]
+
+
+def round_off(r: dict) -> float:
+    """The round-off level of a report's geometry [m or unitless]: ROUND_OFF_ULPS · eps · the largest
+    |entry| of its screw axes and home pose (at least 1)."""
+    entries = [abs(c) for s in r["screw_axes"] for c in s["omega"] + s["v"]] + [abs(c) for row in r["home"] for c in row]
+    return ROUND_OFF_ULPS * float(np.finfo(float).eps) * max([1.0] + entries)
+
+
+def _coupled(r: dict) -> bool:
+    """Whether a factor is not simply its own joint variable (mimic joints): only then does report.md
+    show the factor → variable map, instead of repeating each joint name."""
+    return any(s["factor"] != s["variable"] or s["multiplier"] != 1 or s["offset"] != 0 for s in r["screw_axes"])
 
 
 def _err(x) -> str:
@@ -202,30 +230,36 @@ def markdown(r: dict) -> str:
     """The Markdown page of a report dict made by :func:`analyze`."""
     v, m, w = r["validation"], r["manipulability"], r["workspace"]
     lines = [f"# {_md(r['robot'])}: {_md(r['base'])} → {_md(r['tip'])}", "", f"URDF: {_md(r['urdf'])} ({r['kind']}); "
-             f"{r['n']} joint variables; units m, rad."]
+             f"{counted(r['n'], 'joint variable')}; units m, rad."]
     if r["locked"]:
         lines.append("Locked: " + ", ".join(f"{_md(k)} = {val}" for k, val in r["locked"].items()) + ".")
-    lines += ["", "## Joints", "", "| joint | URDF type | type | lower | upper | factors |", "| --- | --- | --- | ---: | ---: | --- |"]
+    tiny, coupled = round_off(r), _coupled(r)
+    lines += ["", "## Joints", ""]
+    lines += (["| joint | URDF type | type | lower | upper | factors |", "| --- | --- | --- | ---: | ---: | --- |"] if coupled
+              else ["| joint | URDF type | type | lower | upper |", "| --- | --- | --- | ---: | ---: |"])
     for j in r["joints"]:
-        lines.append(f"| {_md(j['name'])} | {j['urdf_type']} | {j['type']} | {_num(j['lower'], unbounded='−∞')} | {_num(j['upper'])} | "
-                     f"{', '.join(map(_md, j['factors']))} |")
+        unit = "m" if j["type"] == "P" else "rad"
+        lines.append(f"| {_md(j['name'])} | {j['urdf_type']} | {j['type']} | {_num(j['lower'], unbounded='−∞')} {unit} | "
+                     f"{_num(j['upper'])} {unit} |" + (f" {', '.join(map(_md, j['factors']))} |" if coupled else ""))
     lines += ["", "## Screw axes (base frame, at θ = 0 (every joint value zero))", "",
-              "ξ = (ω, v); revolute: v = p × ω for any point p on the axis; axis point: the one nearest the base origin.", "",
-              "| factor | variable | θ = a·q + b | ω | v | axis point | pitch |", "| --- | --- | --- | --- | --- | --- | ---: |"]
+              "ξ = (ω, v); revolute: v = p × ω for any point p on the axis; axis point: the one nearest the base origin.", ""]
+    lines += (["| factor | variable | θ = a·q + b | ω | v | axis point | pitch |", "| --- | --- | --- | --- | --- | --- | ---: |"]
+              if coupled else ["| joint | ω | v | axis point | pitch |", "| --- | --- | --- | --- | ---: |"])
     for s in r["screw_axes"]:
-        pitch = "∞ (prismatic)" if s["pitch"] is None else _num(s["pitch"])
-        lines.append(f"| {_md(s['factor'])} | {_md(s['variable'])} | {_num(s['multiplier'], 3)}·q + {_num(s['offset'], 3)} | "
-                     f"{_vec(s['omega'])} | {_vec(s['v'])} | {_vec(s['axis_point'])} | {pitch} |")
+        pitch = "∞ (prismatic)" if s["pitch"] is None else _num(s["pitch"], zero_below=tiny)
+        coupling = f" {_md(s['variable'])} | {_num(s['multiplier'], 3)}·q + {_num(s['offset'], 3)} |" if coupled else ""
+        lines.append(f"| {_md(s['factor'])} |{coupling} {_vec(s['omega'], tiny)} | {_vec(s['v'], tiny)} | "
+                     f"{_vec(s['axis_point'], tiny)} | {pitch} |")
     lines += ["", "## Home pose M = T_base_tip at θ = 0 (every joint value zero)", "", "```"]
-    lines += ["  ".join(f"{c:10.6f}" for c in row) for row in r["home"]]
+    lines += _matrix_lines(r["home"], tiny)
     lines += ["```"]
     if r.get("fk_q0") is not None:
         lines += ["", "## Pose at q = 0: FK(q = 0)", "",
                   "A mimic joint has an offset, so at q = 0 its angle is θ = offset, not 0: the pose there is", "", "```"]
-        lines += ["  ".join(f"{c:10.6f}" for c in row) for row in r["fk_q0"]]
+        lines += _matrix_lines(r["fk_q0"], tiny)
         lines += ["```"]
     lines += ["", "## Validation", "",
-              f"{v['samples']} random configurations (seed {v['seed']}), tolerance {v['tol']:g}: "
+              f"{counted(v['samples'], 'random configuration')} (seed {v['seed']}), tolerance {v['tol']:g}: "
               f"**{'passed' if v['passed'] else 'FAILED'}**.", "",
               "| quantity | max abs error |", "| --- | ---: |",
               f"| FK position (Pinocchio framesForwardKinematics) | {_err(v['fk_position_max_error'])} |",
@@ -246,12 +280,14 @@ def markdown(r: dict) -> str:
               f"| q = 0 (every joint variable zero) | {_num(h['yoshikawa'])} | {_num(h['condition'], 2)} | {_num(h['position_yoshikawa'])} | "
               f"{_num(h['position_condition'], 2)} |"]
     for stat in ("min", "median", "mean", "max"):
-        lines.append(f"| {stat} over {s['samples']} samples | {_num(s['yoshikawa'][stat])} | {_num(s['condition'][stat], 2)} | "
+        lines.append(f"| {stat} over {counted(s['samples'], 'sample')} | {_num(s['yoshikawa'][stat])} | {_num(s['condition'][stat], 2)} | "
                      f"{_num(s['position_yoshikawa'][stat])} | {_num(s['position_condition'][stat], 2)} |")
-    lines += ["", "## Sampled workspace", "", f"Tip positions over {w['samples']} configurations within the limits "
-              "(base frame, m):", "", f"- x ∈ [{_num(w['min'][0])}, {_num(w['max'][0])}]",
-              f"- y ∈ [{_num(w['min'][1])}, {_num(w['max'][1])}]", f"- z ∈ [{_num(w['min'][2])}, {_num(w['max'][2])}]",
-              f"- largest distance from the base origin: {_num(w['max_reach'])}"] if w["min"] is not None else []
+    if w["min"] is not None:
+        lines += ["", "## Sampled workspace", "",
+                  f"Tip positions over {counted(w['samples'], 'configuration')} within the limits (base frame, m):", ""]
+        lines += [f"- {axis} ∈ [{_num(lo, zero_below=tiny)}, {_num(hi, zero_below=tiny)}]"
+                  for axis, lo, hi in zip("xyz", w["min"], w["max"])]
+        lines.append(f"- largest distance from the base origin: {_num(w['max_reach'])}")
     if r.get("page", {}).get("error"):
         lines += ["", "## Picture", "", f"No page was written: {_md(r['page']['error'])}"]
     elif r.get("page"):

@@ -10,6 +10,7 @@ import sys
 import numpy as np
 
 from urdfkin import defaults
+from urdfkin.wording import counted
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE, what a shell tool killed by `| head` returns
@@ -90,7 +91,7 @@ def finite_numbers(values, what: str, count: int | None = None) -> np.ndarray:
     """:func:`numbers`, also checked finite and (when ``count`` is given) of that length."""
     a = numbers(values, what)
     if count is not None and a.size != count:
-        raise UsageError(f"{what}: expected {count} numbers, got {a.size}")
+        raise UsageError(f"{what}: expected {counted(count, 'number')}, got {a.size}")
     if not np.all(np.isfinite(a)):
         raise UsageError(f"{what}: values must be finite")
     return a
@@ -110,7 +111,7 @@ def joint_values(chain, values, deg: bool, what: str = "q") -> np.ndarray:
     q = numbers(values, what)
     if q.shape != (chain.n,):
         raise UsageError(
-            f"{what}: {chain.name} has {chain.n} joint variables ({', '.join(chain.joint_names)}), got {q.size} value(s)"
+            f"{what}: {chain.name} has {counted(chain.n, 'joint variable')} ({', '.join(chain.joint_names)}), got {q.size} value(s)"
         )
     if not np.all(np.isfinite(q)):
         raise UsageError(f"{what}: joint values must be finite")

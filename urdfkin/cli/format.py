@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from urdfkin.lie import screws
+from urdfkin.wording import counted
 
 
 def _finite_or_none(values) -> list:
@@ -42,7 +43,7 @@ def _matrix(M) -> str:
 
 
 def info_text(chain) -> str:
-    lines = [f"robot: {chain.name}", f"chain: {chain.base} -> {chain.tip}, {chain.n} joint{'' if chain.n == 1 else 's'}, {chain.joint_types or '(none)'}", ""]
+    lines = [f"robot: {chain.name}", f"chain: {chain.base} -> {chain.tip}, {counted(chain.n, 'joint')}, {chain.joint_types or '(none)'}", ""]
     lines.append(f"{'joint':<24} {'type':<4} {'lower':>9} {'upper':>9}")
     for name, kind, lo, hi in zip(chain.joint_names, chain.joint_types, chain.lower, chain.upper):
         lines.append(f"{name:<24} {kind:<4} {_fmt(lo)} {_fmt(hi)}")
@@ -85,7 +86,7 @@ def jacobian_text(chain, J, frame: str) -> str:
 
 
 def validate_text(data: dict) -> str:
-    lines = [f"{data.get('robot')}: {data.get('base')} -> {data.get('tip')}, {data.get('samples')} samples, tolerance {data.get('tol')}"]
+    lines = [f"{data.get('robot')}: {data.get('base')} -> {data.get('tip')}, {counted(data.get('samples'), 'sample')}, tolerance {data.get('tol')}"]
     for key in ("fk_position_max_error", "fk_rotation_max_error", "jacobian_space_max_error",
                 "jacobian_body_max_error", "jacobian_world_aligned_max_error", "yourdfpy_max_error"):
         value = data.get(key)

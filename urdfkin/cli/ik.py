@@ -22,6 +22,7 @@ from urdfkin.cli.args import (
 from urdfkin.errors import InvalidInputError
 from urdfkin.ik.closed_form import planar_arm
 from urdfkin.ik.solve import solve
+from urdfkin.wording import counted
 
 
 def register(sub) -> None:
@@ -44,9 +45,9 @@ def _numbers(values, count: int, flag: str) -> np.ndarray:
     try:
         a = np.asarray(values, dtype=float).reshape(-1)
     except (TypeError, ValueError):
-        raise InvalidInputError(f"{flag}: expected {count} numbers, got {values!r}") from None
+        raise InvalidInputError(f"{flag}: expected {counted(count, 'number')}, got {values!r}") from None
     if a.size != count:
-        raise InvalidInputError(f"{flag}: expected {count} numbers, got {a.size}")
+        raise InvalidInputError(f"{flag}: expected {counted(count, 'number')}, got {a.size}")
     return a
 
 
@@ -123,7 +124,7 @@ def format_text(payload: dict) -> str:
     lines.append(
         ("position error n/a" if pe is None else f"position error {pe:.3g} m")
         + ("" if re is None else f", rotation error {re:.3g} {unit}")
-        + f", {payload['iterations']} iterations"
+        + f", {counted(payload['iterations'], 'iteration')}"
     )
     return "\n".join(lines)
 

@@ -23,6 +23,7 @@ import time
 import numpy as np
 
 from urdfkin.ik.solve import solve
+from urdfkin.wording import counted
 
 GOALS = {"success_within_limits": 0.999, "targets_per_s": 20000.0, "single_median_ms": 0.5}
 CLIK_DT = 1e-1  # Pinocchio example constants
@@ -213,7 +214,7 @@ def format_bench(b: dict) -> str:
     """The dict of :func:`bench_ik` as a side-by-side table."""
     bt, si, ck, g = b["batched"], b["single"], b["clik"], b["goals"]
     rows = [
-        f"IK benchmark: {b['robot']} ({b['joints']} joints, tip {b['tip']}), reachable 6-D pose targets, method {b['method']}",
+        f"IK benchmark: {b['robot']} ({counted(b['joints'], 'joint')}, tip {b['tip']}), reachable 6-D pose targets, method {b['method']}",
         f"{'':32}{'urdfkin':>14}{'Pinocchio CLIK':>16}{'goal':>10}",
         f"{'success within limits':32}{bt['success_rate'] * 100:>13.2f}%{ck['success_rate'] * 100:>15.1f}%"
         f"{g['success_within_limits'] * 100:>9.1f}%",

@@ -31,6 +31,7 @@ from urdfkin.errors import InvalidInputError
 from urdfkin.lie.screws import axis_point
 from urdfkin.ik.iterative import wrap_angle
 from urdfkin.ik.targets import is_planar, planar_pose
+from urdfkin.wording import counted
 
 MAX_SOLUTIONS = 2
 # Two solutions closer than this (radians, max over joints) are the same solution.
@@ -109,7 +110,7 @@ def planar_arm(chain) -> PlanarArm:
     if not (chain.n in (2, 3) and chain.m == chain.n and chain.joint_types == "R" * chain.n and is_planar(chain)):
         raise InvalidInputError(
             f"method 'closed_form': needs a planar 2R or 3R chain (revolute joints about ±z); "
-            f"{chain.name} has {chain.n} joints {chain.joint_types!r}: use an iterative method"
+            f"{chain.name} has {counted(chain.n, 'joint')} {chain.joint_types!r}: use an iterative method"
         )
     pts = [axis_point(xi)[:2] for xi in chain.screw_axes] + [chain.home[:2, 3]]
     d1, d2 = pts[1] - pts[0], pts[2] - pts[1]

@@ -20,6 +20,7 @@ from urdfkin.lie import se3
 from urdfkin.chain import UNBOUNDED_SAMPLE_RANGE
 from urdfkin.errors import InvalidInputError
 from urdfkin.ik.settings import Settings
+from urdfkin.wording import counted
 
 RESIDUAL_SIZE = {"pose": 6, "position": 3, "planar": 3}
 
@@ -184,7 +185,7 @@ def check_method_fits(chain, kind: str, method: str) -> None:
     """InvalidInputError if ``method`` cannot work for this chain and target kind (Newton needs square J)."""
     if method == "newton" and RESIDUAL_SIZE[kind] != chain.n:
         raise InvalidInputError(
-            f"method 'newton' needs a square Jacobian: {chain.name} has {chain.n} joints and a {kind} "
+            f"method 'newton' needs a square Jacobian: {chain.name} has {counted(chain.n, 'joint')} and a {kind} "
             f"target fixes {RESIDUAL_SIZE[kind]} coordinates; use 'pinv', 'dls' or 'lm'"
         )
 

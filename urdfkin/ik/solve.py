@@ -22,6 +22,7 @@ from urdfkin.ik.settings import (
     Settings,
 )
 from urdfkin.ik.targets import check_kind, check_q0, check_targets
+from urdfkin.wording import counted
 
 BACKENDS = ("auto", "numpy", "compiled")
 # At most this many history entries (targets × (max_iterations + 1)) are allocated per chunk.
@@ -204,8 +205,8 @@ def _assemble(chain, kind, method, out, single, unreachable, reach) -> IKResult:
             messages.append("converged outside the joint limits")
         else:
             messages.append(
-                f"no solution within tolerance after {int(out['attempts'][i])} attempts "
-                f"({int(out['iterations'][i])} iterations); best position error {out['position_error'][i]:.3g} m"
+                f"no solution within tolerance after {counted(int(out['attempts'][i]), 'attempt')} "
+                f"({counted(int(out['iterations'][i]), 'iteration')}); best position error {out['position_error'][i]:.3g} m"
                 + ("" if kind == "position" else f", rotation error {out['rotation_error'][i]:.3g} rad")
             )
     hist = out["history"]

@@ -29,6 +29,7 @@ from urdfkin.model.loading import RobotModel, open_robot
 from urdfkin.model.robots import example_robot_names, example_robot_unmapped
 from urdfkin.model.validation import DEFAULT_TOL, first_line, jsonable, validate, worst_error
 from urdfkin.model.yourdfpy_check import open_urdf
+from urdfkin.wording import counted
 
 DEFAULT_SWEEP_SAMPLES = 3
 
@@ -99,7 +100,7 @@ def sweep_robot(name: str, *, samples: int = DEFAULT_SWEEP_SAMPLES, seed: int = 
         else:
             result.failed_chains[tip] = report.max_error
     if result.fixed_leaves:
-        result.notes.append(f"{len(result.fixed_leaves)} leaves fixed to the base (no chain)")
+        result.notes.append(f"{counted(len(result.fixed_leaves), 'leaf')} fixed to the base (no chain)")
     result.seconds = time.perf_counter() - start
     return result
 
@@ -167,9 +168,9 @@ def markdown_table(results: list[RobotSweep], *, samples: int, seed: int, tol: f
         f"Jacobians) at {samples} random configurations per chain (seed {seed}; every other joint, free flyer "
         f"included, random too) and with an independent yourdfpy reading. Tolerance {tol:g}.",
         "",
-        f"**{s['robots_read']} robots read, {s['chains']} chains, {s['chains_passed']} agree within {tol:g}; "
+        f"**{counted(s['robots_read'], 'robot')} read, {counted(s['chains'], 'chain')}, {s['chains_passed']} agree within {tol:g}; "
         f"worst error against Pinocchio {_fmt(s['worst_error'])}, against yourdfpy {_fmt(s['worst_yourdfpy'])}.** "
-        f"{len(s['refused_robots'])} robot(s) and {s['chains_refused']} chain(s) refused (below).",
+        f"{counted(len(s['refused_robots']), 'robot')} and {counted(s['chains_refused'], 'chain')} refused (below).",
         "",
         "| robot | chains | agree | max dof | worst error (Pinocchio) | worst error (yourdfpy) | notes |",
         "| --- | ---: | ---: | ---: | ---: | ---: | --- |",
@@ -207,9 +208,9 @@ def main(argv=None) -> int:
     if args.json:
         print(json.dumps(jsonable({"summary": s, "robots": [asdict(r) for r in results]}), indent=2))
     else:
-        print(f"{s['robots_read']} robots, {s['chains']} chains, {s['chains_passed']} agree; worst error "
+        print(f"{counted(s['robots_read'], 'robot')}, {counted(s['chains'], 'chain')}, {s['chains_passed']} agree; worst error "
               f"{s['worst_error']:.2e} (Pinocchio), {s['worst_yourdfpy']:.2e} (yourdfpy); "
-              f"{len(s['refused_robots'])} robots and {s['chains_refused']} chains refused; {_seconds(s['seconds'])}")
+              f"{counted(len(s['refused_robots']), 'robot')} and {counted(s['chains_refused'], 'chain')} refused; {_seconds(s['seconds'])}")
     return 0 if s["chains"] == s["chains_passed"] else 1
 
 

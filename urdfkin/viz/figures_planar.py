@@ -26,6 +26,7 @@ from urdfkin.viz.plot2d import (
     new_figure,
     reach,
 )
+from urdfkin.wording import counted
 
 ACTUATED_DEG = 30.0
 """Fig. 2.1: each joint in turn turned by this much from rest."""
@@ -278,7 +279,7 @@ def figure_9_2(chain=None, target=FIG_9_2_TARGET, step: float = FIG_9_2_STEP) ->
     ax.plot(tool[:, 0], tool[:, 1], "-", color="tab:red", lw=1, label="tool path")
     ax.plot(*target[:2], "x", color="black", ms=10, label="target")
     ax.legend(loc="lower right", fontsize=8)
-    finish(ax, f"transpose Jacobian, α = {step:g}: {result.iterations} iterations",
+    finish(ax, f"transpose Jacobian, α = {step:g}: {counted(result.iterations, 'iteration')}",
            _all_points(*arms, tool))
     err = fig.add_subplot(1, 2, 2)
     history = np.asarray(result.history, float)

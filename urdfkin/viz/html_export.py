@@ -57,7 +57,7 @@ function urdfkin_run(s) {
 """
 
 
-class TrajectoryFileError(UrdfkinError):
+class TrajectoryFileError(UrdfkinError, ValueError):
     """A trajectory file that cannot be read: wrong suffix, too big, not a numeric table."""
 
 

@@ -50,7 +50,7 @@ _SCHEME = re.compile(r"^([A-Za-z][A-Za-z0-9+.\-]*)://")
 # ----------------------------------------------------------------------------------------- errors
 
 
-class MeshError(UrdfkinError):
+class MeshError(UrdfkinError, ValueError):
     """A mesh (or texture) reference that cannot be used; ``filename`` as written, ``problem``."""
 
     def __init__(self, filename: str, problem: str):
@@ -382,7 +382,9 @@ def obj_triangles(data: bytes, filename: str, budget: Budget | None = None) -> n
                     budget.check_count("max_triangles", triangles, f"mesh {filename!r}")
                 flat.extend(face)
                 lengths.append(len(face))
-    except ValueError:
+    except MeshError:  # a ValueError too: raised above with its own message
+        raise
+    except ValueError:  # float() / int() of a token
         raise MeshFormatError(filename, "OBJ with a 'v' or 'f' line that is not numbers") from None
     V = np.frombuffer(verts, dtype=np.float64).reshape(-1, 3)
     count = len(V)
