@@ -26,18 +26,22 @@ def test_pose_target_from_16_numbers():
     assert "success (lm)" in format_text(payload)
 
 
-def test_planar_arms_default_to_the_closed_form_with_all_solutions_in_degrees():
+def test_planar_arms_default_to_the_closed_form_with_all_solutions_typed_in_degrees():
+    """--deg is how angles are typed and shown; the payload (the JSON) stays in rad, and says so."""
     code, payload = cli_solve(urdfkin.load("planar_3r"), planar=[5, 5, 0], all_solutions=True, degrees=True)
-    assert code == 0 and payload["method"] == "closed_form" and payload["angle_unit"] == "deg"
-    np.testing.assert_allclose(payload["solutions"], [[-63.56884, 74.00758, -100.43874],
-                                                      [10.43874, -74.00758, -26.43116]], atol=1e-5)
+    assert code == 0 and payload["method"] == "closed_form"
+    assert payload["units"]["angle"] == "rad" and payload["units"]["q"] == ["rad"] * 3
+    np.testing.assert_allclose(np.degrees(payload["solutions"]), [[-63.56884, 74.00758, -100.43874],
+                                                                  [10.43874, -74.00758, -26.43116]], atol=1e-5)
     assert payload["q"] in payload["solutions"]
+    text = format_text(payload, degrees=True)
+    assert "solution 1: -63.5688405 deg, 74.0075787 deg, -100.438738 deg" in text
     code, payload = cli_solve(urdfkin.load("planar_3r"), planar=[5, 5, 90], degrees=True, q0=[0, 0, 0])
     assert code == 0 and payload["method"] == "closed_form" and payload["solutions"] is None
     code, payload = cli_solve(urdfkin.load("planar_3r"), planar=[5, 5, 90], degrees=True, q0=[10, 20, 30],
                               method="lm")
     assert code == 0 and payload["method"] == "lm"
-    assert payload["rotation_error"] < 1e-6 * 180 / math.pi
+    assert payload["rotation_error"] < 1e-6
 
 
 def test_no_solution_exits_1_with_the_reason():

@@ -13,7 +13,7 @@ over :data:`REPEATS` repeats. Row keys:
 - ratio = pinocchio_median_s / median_s: the speed-up over the Pinocchio loop (above 1: urdfkin faster);
 - peak_memory_mb: the tracemalloc peak above the starting level during one separate, untimed run of
   the measured call (numpy arrays, results included; numba's few-kB block buffers are not traced);
-- goal (the issue's target for the row), max_diff (largest |urdfkin − Pinocchio| entry seen), note.
+- max_diff (largest |urdfkin − Pinocchio| entry seen), note.
 
 The Pinocchio side: ``framesForwardKinematics`` + ``oMf[tip].homogeneous`` copied into an output
 array; ``computeFrameJacobian(..., WORLD | LOCAL)`` likewise. Its model is the URDF's reduced to the
@@ -36,25 +36,24 @@ from urdfkin.wording import counted
 
 REPEATS = 5
 BATCH_N = 100_000
-SINGLE_CALLS = 2000  # calls per single-call repeat
-CHUNKED_N = 10_000_000
+"""Configurations per batch (``urdfkin bench --size``)."""
+SINGLE_CALLS = 2000  # calls per single-call repeat (at most the batch size)
+CHUNKED_PER_BATCH = 100
+"""The chunked FK row runs this many batches' worth of configurations (10,000,000 by default)."""
+IK_TARGETS, IK_SINGLE = 1000, 200
+"""IK rows: targets of the batched solve and of the single-target latency (at most the batch size)."""
 CHECK_TOL = 1e-9  # the reduced Pinocchio model must reproduce the chain's FK to this (m)
 JACOBIAN_FRAMES = {"space": "WORLD", "body": "LOCAL"}
-GOALS = {
-    ("fk", "batched"): "ratio >= 10 (aim 20)",
-    ("fk", "single"): "ratio >= 0.33 (time <= 3x Pinocchio)",
-    ("jacobian space", "batched"): "ratio >= 5",
-    ("fk", "chunked"): "bounded memory",
-    ("ik", "batched"): ">= 20000 targets/s",
-    ("ik", "single"): "median <= 0.5 ms",
-}
 
 
-def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str | None = None) -> dict:
+def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str | None = None,
+              size: int = BATCH_N) -> dict:
     """Measure ``what`` ("all", "fk", "jacobian", "ik") on ``robot``; returns {"machine": ..., "rows": [...]}.
 
     tip: the chain's tip; when None and the robot has several leaves, the first leaf is used
     (machine["chain"] says which). progress: optional callable taking a one-line message.
+    size: configurations per batched call (the chunked row runs CHUNKED_PER_BATCH · size, the single
+    calls and IK targets are capped by it).
     """
     from urdfkin import chain as chain_module
     from urdfkin.errors import AmbiguousTipError, InvalidInputError
@@ -62,6 +61,9 @@ def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str |
 
     if what not in ("all", "fk", "jacobian", "ik"):
         raise InvalidInputError(f"bench: what must be all, fk, jacobian or ik, got {what!r}")
+    if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size < 1:
+        raise InvalidInputError(f"bench: size must be a positive integer, got {size!r}")
+    size = int(size)
     say = progress or (lambda message: None)
     try:
         loaded = load_robot(robot, tip)
@@ -88,15 +90,17 @@ def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str |
     rows = []
     if what in ("all", "fk"):
         say("fk single / batched / chunked")
-        rows += _fk_rows(chain, pin_side)
+        rows += _fk_rows(chain, pin_side, size)
     if what in ("all", "jacobian"):
         for frame in JACOBIAN_FRAMES:
             say(f"jacobian {frame} single / batched")
-            rows += _jacobian_rows(chain, pin_side, frame)
+            rows += _jacobian_rows(chain, pin_side, frame, size)
     if what in ("all", "ik"):
         say("ik (urdfkin.ik.bench.bench_ik)")
-        rows += _ik_rows(chain, pin_side)
-    return {"machine": machine, "rows": rows}
+        rows += _ik_rows(chain, pin_side, size)
+    units = {"median_s": "s", "pinocchio_median_s": "s", "throughput_per_s": "configurations (IK: targets) per s",
+             "peak_memory_mb": "MB (10^6 bytes)", "max_diff": "m (FK), m or unitless (Jacobian entries)"}
+    return {"machine": machine, "rows": rows, "units": units}
 
 
 def machine_info() -> dict:
@@ -270,14 +274,13 @@ def _row(what, mode, N, median_s, pin_median_s, peak_mb, max_diff=None, note="")
         "pinocchio_throughput_per_s": _sig(per / pin_median_s, 3) if pin_median_s else None,
         "ratio": _sig(pin_median_s / median_s, 3) if (median_s and pin_median_s) else None,
         "peak_memory_mb": _sig(peak_mb, 3),
-        "goal": GOALS.get((what, mode), ""),
         "max_diff": _sig(max_diff, 2),
         "note": note,
     }
 
 
-def _fk_rows(chain, side) -> list[dict]:
-    Q = chain.sample(BATCH_N, 0)
+def _fk_rows(chain, side, size: int = BATCH_N) -> list[dict]:
+    Q = chain.sample(size, 0)
     Qp = side.q(Q)
     qs, qps = list(Q[:SINGLE_CALLS]), list(Qp[:SINGLE_CALLS])
     fk = chain.fk
@@ -300,7 +303,8 @@ def _fk_rows(chain, side) -> list[dict]:
     rows.append(_row("fk", "batched out=", len(Q), t_ours, t_pin, _peak_mb(lambda: fk(Q, out=buf)),
                      note="out= a preallocated array"))
 
-    big = chain.sample(CHUNKED_N, 1)  # the caller's input (560 MB for 7 joints): not counted in the peak
+    chunked_n = CHUNKED_PER_BATCH * size
+    big = chain.sample(chunked_n, 1)  # the caller's input (560 MB for 7 joints by default): not counted in the peak
 
     def consume():
         for _ in chain.fk_chunks(big):
@@ -308,16 +312,16 @@ def _fk_rows(chain, side) -> list[dict]:
 
     t_chunks, _ = _interleaved(consume, None, repeats=3)
     pin_rate = rows[-1]["pinocchio_throughput_per_s"]
-    rows.append(_row("fk", "chunked", CHUNKED_N, t_chunks, CHUNKED_N / pin_rate if pin_rate else None,
+    rows.append(_row("fk", "chunked", chunked_n, t_chunks, chunked_n / pin_rate if pin_rate else None,
                      _peak_mb(consume), note=f"fk_chunks, {CHUNK_SIZE} per chunk, poses dropped chunk by "
                      "chunk; Pinocchio figure extrapolated from the batched loop"))
-    return rows  # frees the 10M input
+    return rows  # frees the chunked input
 
 
-def _jacobian_rows(chain, side, frame: str) -> list[dict]:
+def _jacobian_rows(chain, side, frame: str, size: int = BATCH_N) -> list[dict]:
     from urdfkin.lie.screws import pin_jacobian_to_ours
 
-    Q = chain.sample(BATCH_N, 2)
+    Q = chain.sample(size, 2)
     Qp = side.q(Q)
     qs, qps = list(Q[:SINGLE_CALLS]), list(Qp[:SINGLE_CALLS])
     jac = chain.jacobian
@@ -344,7 +348,7 @@ def _jacobian_rows(chain, side, frame: str) -> list[dict]:
     return rows
 
 
-def _ik_rows(chain, side) -> list[dict]:
+def _ik_rows(chain, side, size: int = BATCH_N) -> list[dict]:
     """Rows from urdfkin.ik.bench.bench_ik (its own timings), or 'not available' rows."""
     from urdfkin.errors import UrdfkinError
 
@@ -355,7 +359,8 @@ def _ik_rows(chain, side) -> list[dict]:
         return [_row("ik", mode, None, None, None, None, note=f"not available ({err})") for mode in ("single", "batched")]
     kwargs = {"pin_model": side.model, "pin_frame": side.frame_id} if side.reduced else {}
     try:
-        b = bench_ik(chain, **kwargs)
+        n_single = min(IK_SINGLE, size)
+        b = bench_ik(chain, n_targets=min(IK_TARGETS, size), n_single=n_single, n_clik=n_single, **kwargs)
     except (ValueError, UrdfkinError) as err:
         return [_row("ik", mode, None, None, None, None, note=f"not available ({err})") for mode in ("single", "batched")]
     try:
@@ -422,7 +427,7 @@ def compile_times() -> dict:
 def markdown_table(result: dict) -> str:
     """The rows of :func:`run_bench` as a Markdown table (for the README), machine and date underneath."""
     cols = ["what", "mode", "N", "median_s", "throughput_per_s", "pinocchio_throughput_per_s", "ratio",
-            "peak_memory_mb", "goal"]
+            "peak_memory_mb"]
     lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     for row in result["rows"]:
         note = f" ({row['note']})" if row.get("note") else ""

@@ -121,6 +121,7 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
         "base": chain.base,
         "tip": chain.tip,
         "n": chain.n,
+        "units": {"length": "m", "angle": "rad", "q": ["m" if k == "P" else "rad" for k in chain.joint_types]},
         "locked": dict(chain.locked),
         "joints": [
             {"name": name, "urdf_type": specs[name].type, "type": kind, "lower": lo, "upper": hi,

@@ -22,7 +22,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser = Parser(prog="urdfkin", description="Screw axes, POE kinematics, Jacobians and IK of robot arms in URDF.")
     parser.add_argument("--debug", action="store_true", help="show tracebacks")
     parser.add_argument("--version", action="version", version=f"urdfkin {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser, metavar="COMMAND",
+                                title="commands", help="`urdfkin COMMAND --help` describes each")
     for module in COMMAND_MODULES:
         module.register(sub)
     return parser
@@ -46,6 +47,9 @@ def main(argv=None) -> int:
     debug = "--debug" in argv
     if debug:  # accepted anywhere on the line, not only before the command
         argv = ["--debug"] + [a for a in argv if a != "--debug"]
+    if not [a for a in argv if a != "--debug"]:  # bare `urdfkin`: the usage and the list of commands
+        print(build_parser().format_help().rstrip(), file=sys.stderr)
+        return EXIT_BAD_INPUT
     try:
         args = _parse(argv)
         return args.handler(args)

@@ -15,7 +15,8 @@ from urdfkin.wording import counted
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE, what a shell tool killed by `| head` returns
 
-JSON_HELP = "print one JSON document instead of text"
+JSON_HELP = "print one JSON document instead of text, in SI units (m, rad: its \"units\" key says so)"
+DEG_HELP = "revolute joint values are typed and printed in degrees (prismatic ones in m; JSON stays in rad)"
 
 MAX_SAMPLES = 10_000_000  # ~2 GB of Jacobians for a 7-joint arm: beyond it, use the Python API in chunks
 
@@ -74,8 +75,8 @@ def add_robot(p, optional=False):
 
 def add_q(p):
     """Joint values as positional arguments, with --deg."""
-    p.add_argument("q", nargs="*", help="joint values, one per joint variable (radians/meters)")
-    p.add_argument("--deg", action="store_true", help="revolute joint values are in degrees")
+    p.add_argument("q", nargs="*", help="joint values, one per joint variable: rad for revolute, m for prismatic joints")
+    p.add_argument("--deg", action="store_true", help=DEG_HELP)
 
 
 def numbers(values, what: str) -> np.ndarray:
@@ -124,8 +125,8 @@ def joint_values(chain, values, deg: bool, what: str = "q") -> np.ndarray:
 def note_outside_limits(chain, q) -> None:
     """FK and Jacobians are defined outside the limits too; say so on stderr, do not refuse."""
     outside = [
-        f"{name} = {value:g} not in [{lo:g}, {hi:g}]"
-        for name, value, lo, hi in zip(chain.joint_names, q, chain.lower, chain.upper)
+        f"{name} = {value:g} not in [{lo:g}, {hi:g}] {'m' if kind == 'P' else 'rad'}"
+        for name, kind, value, lo, hi in zip(chain.joint_names, chain.joint_types, q, chain.lower, chain.upper)
         if value < lo or value > hi
     ]
     if outside:

@@ -3,14 +3,19 @@
 from __future__ import annotations
 
 from urdfkin.cli import format as fmt
-from urdfkin.cli.args import EXIT_OK, JSON_HELP, print_json, progress
+from urdfkin.bench import BATCH_N, CHUNKED_PER_BATCH, IK_TARGETS
+from urdfkin.cli.args import EXIT_OK, JSON_HELP, MAX_SAMPLES, int_between, print_json, progress
 
 
 def register(sub) -> None:
     p = sub.add_parser("bench", help="benchmarks against Pinocchio, measured side by side")
-    p.add_argument("what", nargs="?", default="all", choices=["all", "fk", "jacobian", "ik"])
+    p.add_argument("what", nargs="?", default="all", choices=["all", "fk", "jacobian", "ik"],
+                   help="what to measure: all (default), fk, jacobian or ik")
     p.add_argument("--robot", default="panda", help="robot to measure (default: panda)")
     p.add_argument("--tip", help="tip frame (default: the robot's first leaf)")
+    p.add_argument("--size", type=int_between(1, MAX_SAMPLES), default=BATCH_N, metavar="N",
+                   help=f"configurations per batch (default {BATCH_N:,}); the chunked FK row runs "
+                        f"{CHUNKED_PER_BATCH}·N, the IK rows at most {IK_TARGETS:,} targets")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.set_defaults(handler=cmd_bench)
 
@@ -18,6 +23,6 @@ def register(sub) -> None:
 def cmd_bench(args) -> int:
     from urdfkin.bench import run_bench
 
-    result = run_bench(args.what, robot=args.robot, tip=args.tip, progress=progress)
+    result = run_bench(args.what, robot=args.robot, tip=args.tip, progress=progress, size=args.size)
     print_json(result) if args.json else print(fmt.bench_text(result))
     return EXIT_OK

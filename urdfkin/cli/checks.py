@@ -36,6 +36,8 @@ def cmd_validate(args) -> int:
 
     report = validate(args.robot, tip=args.tip, base=args.base, samples=args.samples, seed=args.seed, tol=args.tol)
     data = report.to_dict()
+    data["units"] = fmt.units(fk_position_max_error="m", fk_rotation_max_error="rotation-matrix entries (unitless)",
+                              jacobian_max_errors="Jacobian entries: m (v rows of revolute columns) or unitless")
     print_json(data) if args.json else print(fmt.validate_text(data))
     return EXIT_OK if data["passed"] else EXIT_FAILED
 

@@ -8,6 +8,31 @@ from urdfkin.lie import screws
 from urdfkin.wording import counted
 
 
+SI_UNITS = {"length": "m", "angle": "rad"}
+"""Every JSON document is in SI units whatever --deg says (--deg changes what is typed and the text)."""
+PLANAR_ROWS_TEXT = ("vx", "vy", "ωz")  # the rows of the tutorial's J(q), Eq. 7.1
+
+
+def joint_unit(kind: str, degrees: bool = False) -> str:
+    """Unit of a joint value: "m" for a prismatic joint ("P"), else "rad" (or "deg" with ``degrees``)."""
+    return "m" if kind == "P" else ("deg" if degrees else "rad")
+
+
+def units(chain=None, **extra) -> dict:
+    """The "units" entry of a JSON document: lengths m, angles rad, ``q``: the unit of each joint
+    variable of ``chain`` ("rad" revolute, "m" prismatic), plus ``extra`` entries."""
+    out = dict(SI_UNITS)
+    if chain is not None:
+        out["q"] = [joint_unit(k) for k in chain.joint_types]
+    out.update(extra)
+    return out
+
+
+def number(x: float, decimals: int = 6) -> str:
+    """Fixed-point text of x, rounded first so that round-off never prints as "-0.000000"."""
+    return f"{round(float(x), decimals) + 0.0:.{decimals}f}"
+
+
 def _finite_or_none(values) -> list:
     """JSON has no inf: unbounded limits are written as null."""
     return [float(v) if np.isfinite(v) else None for v in np.asarray(values, dtype=float)]
@@ -29,6 +54,7 @@ def chain_info(chain) -> dict:
         "home": chain.home.tolist(),
         "lower": _finite_or_none(chain.lower),
         "upper": _finite_or_none(chain.upper),
+        "units": units(chain),
     }
 
 
@@ -44,10 +70,10 @@ def _matrix(M) -> str:
 
 def info_text(chain) -> str:
     lines = [f"robot: {chain.name}", f"chain: {chain.base} -> {chain.tip}, {counted(chain.n, 'joint')}, {chain.joint_types or '(none)'}", ""]
-    lines.append(f"{'joint':<24} {'type':<4} {'lower':>9} {'upper':>9}")
+    lines.append(f"{'joint':<24} {'type':<4} {'lower':>9} {'upper':>9}  unit")
     for name, kind, lo, hi in zip(chain.joint_names, chain.joint_types, chain.lower, chain.upper):
-        lines.append(f"{name:<24} {kind:<4} {_fmt(lo)} {_fmt(hi)}")
-    lines += ["", "screw axes in the base frame with every joint value zero (θ = 0), ξ = (ω, v):"]
+        lines.append(f"{name:<24} {kind:<4} {_fmt(lo)} {_fmt(hi)}  {joint_unit(kind)}")
+    lines += ["", "screw axes in the base frame with every joint value zero (θ = 0), ξ = (ω, v); v, axis point in m:"]
     lines.append(f"{'factor':<24} {'ωx':>7} {'ωy':>7} {'ωz':>7} {'vx':>9} {'vy':>9} {'vz':>9}   axis point               pitch")
     points, pitches = screws.axis_point(chain.screw_axes), screws.pitch(chain.screw_axes)
     for name, s, p, h in zip(chain.factor_names, chain.screw_axes, points, pitches):
@@ -57,7 +83,7 @@ def info_text(chain) -> str:
             f"{name:<24} " + " ".join(_fmt(c, 7) for c in s[:3]) + " " + " ".join(_fmt(c) for c in s[3:])
             + f"   {point:<24} {pitch}"
         )
-    lines += ["", f"home pose T_{chain.base}_{chain.tip} with every joint value zero (θ = 0):", _matrix(chain.home)]
+    lines += ["", f"home pose T_{chain.base}_{chain.tip} with every joint value zero (θ = 0), translation in m:", _matrix(chain.home)]
     if np.any(chain.coupling.offset != 0):  # mimic offsets: q = 0 is not θ = 0
         lines += ["", "pose at q = 0 (mimic offsets applied):", _matrix(chain.fk(np.zeros(chain.n)))]
     return "\n".join(lines)
@@ -73,15 +99,21 @@ def planar_pose(chain, q):
 
 
 def fk_text(T, planar, deg: bool) -> str:
-    text = "tip pose:\n" + _matrix(T)
+    """The tip pose (translation in m) and, for planar chains, (x, y, θ) with θ's unit (rad, or deg with deg)."""
+    text = "tip pose (translation in m):\n" + _matrix(T)
     if planar is not None:
-        theta = np.degrees(planar[2]) if deg else planar[2]
-        text += f"\nplanar (x, y, θ): ({planar[0]:.6f}, {planar[1]:.6f}, {theta:.6f}{'°' if deg else ''})"
+        theta = f"{number(np.degrees(planar[2]))} deg" if deg else f"{number(planar[2])} rad"
+        text += f"\nplanar (x, y, θ): ({number(planar[0])} m, {number(planar[1])} m, θ = {theta})"
     return text
 
 
 def jacobian_text(chain, J, frame: str) -> str:
-    head = f"{frame} Jacobian, rows (ωx ωy ωz vx vy vz), columns {', '.join(chain.joint_names)}:"
+    """A (6, n) Jacobian, rows (ω; v), or with frame "planar" the tutorial's (3, n) J(q), rows (vx, vy, ωz)."""
+    columns = ", ".join(f"{name} [{joint_unit(kind)}]" for name, kind in zip(chain.joint_names, chain.joint_types))
+    if frame == "planar":
+        head = f"planar J(q) (Eq. 7.1), rows (vx vy ωz) = ∂(x, y, θ)/∂q, columns {columns}:"
+    else:
+        head = f"{frame} Jacobian, rows (ωx ωy ωz vx vy vz), columns {columns}:"
     return head + "\n" + _matrix(J)
 
 
@@ -114,14 +146,14 @@ def _rate(x) -> str:
 
 def bench_text(result: dict) -> str:
     """An aligned table of :func:`urdfkin.bench.run_bench` rows, with the machine underneath."""
-    head = ("what", "mode", "N", "median", "per s", "Pinocchio per s", "ratio", "peak MB", "goal")
+    head = ("what", "mode", "N", "median", "per s", "Pinocchio per s", "ratio", "peak MB")
     rows = [head]
     for r in result.get("rows", []):
         rows.append((
             str(r.get("what", "")), str(r.get("mode", "")), str(r.get("N", "")), _seconds(r.get("median_s")),
             _rate(r.get("throughput_per_s")), _rate(r.get("pinocchio_throughput_per_s")),
             "-" if r.get("ratio") is None else f"{r['ratio']:.3g}×",
-            "-" if r.get("peak_memory_mb") is None else f"{r['peak_memory_mb']:.3g}", str(r.get("goal") or ""),
+            "-" if r.get("peak_memory_mb") is None else f"{r['peak_memory_mb']:.3g}",
         ))
     widths = [max(len(row[i]) for row in rows) for i in range(len(head))]
     lines = ["  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip() for row in rows]

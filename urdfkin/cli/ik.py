@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from urdfkin.cli import format as fmt
 from urdfkin.cli.args import (
+    DEG_HELP,
     JSON_HELP,
     UsageError,
     add_robot,
@@ -21,6 +23,7 @@ from urdfkin.cli.args import (
 )
 from urdfkin.errors import InvalidInputError
 from urdfkin.ik.closed_form import planar_arm
+from urdfkin.ik.settings import METHODS
 from urdfkin.ik.solve import solve
 from urdfkin.wording import counted
 
@@ -29,14 +32,16 @@ def register(sub) -> None:
     p = sub.add_parser("ik", help="inverse kinematics")
     add_robot(p)
     target = p.add_mutually_exclusive_group(required=True)
-    target.add_argument("--pose", nargs=16, metavar="T", help="4×4 target pose, row-major")
-    target.add_argument("--position", nargs=3, metavar=("X", "Y", "Z"))
-    target.add_argument("--planar", nargs=3, metavar=("X", "Y", "THETA"))
-    p.add_argument("--q0", nargs="+", help="initial guess")
-    p.add_argument("--method", default=None, help="solver name (default: closed form where one exists, else lm)")
-    p.add_argument("--all", action="store_true", help="all solutions (closed forms)")
+    target.add_argument("--pose", nargs=16, metavar="T", help="target T_base_tip, 16 numbers of the 4×4 matrix row by row (m)")
+    target.add_argument("--position", nargs=3, metavar=("X", "Y", "Z"), help="target tip position in the base frame (m)")
+    target.add_argument("--planar", nargs=3, metavar=("X", "Y", "THETA"),
+                        help="planar arms: tool x, y (m) and angle θ (rad; degrees with --deg)")
+    p.add_argument("--q0", nargs="+", help="initial guess, one value per joint variable (rad or m; degrees with --deg)")
+    p.add_argument("--method", default=None, choices=METHODS, metavar="METHOD",
+                   help=f"solver: {', '.join(METHODS)} (default: closed_form where one exists, else lm)")
+    p.add_argument("--all", action="store_true", help="list every solution (closed forms)")
     p.add_argument("--seed", type=seed, default=0, help="seed of the random restarts (default 0)")
-    p.add_argument("--deg", action="store_true", help="angles (q0, planar THETA, printed q) in degrees")
+    p.add_argument("--deg", action="store_true", help=DEG_HELP)
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.set_defaults(handler=cmd_ik)
 
@@ -71,12 +76,13 @@ def cli_solve(chain, *, pose=None, position=None, planar=None, q0=None, method: 
     """Solve one target given as CLI numbers; returns (exit code, JSON-ready payload).
 
     Exactly one of ``pose`` (16 numbers, row-major T_base_tip), ``position`` (x y z, meters) or ``planar``
-    (x y θ). With ``degrees`` the planar θ, q0 and every output angle (q, solutions, rotation_error)
-    are in degrees (prismatic joints stay in meters). ``method`` None means "closed_form" where one
+    (x y θ). With ``degrees`` the planar θ and the revolute entries of q0 are in degrees. The payload
+    is in SI units whatever ``degrees`` says (q and solutions in rad / m per joint, errors in m and rad;
+    :func:`format_text` shows degrees). ``method`` None means "closed_form" where one
     exists (planar 2R / 3R arms), else "lm". ``seed`` seeds the restarts; ``backend`` as in solve
     (default numpy: see CLI_BACKEND). Payload keys: success, q, solutions
     (every solution with ``all_solutions``, else None), position_error, rotation_error, iterations,
-    method, plus kind, message, joint_names, angle_unit.
+    method, plus kind, message, joint_names, joint_types, units.
     """
     given = [(k, v) for k, v in (("pose", pose), ("position", position), ("planar", planar)) if v is not None]
     if len(given) != 1:
@@ -88,9 +94,6 @@ def cli_solve(chain, *, pose=None, position=None, planar=None, q0=None, method: 
         target = _numbers(values, 3, f"--{kind}")
         if kind == "planar" and degrees:
             target[2] = np.radians(target[2])
-    def to_unit(q):  # radians → the user's unit
-        return chain.to_degrees(q) if degrees else np.asarray(q)
-
     q0_rad = None if q0 is None else _numbers(q0, chain.n, "--q0")
     if q0_rad is not None and degrees:
         q0_rad = chain.from_degrees(q0_rad)
@@ -99,31 +102,41 @@ def cli_solve(chain, *, pose=None, position=None, planar=None, q0=None, method: 
     extra = {} if method == "closed_form" else {"seed": seed, "backend": backend}
     r = solve(chain, target, kind=kind, method=method, q0=q0_rad, **extra)
     payload = r.to_dict()
-    payload["q"] = [float(v) for v in to_unit(r.q)]
+    payload["q"] = [float(v) for v in r.q]
     if all_solutions:
         sols = r.solutions if r.solutions is not None else (np.asarray(r.q)[None] if r.success else np.zeros((0, chain.n)))
-        payload["solutions"] = [[float(v) for v in to_unit(s)] for s in sols]
+        payload["solutions"] = [[float(v) for v in s] for s in sols]
     else:
         payload["solutions"] = None
-    if degrees and payload["rotation_error"] is not None:
-        payload["rotation_error"] = float(np.degrees(payload["rotation_error"]))
     payload["joint_names"] = list(chain.joint_names)
-    payload["angle_unit"] = "deg" if degrees else "rad"
+    payload["joint_types"] = chain.joint_types
+    payload["units"] = fmt.units(chain, position_error="m", rotation_error="rad")
     return (0 if r.success else 1), payload
 
 
-def format_text(payload: dict) -> str:
-    """The payload of :func:`cli_solve` as a few human-readable lines."""
-    unit = payload.get("angle_unit", "rad")
+def _joint_text(v: float, kind: str, degrees: bool) -> str:
+    """One joint value with its unit; 9 decimals at most, so round-off never shows (no -0, no 1e-17)."""
+    value = float(np.degrees(v)) if degrees and kind != "P" else float(v)
+    return f"{round(value, 9) + 0.0:.9g} {fmt.joint_unit(kind, degrees)}"
+
+
+def format_text(payload: dict, degrees: bool = False) -> str:
+    """The payload of :func:`cli_solve` as a few human-readable lines (revolute values in degrees with
+    ``degrees``; prismatic ones in m)."""
     lines = [f"{'success' if payload['success'] else 'no solution'} ({payload['method']}): {payload['message']}"]
     names = payload.get("joint_names") or [f"q{i + 1}" for i in range(len(payload["q"]))]
-    lines.append("q = " + ", ".join(f"{n}={v:.9g}" for n, v in zip(names, payload["q"])) + f" [{unit}]")
+    kinds = payload.get("joint_types") or "R" * len(payload["q"])
+    lines.append("q = " + ", ".join(f"{n}={_joint_text(v, k, degrees)}" for n, v, k in zip(names, payload["q"], kinds)))
     for i, s in enumerate(payload.get("solutions") or []):
-        lines.append(f"solution {i + 1}: " + ", ".join(f"{v:.9g}" for v in s))
+        lines.append(f"solution {i + 1}: " + ", ".join(_joint_text(v, k, degrees) for v, k in zip(s, kinds)))
     pe, re = payload["position_error"], payload["rotation_error"]
+    if re is not None and degrees:
+        re_text = f"{np.degrees(re):.3g} deg"
+    else:
+        re_text = None if re is None else f"{re:.3g} rad"
     lines.append(
         ("position error n/a" if pe is None else f"position error {pe:.3g} m")
-        + ("" if re is None else f", rotation error {re:.3g} {unit}")
+        + ("" if re is None else f", rotation error {re_text}")
         + f", {counted(payload['iterations'], 'iteration')}"
     )
     return "\n".join(lines)
@@ -140,5 +153,5 @@ def cmd_ik(args) -> int:
         q0 = joint_values(chain, args.q0, False, what="--q0")  # cli_solve converts degrees itself
     code, payload = cli_solve(chain, pose=pose, position=position, planar=planar, q0=q0, method=args.method,
                               all_solutions=args.all, degrees=args.deg, seed=args.seed)
-    print_json(payload) if args.json else print(format_text(payload))
+    print_json(payload) if args.json else print(format_text(payload, degrees=args.deg))
     return code

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from urdfkin.chain import JACOBIAN_FRAMES
 from urdfkin.cli import format as fmt
 from urdfkin.cli.args import (
     EXIT_OK,
@@ -28,10 +29,13 @@ def register(sub) -> None:
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.set_defaults(handler=cmd_fk)
 
-    p = sub.add_parser("jacobian", help="manipulator Jacobian at q, rows (ω; v)")
+    p = sub.add_parser("jacobian", help="manipulator Jacobian at q, rows (ω; v); --planar: the 3×n J(q) of §7")
     add_robot(p)
     add_q(p)
-    p.add_argument("--frame", default="space", help="space (Pinocchio WORLD), body (LOCAL) or world_aligned (LOCAL_WORLD_ALIGNED)")
+    p.add_argument("--frame", default=None, choices=JACOBIAN_FRAMES,
+                   help="space (Pinocchio WORLD, the default), body (LOCAL) or world_aligned (LOCAL_WORLD_ALIGNED)")
+    p.add_argument("--planar", action="store_true",
+                   help="planar arms: the tutorial's 3×n J(q) of Eq. 7.1, rows (vx, vy, ωz) = ∂(x, y, θ)/∂q")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.set_defaults(handler=cmd_jacobian)
 
@@ -58,18 +62,29 @@ def cmd_fk(args) -> int:
     planar = fmt.planar_pose(chain, q)
     if planar is not None:
         out["planar"] = planar.tolist()
+    out["units"] = fmt.units(chain, planar="(x m, y m, θ rad)")
     print_json(out) if args.json else print(fmt.fk_text(T, planar, args.deg))
     return EXIT_OK
 
 
 def cmd_jacobian(args) -> int:
-    from urdfkin.chain import JACOBIAN_FRAMES
+    from urdfkin.errors import InvalidInputError
+    from urdfkin.planar import PlanarView
 
-    if args.frame not in JACOBIAN_FRAMES:
-        raise UsageError(f"--frame must be one of {', '.join(JACOBIAN_FRAMES)}, got {args.frame!r}")
+    if args.planar and args.frame is not None:
+        raise UsageError("--planar and --frame exclude each other (J(q) of §7 is in base axes at the tool)")
+    frame = "planar" if args.planar else (args.frame or "space")
     chain = load_chain(args)
     q = joint_values(chain, args.q, args.deg)
-    J = chain.jacobian(q, args.frame)
-    out = {"frame": args.frame, "jacobian": J.tolist()}
-    print_json(out) if args.json else print(fmt.jacobian_text(chain, J, args.frame))
+    if frame == "planar":
+        try:
+            J = PlanarView(chain).jacobian(q)
+        except InvalidInputError as err:
+            raise UsageError(f"--planar: {err}") from None
+        out = {"frame": frame, "rows": ["vx", "vy", "omega_z"], "jacobian": J.tolist()}
+    else:
+        J = chain.jacobian(q, frame)
+        out = {"frame": frame, "rows": ["omega_x", "omega_y", "omega_z", "vx", "vy", "vz"], "jacobian": J.tolist()}
+    out["units"] = fmt.units(chain, jacobian="column j: tip twist per unit q̇_j (ω in rad/s, v in m/s)")
+    print_json(out) if args.json else print(fmt.jacobian_text(chain, J, frame))
     return EXIT_OK

@@ -7,6 +7,7 @@ import sys
 
 from urdfkin import defaults
 from urdfkin.cli.args import (
+    DEG_HELP,
     EXIT_OK,
     UsageError,
     add_robot,
@@ -30,16 +31,17 @@ def register(sub) -> None:
     p = sub.add_parser("export-html", help="write a self-contained Meshcat page of the robot (no server, no browser)")
     add_robot(p)
     p.add_argument("out", help="the .html file to write")
-    p.add_argument("--q", nargs="+", default=None, help="configuration shown (default: rest)")
-    p.add_argument("--deg", action="store_true", help="revolute joint values are in degrees")
-    p.add_argument("--trajectory", help=".npy or .csv file, one configuration per row, animated in the page")
+    p.add_argument("--q", nargs="+", default=None,
+                   help="configuration shown, one value per joint variable: rad for revolute, m for prismatic (default: rest)")
+    p.add_argument("--deg", action="store_true", help=DEG_HELP)
+    p.add_argument("--trajectory", help=".npy or .csv file, one configuration per row (rad / m; degrees with --deg), animated in the page")
     p.add_argument("--package-dir", action="append", default=[], help="extra root for package:// and relative mesh paths (repeatable)")
     p.add_argument("--link-frames", action="store_true", help="also draw every link frame")
     p.set_defaults(handler=cmd_export_html)
 
     p = sub.add_parser("figures", help="write the tutorial's figures as PNG files, computed with urdfkin")
-    p.add_argument("out", help="output directory")
-    p.add_argument("--only", nargs="+", help="figure numbers, e.g. 5.1 7.2 (default: all)")
+    p.add_argument("out", help="output directory (created if missing)")
+    p.add_argument("--only", nargs="+", metavar="FIGURE", help="figure numbers, e.g. 5.1 7.2 (default: all)")
     p.set_defaults(handler=cmd_figures)
 
 
