@@ -8,6 +8,7 @@ inverse Jᵀ(JJᵀ + λ²I)⁻¹. The Cartesian error ξ_d − ξ(q) and its J, 
     "planar"   (x_d − x, y_d − y, wrap(θ_d − θ)) with the 3 × n planar Jacobian of Eq. 7.1
                (rows v_x, v_y, ω_z of the world-aligned Jacobian);
     "position" p_d − p with the linear rows of the world-aligned Jacobian;
+    "planar_position" (x_d − x, y_d − y) with the rows v_x, v_y (2 × n; §8.3);
     "pose"     (log(R_d Rᵀ), p_d − p): rotation vector and position error, both in base axes, with the
                world-aligned Jacobian, so the tool origin heads straight for p_d.
 Every function returns a :class:`Trajectory` of q and of the tool pose T_base_tip at each step. Joint
@@ -107,6 +108,8 @@ def cartesian_error(chain, kind: str, T_d, q):
         return np.array([d[0], d[1], wrap_angle(d[2])]), Jw[[3, 4, 2], :]
     if kind == "position":
         return T_d[:3, 3] - T[:3, 3], Jw[3:, :]
+    if kind == "planar_position":
+        return T_d[:2, 3] - T[:2, 3], Jw[3:5, :]
     w = so3.log(T_d[:3, :3] @ T[:3, :3].T)
     return np.concatenate([w, T_d[:3, 3] - T[:3, 3]]), Jw
 
@@ -146,7 +149,7 @@ def _interpolate(kind: str, a, b, s: float) -> np.ndarray:
     geodesic R_a exp(s log(R_aᵀ R_b)) (planar: θ linear along the wrapped difference)."""
     out = np.eye(4)
     out[:3, 3] = (1 - s) * a[:3, 3] + s * b[:3, 3]
-    if kind == "position":
+    if kind in ("position", "planar_position"):
         return out
     out[:3, :3] = a[:3, :3] @ so3.exp(s * so3.log(a[:3, :3].T @ b[:3, :3]))
     return out
@@ -166,7 +169,8 @@ def cartesian_path(chain, q_start, waypoints, *, kind: str = "pose", steps_per_s
     wps = check_targets(chain, waypoints, kind)[0]
     q = chain.check_q(q_start).astype(float).reshape(chain.n)
     T0 = chain.fk(q)
-    start = {"pose": T0, "position": embed("position", T0[:3, 3]), "planar": embed("planar", planar_pose(T0))}[kind]
+    start = {"pose": T0, "position": embed("position", T0[:3, 3]), "planar": embed("planar", planar_pose(T0)),
+             "planar_position": embed("planar_position", T0[:2, 3])}[kind]
     qs, setpoints = [q.copy()], [start]
     prev = start
     for wp in wps:

@@ -168,12 +168,12 @@ def _into_limits(chain, q, q0):
 def solve_chain(chain, kind: str, T_d, Q0, position_tolerance: float, rotation_tolerance: float) -> dict:
     """urdfkin.ik.solve(method="closed_form") for targets T_d (N, 4, 4) of ``kind``: every solution.
 
-    2R chains take "position" (z must lie in the arm's plane) or "planar" targets (the angle must be the
-    one the position forces); 3R chains take "planar" targets. q is the solution within the limits nearest
+    2R chains take "position" (z must lie in the arm's plane), "planar_position" (x, y) or "planar" targets
+    (the angle must be the one the position forces); 3R chains take "planar" targets. q is the solution within the limits nearest
     q0 (solutions keep the elbow order +, −).
     """
     arm = planar_arm(chain)
-    allowed = ("position", "planar") if arm.n == 2 else ("planar",)
+    allowed = ("position", "planar_position", "planar") if arm.n == 2 else ("planar",)
     if kind not in allowed:
         raise InvalidInputError(
             f"method 'closed_form': a planar {arm.n}R arm takes {' or '.join(allowed)} targets, not {kind!r}"
@@ -197,6 +197,9 @@ def solve_chain(chain, kind: str, T_d, Q0, position_tolerance: float, rotation_t
         Td = np.repeat(T_d, MAX_SOLUTIONS, axis=0)[rows_ok]
         if kind == "position":
             pe[rows_ok] = np.linalg.norm(Td[:, :3, 3] - T[:, :3, 3], axis=1)
+            re[rows_ok] = 0.0
+        elif kind == "planar_position":
+            pe[rows_ok] = np.linalg.norm(Td[:, :2, 3] - T[:, :2, 3], axis=1)
             re[rows_ok] = 0.0
         else:
             d = planar_pose(Td) - planar_pose(T)

@@ -8,6 +8,14 @@ Residuals (what "e" is, and J with e(q + δq) ≈ e − J δq):
     pose      e = log(T(q)⁻¹ T_d) ∈ R⁶ (ω, v), the SE(3) log in tip coordinates; J = body Jacobian.
     position  e = p_d − p(q) ∈ R³; J = the linear rows of the world-aligned Jacobian.
     planar    e = (x_d − x, y_d − y, wrap(θ_d − θ)); J = rows (v_x, v_y, ω_z) of the world-aligned Jacobian.
+    planar_position  e = (x_d − x, y_d − y) = p_d − p(q) ∈ R² (Eq. 8.4); J = rows (v_x, v_y): 2 × n (§8.3).
+
+With a user objective (method "regularised", ``objective=(value, gradient)``: the tutorial's E_user(q)
+of §9) the loop minimises E(q) = ½‖e‖² + E_user(q) by damped Gauss–Newton (Levenberg–Marquardt) steps
+δq = (JᵀJ + H + λ²I)⁻¹ (Jᵀe − ∇E_user(q)), H the Hessian of E_user by forward differences of the
+gradient (n extra gradient calls per accepted step), a step kept only when it lowers E (λ as for "lm").
+It runs until E stops falling (a step below STATIONARY_STEP, λ above damping_max, a stall) rather than
+until the task error meets the tolerances; success still needs the task error within them.
 """
 
 from __future__ import annotations
@@ -22,7 +30,12 @@ from urdfkin.errors import InvalidInputError
 from urdfkin.ik.settings import Settings
 from urdfkin.wording import counted
 
-RESIDUAL_SIZE = {"pose": 6, "position": 3, "planar": 3}
+RESIDUAL_SIZE = {"pose": 6, "position": 3, "planar": 3, "planar_position": 2}
+STATIONARY_STEP = 1e-12
+"""With a user objective: an accepted step with max |δq| below this (rad or m) ends the attempt."""
+HESSIAN_STEP = 1.5e-8
+"""Forward-difference step (relative, at least absolute, rad or m) for the user objective's Hessian:
+about √eps, which balances truncation and rounding error."""
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _MIX1 = np.uint64(0xBF58476D1CE4E5B9)
@@ -79,16 +92,64 @@ def evaluate(chain, kind: str, T_d: np.ndarray, q: np.ndarray):
     Jw = chain.jacobian_reference(q, "world_aligned")
     if kind == "position":
         return d, Jw[:, 3:, :], np.linalg.norm(d, axis=1), np.zeros(len(q))
+    if kind == "planar_position":
+        return d[:, :2], Jw[:, 3:5, :], np.linalg.norm(d[:, :2], axis=1), np.zeros(len(q))
     dth = wrap_angle(np.arctan2(T_d[:, 1, 0], T_d[:, 0, 0]) - np.arctan2(T[:, 1, 0], T[:, 0, 0]))
     e = np.concatenate([d[:, :2], dth[:, None]], axis=1)
     return e, Jw[:, [3, 4, 2], :], np.linalg.norm(d[:, :2], axis=1), np.abs(dth)
 
 
-def step(s: Settings, J, e, q, q_ref, lam, free) -> np.ndarray:
-    """δq (N, n) of method ``s.method`` from J (N, k, n) and e (N, k); joints not ``free`` get no column."""
+def _user_gradient(gradient, q: np.ndarray) -> np.ndarray:
+    """gradient(q) (n,) checked: a finite array of shape (n,), else InvalidInputError."""
+    n = q.shape[0]
+    try:
+        g = np.asarray(gradient(q.copy()), dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInputError(f"objective: gradient(q) must return {n} numbers: {exc}") from None
+    if g.shape != (n,):
+        raise InvalidInputError(f"objective: gradient(q) must return shape ({n},), got {g.shape}")
+    if not np.all(np.isfinite(g)):
+        raise InvalidInputError(f"objective: gradient is NaN or inf at q = {np.array2string(q, precision=6)}")
+    return g
+
+
+def objective_terms(objective, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """E_user (N,), ∇E_user (N, n) and its Hessian (N, n, n) by forward differences of the gradient
+    (symmetrised), for a user objective ``(value, gradient)`` at each row of q (N, n).
+
+    ``value(q)`` takes one configuration (n,) and returns a number; ``gradient(q)`` returns (n,).
+    InvalidInputError when either gives something else, or NaN/inf."""
+    value, gradient = objective
+    N, n = q.shape
+    v, g, H = np.empty(N), np.empty((N, n)), np.empty((N, n, n))
+    for i in range(N):
+        try:
+            v[i] = float(value(q[i].copy()))
+        except (TypeError, ValueError) as exc:
+            raise InvalidInputError(f"objective: value(q) must return a number: {exc}") from None
+        if not np.isfinite(v[i]):
+            raise InvalidInputError(f"objective: value is NaN or inf at q = {np.array2string(q[i], precision=6)}")
+        g[i] = _user_gradient(gradient, q[i])
+        for j in range(n):
+            h = HESSIAN_STEP * max(1.0, abs(q[i, j]))
+            qh = q[i].copy()
+            qh[j] += h
+            H[i, :, j] = (_user_gradient(gradient, qh) - g[i]) / h
+    return v, g, 0.5 * (H + np.swapaxes(H, 1, 2))
+
+
+def step(s: Settings, J, e, q, q_ref, lam, free, user=None) -> np.ndarray:
+    """δq (N, n) of method ``s.method`` from J (N, k, n) and e (N, k); joints not ``free`` get no column.
+    ``user``: (∇E_user (N, n), its Hessian (N, n, n)) of a user objective (regularised): the step is then
+    (JᵀJ + H + λ²I)⁻¹ (Jᵀe − ∇E_user) (module docstring)."""
     Jm = J * free[:, None, :]
     g = np.einsum("bkn,bk->bn", Jm, e)  # Jᵀ e
     n = J.shape[2]
+    if user is not None:
+        grad, hess = user
+        A = np.einsum("bkn,bkm->bnm", Jm, Jm) + hess * free[:, :, None] * free[:, None, :]
+        A += (lam**2)[:, None, None] * np.eye(n)
+        return np.linalg.solve(A, (g - free * grad)[..., None])[..., 0]
     if s.method == "transpose":
         if s.step_size is not None:
             return s.step_size * g
@@ -128,12 +189,19 @@ class Attempt:
     path: np.ndarray | None
 
 
-def attempt(chain, kind: str, T_d, q, q_ref, s: Settings, record_path: bool = False) -> Attempt:
-    """Run one attempt of Algorithm 1 (§8.5) for every target at once, each stopping on its own."""
+def attempt(chain, kind: str, T_d, q, q_ref, s: Settings, record_path: bool = False, objective=None) -> Attempt:
+    """Run one attempt of Algorithm 1 (§8.5) for every target at once, each stopping on its own.
+    ``objective``: a user E_user(q) as (value, gradient), see the module docstring (energy, history
+    then include it)."""
     N = len(q)
     q = project(chain, np.array(q, dtype=float))
     e, J, pe, re = evaluate(chain, kind, T_d, q)
-    err = 0.5 * np.sum(e * e, axis=1)
+    if objective is not None:
+        user_value, user_grad, user_hess = objective_terms(objective, q)
+    else:
+        user_value, user_grad, user_hess = np.zeros(N), None, None
+    err = 0.5 * np.sum(e * e, axis=1) + user_value
+    adaptive = s.method == "lm" or objective is not None  # λ adapted, a step kept only when E falls
     hist = np.full((N, s.max_iterations + 1), np.nan)
     hist[:, 0] = np.sqrt(2 * err)
     path = np.full((N, s.max_iterations + 1, chain.n), np.nan) if record_path else None
@@ -142,36 +210,47 @@ def attempt(chain, kind: str, T_d, q, q_ref, s: Settings, record_path: bool = Fa
     lam = np.full(N, float(s.damping))
     err_window = err.copy()
     its = np.zeros(N, dtype=int)
-    done = (pe <= s.position_tolerance) & (re <= s.rotation_tolerance)
+    # with an objective the attempt runs until E stops falling, not until the task error is met
+    done = (pe <= s.position_tolerance) & (re <= s.rotation_tolerance) if objective is None else np.zeros(N, bool)
     for it in range(1, s.max_iterations + 1):
         a = np.flatnonzero(~done)
         if a.size == 0:
             break
         its[a] = it
         free = np.ones((a.size, chain.n), dtype=bool)
-        dq = step(s, J[a], e[a], q[a], q_ref[a], lam[a], free)
+        ua = None if user_grad is None else (user_grad[a], user_hess[a])
+        dq = step(s, J[a], e[a], q[a], q_ref[a], lam[a], free, ua)
         at_low = (q[a] <= chain.lower + s.limit_eps) & (dq < 0)
         at_high = (q[a] >= chain.upper - s.limit_eps) & (dq > 0)
         free = ~((at_low | at_high) & ~chain.continuous)
         redo = ~np.all(free, axis=1)
         if np.any(redo):  # joints pushing out of their limits leave J, and the step is taken again
             r = a[redo]
-            dq[redo] = step(s, J[r], e[r], q[r], q_ref[r], lam[r], free[redo])
+            dq[redo] = step(s, J[r], e[r], q[r], q_ref[r], lam[r], free[redo], None if ua is None else (ua[0][redo], ua[1][redo]))
         qn = project(chain, q[a] + dq)
         en, Jn, pen, ren = evaluate(chain, kind, T_d[a], qn)
         err_new = 0.5 * np.sum(en * en, axis=1)
+        if objective is not None:
+            value_new, grad_new, hess_new = objective_terms(objective, qn)
+            err_new = err_new + value_new
         accept = np.ones(a.size, dtype=bool)
-        if s.method == "lm":
+        if adaptive:
             accept = err_new < err[a]
             lam[a] = np.where(accept, np.maximum(lam[a] * s.damping_down, s.damping_min), lam[a] * s.damping_up)
+        moved = np.max(np.abs(qn - q[a]), axis=1, initial=0.0)
         acc = a[accept]
         q[acc], J[acc], e[acc] = qn[accept], Jn[accept], en[accept]
         err[acc], pe[acc], re[acc] = err_new[accept], pen[accept], ren[accept]
+        if objective is not None:
+            user_grad[acc], user_hess[acc] = grad_new[accept], hess_new[accept]
         hist[a, it] = np.sqrt(2 * err[a])
         if record_path:
             path[a, it] = q[a]
-        stop = (pe[a] <= s.position_tolerance) & (re[a] <= s.rotation_tolerance)
-        if s.method == "lm":
+        if objective is None:
+            stop = (pe[a] <= s.position_tolerance) & (re[a] <= s.rotation_tolerance)
+        else:
+            stop = accept & (moved <= STATIONARY_STEP)
+        if adaptive:
             stop |= lam[a] > s.damping_max
         if s.stall_window is not None and it % s.stall_window == 0:
             stop |= err[a] > s.stall_ratio * err_window[a]
@@ -190,11 +269,13 @@ def check_method_fits(chain, kind: str, method: str) -> None:
         )
 
 
-def solve_batch(chain, kind: str, T_d, q0, q_ref, s: Settings, index=None, record_path: bool = False) -> dict:
+def solve_batch(chain, kind: str, T_d, q0, q_ref, s: Settings, index=None, record_path: bool = False,
+                objective=None) -> dict:
     """Attempt 0 from q0, then up to ``s.max_restarts`` restarts from seeded samples within the limits,
     for the targets not yet solved. Returns arrays: q, position_error, rotation_error, iterations,
     attempts, converged, history (N, L) and path (N, L, n) or None. The caller checks that the method
-    fits the chain and kind (:func:`check_method_fits`; urdfkin.ik.solve does, once per call)."""
+    fits the chain and kind (:func:`check_method_fits`; urdfkin.ik.solve does, once per call).
+    ``objective``: a user E_user(q) (value, gradient) for "regularised" (module docstring)."""
     N, n = q0.shape
     index = np.arange(N) if index is None else np.asarray(index)
     L = s.max_iterations + 1
@@ -215,7 +296,7 @@ def solve_batch(chain, kind: str, T_d, q0, q_ref, s: Settings, index=None, recor
         if todo.size == 0:
             break
         start = q0[todo] if k == 0 else lo + restart_uniform(s.seed, index[todo], k, n) * (hi - lo)
-        r = attempt(chain, kind, T_d[todo], start, q_ref[todo], s, record_path)
+        r = attempt(chain, kind, T_d[todo], start, q_ref[todo], s, record_path, objective)
         out["iterations"][todo] += r.iterations
         out["attempts"][todo] = k + 1
         keep = r.converged | (r.energy < best[todo])

@@ -82,7 +82,7 @@ def out_of_reach(chain, kind: str, T_d, position_tolerance: float = 0.0) -> tupl
     its tip at one height)."""
     center, radius = reach_bound(chain)
     d = T_d[:, :3, 3] - center
-    if kind == "planar":
+    if kind in ("planar", "planar_position"):
         d = d[:, :2]
     dist = np.linalg.norm(d, axis=1)
     limit = radius * (1 + REACH_SLACK_REL) + REACH_SLACK_ABS + float(position_tolerance)

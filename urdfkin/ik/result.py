@@ -26,7 +26,7 @@ class IKResult:
         attempts: starts used: 1 for the first (from q0), +1 for each random restart.
         within_limits: whether q lies within the chain's joint limits.
         method: the solver's name (one of urdfkin.ik.METHODS).
-        kind: "pose", "position" or "planar".
+        kind: "pose", "position", "planar" or "planar_position".
         history: residual norm ‖e‖ after each iteration of the attempt that produced q (L,) or (N, L);
             history[0] is the error at the start of that attempt (for plots such as Fig. 9.2).
         message: "converged", or why not ("out of reach: ...", "no solution within tolerance ...").

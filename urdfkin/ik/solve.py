@@ -25,6 +25,10 @@ from urdfkin.ik.targets import check_kind, check_q0, check_targets
 from urdfkin.wording import counted
 
 BACKENDS = ("auto", "numpy", "compiled")
+# What the compiled kernel (urdfkin.kernels.ik_loop) does not run yet: backend "auto" picks numpy for
+# these, and backend "compiled" is refused with InvalidInputError.
+NUMPY_ONLY_KINDS = ("planar_position",)
+POSITION_ONLY_KINDS = ("position", "planar_position")  # kinds that fix no rotation (rotation_error NaN)
 # At most this many history entries (targets × (max_iterations + 1)) are allocated per chunk.
 HISTORY_BUDGET = 4_000_000
 
@@ -55,19 +59,22 @@ def solve(
     record_path: bool = False,
     keep_history: bool = True,
     chunk_size: int = CHUNK_SIZE,
+    objective=None,
 ) -> IKResult:
     """Joint values q with T_base_tip(q) = target, within the joint limits.
 
     Args:
         chain: a :class:`urdfkin.chain.Chain`.
         target: kind "pose": T_base_tip (4, 4) or (N, 4, 4); "position": p (3,) or (N, 3) [m];
-            "planar": (x, y, θ) (3,) or (N, 3) for planar chains. N targets are solved together.
+            "planar": (x, y, θ) (3,) or (N, 3) for planar chains; "planar_position": (x, y) (2,) or
+            (N, 2) [m] for planar chains (§8.3: a 2-link arm then has the 2×2 Jacobian of Eq. 8.7).
+            N targets are solved together.
             A pose's rotation block R is accepted when max |R Rᵀ − I| and |det R − 1| are at most
             targets.RIGID_TOLERANCE = 1e-5 (so poses printed to 6 decimals pass) and is then replaced by
             the nearest rotation (SVD: U Vᵀ). The solve, ``rotation_error`` and ``success`` all refer to
             that projection R̂, not to R itself: R and R̂ may differ by up to ~1e-5 (max |R − R̂|), more than
             the default rotation_tolerance. Give an exactly orthonormal R when that matters.
-        kind: "pose" (default), "position" or "planar" (see urdfkin.ik.targets).
+        kind: "pose" (default), "position", "planar" or "planar_position" (see urdfkin.ik.targets).
         method: one of METHODS (urdfkin.ik.settings explains each): "lm" (default), "dls", "pinv",
             "newton", "transpose", "regularised", or "closed_form" (planar 2R / 3R chains, every solution).
         q0: first guess (n,) or (N, n); default the middle of the limits (0 where unbounded). Clipped into
@@ -84,10 +91,17 @@ def solve(
         damping_up, damping_down, damping_min, damping_max: "lm"'s λ schedule (×2 on a rejected step,
             ×0.5 on an accepted one, floor 1e-6; above 1e3 the attempt stops).
         beta, q_ref: "regularised": penalty weight β (default 1e-4) toward q_ref (default q0).
+        objective: "regularised" only: the tutorial's E_user(q) of §9 as a pair of callables
+            ``(value, gradient)``, value(q) → float and gradient(q) → (n,) for one configuration q (n,),
+            in place of ½‖β(q − q_ref)‖². The solver then minimises E(q) = ½‖e‖² + E_user(q)
+            (urdfkin.ik.iterative explains the steps); success still needs the task error within the
+            tolerances, so an objective that pulls away from the target makes success False. numpy
+            backend only ("auto" picks it).
         step_size: "transpose": fixed α (Eq. 8.10 with α = λ⁻²); None = line-optimal α.
         stall_window, stall_ratio: an attempt gives up when E has not fallen below 0.9 × its value
             stall_window iterations earlier (default per method, settings.STALL_WINDOW, lm 4; 0: never).
-        backend: "auto" (compiled kernel when numba is there and the method has one), "numpy", "compiled".
+        backend: "auto" (compiled kernel when numba is there and the method has one, numpy for
+            kind "planar_position" and a user objective), "numpy", "compiled".
         record_path: keep q after every iteration (result.path; numpy backend).
         keep_history: keep the per-iteration errors (result.history); False saves (N, L) floats.
         chunk_size: targets solved at once (fewer for long attempts: HISTORY_BUDGET); bounds memory.
@@ -129,8 +143,15 @@ def solve(
         stall_ratio=stall_ratio,
     )
     iterative.check_method_fits(chain, kind, method)
+    _check_objective(objective, method)
     Qref = check_q0(chain, q_ref, N, "q_ref") if q_ref is not None else Q0
-    use_compiled = backend == "compiled" or (backend == "auto" and compiled.available(method) and not record_path)
+    numpy_only = kind in NUMPY_ONLY_KINDS or objective is not None
+    use_compiled = backend == "compiled" or (
+        backend == "auto" and compiled.available(method) and not record_path and not numpy_only)
+    if use_compiled and numpy_only:
+        what = f"kind {kind!r}" if kind in NUMPY_ONLY_KINDS else "a user objective"
+        raise InvalidInputError(f"backend 'compiled': the compiled kernel does not run {what} yet; "
+                                "use backend 'numpy' or 'auto'")
     if use_compiled and not compiled.available(method):
         raise InvalidInputError(f"backend 'compiled': numba is missing or method {method!r} has no kernel")
     if use_compiled and record_path:
@@ -149,7 +170,7 @@ def solve(
         if use_compiled:
             part = compiled.solve_batch(chain, kind, T_d[idx], Q0[idx], Qref[idx], s, index=idx)
         else:
-            part = iterative.solve_batch(chain, kind, T_d[idx], Q0[idx], Qref[idx], s, idx, record_path)
+            part = iterative.solve_batch(chain, kind, T_d[idx], Q0[idx], Qref[idx], s, idx, record_path, objective)
         for key in ("q", "position_error", "rotation_error", "iterations", "attempts", "converged"):
             out[key][idx] = part[key]
         if keep_history:
@@ -165,6 +186,16 @@ def solve(
             out["path"][idx, : h.shape[1]] = path
     reason = (dist, radius)
     return _assemble(chain, kind, s.method, out, single, unreachable, reason)
+
+
+def _check_objective(objective, method: str) -> None:
+    """InvalidInputError unless ``objective`` is None or a (value, gradient) pair of callables for "regularised"."""
+    if objective is None:
+        return
+    if method != "regularised":
+        raise InvalidInputError(f"objective: only method 'regularised' takes a user objective (§9), not {method!r}")
+    if not (isinstance(objective, (tuple, list)) and len(objective) == 2 and all(callable(f) for f in objective)):
+        raise InvalidInputError("objective: must be a pair (value, gradient) of callables of q (n,)")
 
 
 def _empty(chain, kind, T_d, Q0, unreachable) -> dict:
@@ -188,7 +219,7 @@ def _assemble(chain, kind, method, out, single, unreachable, reach) -> IKResult:
     q = out["q"]
     within = chain.within_limits(q)
     success = out["converged"] & within & ~unreachable
-    rot = np.where(kind == "position", np.nan, out["rotation_error"]).astype(float)
+    rot = np.where(kind in POSITION_ONLY_KINDS, np.nan, out["rotation_error"]).astype(float)
     messages = []
     for i in range(len(q)):
         if "reason" in out:
@@ -207,7 +238,7 @@ def _assemble(chain, kind, method, out, single, unreachable, reach) -> IKResult:
             messages.append(
                 f"no solution within tolerance after {counted(int(out['attempts'][i]), 'attempt')} "
                 f"({counted(int(out['iterations'][i]), 'iteration')}); best position error {out['position_error'][i]:.3g} m"
-                + ("" if kind == "position" else f", rotation error {out['rotation_error'][i]:.3g} rad")
+                + ("" if kind in POSITION_ONLY_KINDS else f", rotation error {out['rotation_error'][i]:.3g} rad")
             )
     hist = out["history"]
     path = out.get("path")

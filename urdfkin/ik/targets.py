@@ -1,12 +1,16 @@
 """IK targets: validation, and their embedding as 4×4 transforms that the solvers share.
 
-Three kinds of target (name the kind; a (3,) array could be a position or a planar pose):
+Four kinds of target (name the kind; a (3,) array could be a position or a planar pose):
     "pose"      T_base_tip desired, (4, 4) or (N, 4, 4); error from the SE(3) log.
     "position"  tip origin p_d in base coordinates, (3,) or (N, 3), meters.
     "planar"    (x, y, θ) of the tip in the base xy-plane, (3,) or (N, 3), for planar chains whose joints
                 all turn about ±z (or slide within the plane) and whose tool z-axis is base +z.
+    "planar_position"  (x, y) of the tip in the base xy-plane, (2,) or (N, 2), meters, for planar chains:
+                the tutorial's 2-D position target p_d ∈ R² of §8.3 (Eq. 8.4), whose Jacobian is 2 × n
+                (2 × 2 for the 2-link arm, so Newton's Eq. 8.7 applies).
 Every kind is carried as a (N, 4, 4) transform: a position as a pure translation, a planar pose as the
-rotation Rz(θ) with translation (x, y, 0); the residual functions read back only what the kind fixes.
+rotation Rz(θ) with translation (x, y, 0), a planar position as the translation (x, y, 0); the residual
+functions read back only what the kind fixes.
 """
 
 from __future__ import annotations
@@ -17,7 +21,9 @@ from urdfkin.lie import se3, so3
 from urdfkin.lie._arrays import as_float_array
 from urdfkin.errors import InvalidInputError
 
-KINDS = ("pose", "position", "planar")
+KINDS = ("pose", "position", "planar", "planar_position")
+PLANAR_KINDS = ("planar", "planar_position")  # kinds that need a planar chain
+TARGET_SHAPES = {"pose": (4, 4), "position": (3,), "planar": (3,), "planar_position": (2,)}
 
 # A target rotation must be orthonormal with det +1 within this (max |R Rᵀ − I|, |det R − 1|); it is
 # then replaced by the nearest rotation (SVD), so that poses printed to 6 decimals are accepted and
@@ -53,6 +59,8 @@ def embed(kind: str, values) -> np.ndarray:
     v = np.asarray(values, dtype=float)
     if kind == "position":
         return se3.translation(v)
+    if kind == "planar_position":
+        return se3.translation(np.concatenate([v[..., :2], np.zeros(v.shape[:-1] + (1,))], axis=-1))
     R = so3.rotation_about("z", v[..., 2])
     return se3.from_rotation_translation(R, np.concatenate([v[..., :2], np.zeros(v.shape[:-1] + (1,))], axis=-1))
 
@@ -70,8 +78,8 @@ def check_targets(chain, target, kind: str) -> tuple[np.ndarray, bool]:
     is not orthonormal, a planar target for a chain that is not planar.
     """
     check_kind(kind)
-    trailing = (4, 4) if kind == "pose" else (3,)
-    shape_txt = "a 4×4 pose or (N, 4, 4) poses" if kind == "pose" else "(3,) or (N, 3)"
+    trailing = TARGET_SHAPES[kind]
+    shape_txt = "a 4×4 pose or (N, 4, 4) poses" if kind == "pose" else f"({trailing[0]},) or (N, {trailing[0]})"
     try:
         a = as_float_array(target, trailing, "target")
     except InvalidInputError:
@@ -105,9 +113,9 @@ def check_targets(chain, target, kind: str) -> tuple[np.ndarray, bool]:
             U, _, Vt = np.linalg.svd(R[fix])
             batch[fix, :3, :3] = U @ Vt  # the nearest rotation (det stays +1: det R ≈ 1 was checked)
         batch[:, 3, :] = (0.0, 0.0, 0.0, 1.0)
-    if kind == "planar" and not is_planar(chain):
+    if kind in PLANAR_KINDS and not is_planar(chain):
         raise InvalidInputError(
-            f"target: kind='planar' needs a chain moving in the base xy-plane (joint axes ±z, tool z along +z); "
+            f"target: kind={kind!r} needs a chain moving in the base xy-plane (joint axes ±z, tool z along +z); "
             f"{chain.name} is not planar: give a 'pose' or 'position' target"
         )
     return embed(kind, batch), single
