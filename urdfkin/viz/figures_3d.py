@@ -20,6 +20,14 @@ CYLINDER_SIDES = 16
 VIEW = {"elev": 18.0, "azim": -50.0}
 DEFAULT_FACE = (0.7, 0.7, 0.72, 1.0)
 AXIS_RGB = ("tab:red", "tab:green", "tab:blue")
+AXES_RECT = (0.0, 0.0, 1.0, 0.9)
+"""Where the 3D axes sits in the figure (left, bottom, width, height as fractions): the title above it."""
+TICK_BINS = (3, 3, 5)
+"""At most this many tick intervals on x, y, z."""
+LABEL_ZORDER = 1000
+"""Frame labels above every face: mplot3d re-orders collections by depth above the axes (zorder ~ 10+)."""
+ZOOMS = np.round(np.arange(1.0, 0.55, -0.05), 2)
+"""Box zooms tried, largest first, until the axis labels lie inside the figure."""
 
 
 def box_faces(size) -> list[np.ndarray]:
@@ -72,7 +80,8 @@ def draw_frame_3d(ax, T, label: str, length: float = FRAME_LENGTH_CM) -> None:
     for k, color in enumerate(AXIS_RGB):
         d = T[:3, k] * length
         ax.quiver(*o, *d, color=color, linewidth=2, arrow_length_ratio=0.2)
-    ax.text(*(o - 0.25 * length * (T[:3, 0] + T[:3, 1])), label, fontsize=10)
+    ax.text(*(o - 0.25 * length * (T[:3, 0] + T[:3, 1])), label, fontsize=10, zorder=LABEL_ZORDER,
+            bbox={"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "none", "alpha": 0.7})
 
 
 def _figure(robot: str, q, title: str, tip=None) -> Drawn:
@@ -80,7 +89,8 @@ def _figure(robot: str, q, title: str, tip=None) -> Drawn:
 
     posed = pose_robot(robot, tip=tip, q=q)
     fig = new_figure(6, 6.5)
-    ax = fig.add_subplot(projection="3d")
+    fig.set_layout_engine(None)  # constrained layout moves a 3D axes on every draw: place it once
+    ax = fig.add_axes(AXES_RECT, projection="3d")
     origins = draw_robot_3d(ax, posed)
     T = posed.tips[0]
     draw_frame_3d(ax, np.eye(4), "S")
@@ -92,12 +102,41 @@ def _figure(robot: str, q, title: str, tip=None) -> Drawn:
     ax.set_zlim(lo[2], hi[2])
     ax.set_box_aspect(hi - lo)
     ax.view_init(**VIEW)
+    from matplotlib.ticker import MaxNLocator
+
+    for axis, bins in zip((ax.xaxis, ax.yaxis, ax.zaxis), TICK_BINS):  # few ticks: a narrow box's would collide
+        axis.set_major_locator(MaxNLocator(nbins=bins, steps=[1, 2, 5, 10]))
     ax.set_xlabel("x [cm]")
     ax.set_ylabel("y [cm]")
-    ax.set_zlabel("z [cm]")
+    ax.set_zlabel("z [cm]", labelpad=8)
     p = T[:3, 3] * CM_PER_M
     ax.set_title(f"{title}\ntool at ({p[0]:.1f}, {p[1]:.1f}, {p[2]:.1f}) cm", fontsize=10)
+    fit_labels(fig, ax, hi - lo)
     return Drawn(fig, {"q": np.asarray(posed.Q[0]), "T_base_tool": T, "link_origins_cm": origins})
+
+
+def outside_labels(fig, ax) -> list[str]:
+    """The axis labels (x, y, z) and title of the 3D ``ax`` that are drawn (partly) outside ``fig``.
+    (Tick labels sit between the axes and these labels; mplot3d reports no usable extents for them.)"""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    box = fig.bbox
+    out = []
+    for t in (ax.xaxis.label, ax.yaxis.label, ax.zaxis.label, ax.title):
+        b = t.get_window_extent(renderer)
+        if b.x0 < box.x0 or b.y0 < box.y0 or b.x1 > box.x1 or b.y1 > box.y1:
+            out.append(t.get_text())
+    return out
+
+
+def fit_labels(fig, ax, aspect) -> float:
+    """Shrink the 3D box (``set_box_aspect(aspect, zoom=...)``, ZOOMS) until every axis label is inside
+    the figure; returns the zoom used."""
+    for zoom in ZOOMS:
+        ax.set_box_aspect(aspect, zoom=float(zoom))
+        if not outside_labels(fig, ax):
+            return float(zoom)
+    return float(ZOOMS[-1])
 
 
 def figure_10_1(robot: str = "pincher", tip=None) -> Drawn:

@@ -18,10 +18,14 @@ from urdfkin.planar import PlanarView
 
 from urdfkin.viz.plot2d import (
     FRAME_RATIO,
+    LEGEND_HEIGHT_IN,
     arm_points,
+    arrow,
     draw_arm,
     draw_frame,
     finish,
+    finish_panels,
+    fit_figure,
     joint_color,
     new_figure,
     reach,
@@ -37,6 +41,9 @@ FIG_6_2_THETA3_DEG = 45.0
 FIG_7_1_START_DEG, FIG_7_1_GOAL_DEG = (-30.0, -45.0, -90.0), (60.0, 30.0, -30.0)
 FIG_7_2_DEG = {"left": (-90.0, 90.0, 0.0), "right": (-90.0, 90.0, -90.0)}
 FIG_7_2_ARROW_SCALE = 0.3
+FIG_7_2_WIDTHS = (5.0, 3.4, 2.0)
+"""Fig. 7.2: line widths of the Jacobian's column arrows, longest first: a shorter arrow along a longer
+one (columns 2 and 3 at q_left) is drawn thinner and on top, so both stay visible."""
 FIG_7_3_START_DEG = (10.0, -60.0, -60.0)
 FIG_7_3_WAYPOINTS = ((4.0, 4.0, 0.0), (-2.0, 6.0, np.pi / 2), (2.0, 7.0, np.pi / 4))
 """Fig. 7.3: three planar tool poses (x, y, θ) [m, rad] visited by straight Cartesian segments."""
@@ -90,9 +97,8 @@ def figure_2_1(chain=None, angle_deg: float = ACTUATED_DEG) -> Drawn:
         panels.append((ax, draw_arm(ax, chain, q, color=joint_color(j))))
         configs[f"theta{j + 1}"] = q
     everything = _all_points(*(p for _, p in panels))
-    titles = ["rest: frames S, T, links 1…n"] + [f"θ{j + 1} = {angle_deg:g}°" for j in joints]
-    for (ax, _), title in zip(panels, titles):
-        finish(ax, title, everything)
+    titles = ["rest: frames S, T, links 1…n"] + [f"$\\theta_{j + 1}$ = {angle_deg:g}°" for j in joints]
+    finish_panels(fig, [ax for ax, _ in panels], titles, everything)
     return Drawn(fig, {"rest": rest, "configurations": configs})
 
 
@@ -101,12 +107,12 @@ def figure_5_1(chain=None, q_deg=FIG_5_1_DEG) -> Drawn:
     chain = _default(chain, "planar_3r")
     q = np.radians(q_deg)
     pose = PlanarView(chain).pose(q)
-    fig = new_figure(5, 5.5)
+    fig = new_figure(6, 5)
     ax = fig.add_subplot()
     pts = draw_arm(ax, chain, q, link_frames=True)
-    ax.annotate(f"tool ({pose[0]:.3f}, {pose[1]:.3f}), θ = {np.degrees(pose[2]):.1f}°", xy=pose[:2],
-                xytext=(10, -25), textcoords="offset points", fontsize=9)
-    finish(ax, "q = (" + ", ".join(f"{a:g}°" for a in q_deg) + ")", pts)
+    finish(ax, "q = (" + ", ".join(f"{a:g}°" for a in q_deg) + ")\n"
+           f"tool at ({pose[0]:.3f}, {pose[1]:.3f}) m, θ = {np.degrees(pose[2]):.1f}°", pts)
+    fit_figure(fig, [ax])
     return Drawn(fig, {"q": q, "tool_pose": pose, "points": pts})
 
 
@@ -128,10 +134,10 @@ def twist_moved_points(chain, theta) -> tuple[np.ndarray, np.ndarray]:
 def _twist_panels(chain, joint: int, fixed: dict, title: str, angles_deg=FIG_6_ANGLES_DEG) -> Drawn:
     """Panels of the last two links moved by the twist exponential of ``joint`` for θ in
     FIG_6_ANGLES_DEG (other joints at ``fixed`` values, radians), the rest pose in grey."""
-    fig = new_figure(3.2 * len(angles_deg), 4)
+    fig = new_figure(3.4 * len(angles_deg), 4)
     first = chain.n - 1  # polyline index of the joint where the last two links start
     rest = arm_points(chain, np.zeros(chain.n))[first:]
-    moved = {}
+    moved, axes, titles, shown = {}, [], [], [rest]
     for k, deg in enumerate(angles_deg):
         theta = np.zeros(chain.n)
         for j, value in fixed.items():
@@ -142,22 +148,25 @@ def _twist_panels(chain, joint: int, fixed: dict, title: str, angles_deg=FIG_6_A
         draw_arm(ax, chain, None, points=rest, color="0.8")
         draw_arm(ax, chain, None, points=pts[first:], color=joint_color(joint))
         draw_frame(ax, tool, FRAME_RATIO * reach(chain), "T")
-        finish(ax, f"{title} θ{joint + 1} = {deg:g}°", _all_points(rest, pts[first:]))
+        axes.append(ax)
+        titles.append(f"{title} $\\theta_{joint + 1}$ = {deg:g}°")
+        shown.append(pts[first:])
         moved[deg] = {"theta": theta, "points": pts, "tool": tool}
+    finish_panels(fig, axes, titles, _all_points(*shown))
     return Drawn(fig, {"twists": PlanarView(chain).unit_twists(), "moved": moved})
 
 
 def figure_6_1(chain=None, angles_deg=FIG_6_ANGLES_DEG) -> Drawn:
     """Fig. 6.1: the twist of joint 3, exp(ξ̄3 θ3), acting on link 3 (and the tool frame)."""
     chain = _default(chain, "planar_3r")
-    return _twist_panels(chain, chain.n - 1, {}, "exp(ξ̄3 θ3):", angles_deg)
+    return _twist_panels(chain, chain.n - 1, {}, "$\\exp(\\bar{\\xi}_3\\theta_3)$:", angles_deg)
 
 
 def figure_6_2(chain=None, angles_deg=FIG_6_ANGLES_DEG, theta3_deg: float = FIG_6_2_THETA3_DEG) -> Drawn:
     """Fig. 6.2: the twist of joint 2 acting on links 2 and 3, after exp(ξ̄3 θ3) with θ3 = 45°."""
     chain = _default(chain, "planar_3r")
-    return _twist_panels(chain, chain.n - 2, {chain.n - 1: np.radians(theta3_deg)}, f"θ3 = {theta3_deg:g}°,",
-                         angles_deg)
+    return _twist_panels(chain, chain.n - 2, {chain.n - 1: np.radians(theta3_deg)},
+                         f"$\\theta_3$ = {theta3_deg:g}°,", angles_deg)
 
 
 def _path_panel(ax, chain, traj, color, label):
@@ -180,7 +189,8 @@ def figure_7_1(chain=None, start_deg=FIG_7_1_START_DEG, goal_deg=FIG_7_1_GOAL_DE
     tool = _path_panel(ax, chain, traj, "tab:red", "tool path (joint-space control)")
     ax.plot(*np.c_[tool[0], tool[-1]], "--", color="0.3", lw=1, label="straight line")
     ax.legend(loc="lower left", fontsize=8)
-    finish(ax, f"joint-space control, K_p = {control.JOINT_GAIN:g}", _all_points(a, b, tool))
+    finish(ax, f"joint-space control, $K_p$ = {control.JOINT_GAIN:g}", _all_points(a, b, tool))
+    fit_figure(fig, [ax])
     return Drawn(fig, {"q": traj.q, "tool": tool, "converged": traj.converged})
 
 
@@ -189,22 +199,27 @@ def figure_7_2(chain=None, configs_deg=FIG_7_2_DEG) -> Drawn:
     chain = _default(chain, "planar_3r")
     view = PlanarView(chain)
     fig = new_figure(9, 5)
-    columns = {}
+    columns, axes, titles, shown = {}, [], [], []
     for k, (side, deg) in enumerate(configs_deg.items()):
         q = np.radians(deg)
         J = view.jacobian(q)
         tool = view.transform(q)[:2, 2]
         ax = fig.add_subplot(1, len(configs_deg), k + 1)
-        pts = draw_arm(ax, chain, q, frames=False)
-        tips = [tool]
-        for j in range(chain.n):
-            v = J[:2, j] * FIG_7_2_ARROW_SCALE
-            ax.annotate("", xy=tool + v, xytext=tool,
-                        arrowprops={"arrowstyle": "-|>", "color": joint_color(j), "lw": 2})
-            tips.append(tool + v)
-        finish(ax, f"q_{side} = (" + ", ".join(f"{a:g}°" for a in deg) + f"), arrows ×{FIG_7_2_ARROW_SCALE:g}",
-               _all_points(pts, tips))
+        shown.append(draw_arm(ax, chain, q, frames=False))
+        v = J[:2].T * FIG_7_2_ARROW_SCALE  # (n, 2): column j as a tool velocity per unit θ̇_j
+        for rank, j in enumerate(np.argsort(-np.linalg.norm(v, axis=1), kind="stable")):
+            lw = FIG_7_2_WIDTHS[min(rank, len(FIG_7_2_WIDTHS) - 1)]
+            arrow(ax, tool, tool + v[j], joint_color(j), lw=lw, zorder=4 + rank)
+        axes.append(ax)
+        titles.append(f"$q_{{\\mathrm{{{side}}}}}$ = (" + ", ".join(f"{a:g}°" for a in deg) + ")")
         columns[side] = J
+    for j in range(chain.n):  # the legend, in column order
+        axes[0].plot([], [], "-", color=joint_color(j), lw=3,
+                     label=f"column {j + 1}: $\\partial(x, y)/\\partial\\theta_{j + 1}$")
+    fig.legend(loc="outside lower center", ncols=min(chain.n, 3), fontsize=9,
+               title=f"Jacobian columns as tool velocities (arrows ×{FIG_7_2_ARROW_SCALE:g})", title_fontsize=9)
+    finish_panels(fig, axes, titles, _all_points(*shown))
+    fig.set_size_inches(fig.get_figwidth(), fig.get_figheight() + LEGEND_HEIGHT_IN)
     return Drawn(fig, {"jacobians": columns})
 
 
@@ -224,8 +239,9 @@ def figure_7_3(chain=None, start_deg=FIG_7_3_START_DEG, waypoints=FIG_7_3_WAYPOI
     tool = _path_panel(ax, chain, traj, "tab:blue", "tool path (Cartesian control)")
     wps = waypoints[:, :2]
     ax.plot(wps[:, 0], wps[:, 1], "s", color="black", ms=6, label="waypoints")
-    ax.legend(loc="lower left", fontsize=8)
+    ax.legend(loc="upper left", fontsize=8)
     finish(ax, "Cartesian control: straight segments", _all_points(*arms, tool))
+    fit_figure(fig, [ax])
     return Drawn(fig, {"q": traj.q, "tool": tool, "waypoints": waypoints,
                        "start": traj.poses[0, :2, 3], "steps_per_segment": steps})
 
@@ -239,13 +255,15 @@ def figure_8_1(chain=None, target=FIG_8_1_TARGET) -> Drawn:
     result = ik.solve(chain, target, kind="planar", method="closed_form")
     sols = np.asarray(result.solutions).reshape(-1, chain.n)
     fig = new_figure(9, 5)
-    pts_all = []
+    pts_all, axes = [], []
     for k, q in enumerate(sols):
         ax = fig.add_subplot(1, len(sols), k + 1)
         pts = draw_arm(ax, chain, q)
         ax.plot(*target[:2], "x", color="black", ms=10)
         pts_all.append(pts)
-        finish(ax, "q = (" + ", ".join(f"{a:.1f}°" for a in np.degrees(q)) + ")", pts)
+        axes.append(ax)
+    finish_panels(fig, axes, ["q = (" + ", ".join(f"{a:.1f}°" for a in np.degrees(q)) + ")" for q in sols],
+                  _all_points(*pts_all, target[:2]))
     return Drawn(fig, {"solutions": sols, "target": target})
 
 
@@ -257,6 +275,7 @@ def figure_9_1(chain=None, joint_deg: float = FIG_9_1_DEG) -> Drawn:
     ax = fig.add_subplot()
     pts = draw_arm(ax, chain, q)
     finish(ax, f"{chain.n} revolute joints, each at {joint_deg:g}°", pts)
+    fit_figure(fig, [ax])
     return Drawn(fig, {"q": q, "points": pts})
 
 
@@ -278,7 +297,7 @@ def figure_9_2(chain=None, target=FIG_9_2_TARGET, step: float = FIG_9_2_STEP) ->
             for i, k in enumerate(picks)]
     ax.plot(tool[:, 0], tool[:, 1], "-", color="tab:red", lw=1, label="tool path")
     ax.plot(*target[:2], "x", color="black", ms=10, label="target")
-    ax.legend(loc="lower right", fontsize=8)
+    ax.legend(loc="upper left", fontsize=8)
     finish(ax, f"transpose Jacobian, α = {step:g}: {counted(result.iterations, 'iteration')}",
            _all_points(*arms, tool))
     err = fig.add_subplot(1, 2, 2)
@@ -286,7 +305,7 @@ def figure_9_2(chain=None, target=FIG_9_2_TARGET, step: float = FIG_9_2_STEP) ->
     history = history[np.isfinite(history)]
     err.semilogy(np.arange(len(history)), history, color="tab:red")
     err.set_xlabel("iteration")
-    err.set_ylabel("‖p_d − p(q)‖ [m]")
+    err.set_ylabel("$\\|p_d - p(q)\\|$ [m]")
     err.grid(True, which="both", lw=0.4, alpha=0.5)
     err.set_title("error (log scale)", fontsize=10)
     return Drawn(fig, {"path": path, "tool": tool, "history": history, "success": bool(result.success),
@@ -303,13 +322,15 @@ def figure_b_1(twist=FIG_B_1_TWIST, duration: float = FIG_B_1_DURATION) -> Drawn
     radius = float(np.linalg.norm(xi[:2]) / xi[2])
     fig = new_figure(5.5, 5.5)
     ax = fig.add_subplot()
-    ax.plot(poses[:, 0, 2], poses[:, 1, 2], "-", color="tab:blue", lw=1.5, label="ξ(t) = exp(ξ̇ t)")
+    ax.plot(poses[:, 0, 2], poses[:, 1, 2], "-", color="tab:blue", lw=1.5, label="$T(t) = \\exp(\\hat{\\xi}\\,t)$")
     for k in np.linspace(0, len(t) - 1, FIG_B_1_FRAMES).astype(int):
         draw_frame(ax, poses[k], 0.35 * radius, "e" if k == 0 else None)
     ax.plot(*centre, "+", color="black", ms=10)
     ax.plot([centre[0], poses[-1, 0, 2]], [centre[1], poses[-1, 1, 2]], ":", color="0.4")
-    ax.annotate(f"R = ‖v‖/ω = {radius:g} m", xy=centre, xytext=(8, 8), textcoords="offset points", fontsize=9)
+    ax.annotate(f"$R = \\|v\\|/\\omega$ = {radius:g} m", xy=centre, xytext=(8, 8), textcoords="offset points",
+                fontsize=9)
     ax.legend(loc="lower right", fontsize=8)
-    finish(ax, f"constant twist (v_x, v_y, ω) = {tuple(float(x) for x in xi)}",
+    finish(ax, "constant twist $(v_x, v_y, \\omega)$ = (" + ", ".join(f"{x:g}" for x in xi) + ")",
            np.vstack([poses[:, :2, 2], centre[None, :]]))
+    fit_figure(fig, [ax])
     return Drawn(fig, {"t": t, "poses": poses, "centre": centre, "radius": radius})
