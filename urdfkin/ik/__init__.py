@@ -3,8 +3,9 @@
 Iterative methods (``METHODS``): "lm" (default), "dls", "pinv", "newton", "transpose", "regularised";
 "closed_form" for planar 2R / 3R arms (every solution). urdfkin.ik.settings explains each step rule
 and names its constants; urdfkin.ik.targets the target kinds (``KINDS``: "pose", "position",
-"planar"). The numpy loop (urdfkin.ik.iterative) is the reference; urdfkin.kernels.ik_loop runs the same loop
-compiled (numba) for "lm", "dls", "regularised" and "transpose". `urdfkin ik` (urdfkin.cli.ik) calls
+"planar", "planar_position"). The numpy loop (urdfkin.ik.iterative) is the reference; urdfkin.kernels.ik_loop
+runs the same loop compiled (numba) for "lm", "dls", "regularised" and "transpose" (not yet for
+"planar_position" targets or a user ``objective``, which run in numpy). `urdfkin ik` (urdfkin.cli.ik) calls
 solve; urdfkin.ik.bench.bench_ik measures against Pinocchio's CLIK.
 """
 
