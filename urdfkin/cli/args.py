@@ -10,11 +10,13 @@ import sys
 import numpy as np
 
 from urdfkin import defaults
+from urdfkin.wording import counted
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE, what a shell tool killed by `| head` returns
 
-JSON_HELP = "print one JSON document instead of text"
+JSON_HELP = "print one JSON document instead of text, in SI units (m, rad: its \"units\" key says so)"
+DEG_HELP = "revolute joint values are typed and printed in degrees (prismatic ones in m; JSON stays in rad)"
 
 MAX_SAMPLES = 10_000_000  # ~2 GB of Jacobians for a 7-joint arm: beyond it, use the Python API in chunks
 
@@ -104,8 +106,8 @@ def robot_ref(args):
 
 def add_q(p):
     """Joint values as positional arguments, with --deg."""
-    p.add_argument("q", nargs="*", help="joint values, one per joint variable (radians/meters)")
-    p.add_argument("--deg", action="store_true", help="revolute joint values are in degrees")
+    p.add_argument("q", nargs="*", help="joint values, one per joint variable: rad for revolute, m for prismatic joints")
+    p.add_argument("--deg", action="store_true", help=DEG_HELP)
 
 
 def numbers(values, what: str) -> np.ndarray:
@@ -121,7 +123,7 @@ def finite_numbers(values, what: str, count: int | None = None) -> np.ndarray:
     """:func:`numbers`, also checked finite and (when ``count`` is given) of that length."""
     a = numbers(values, what)
     if count is not None and a.size != count:
-        raise UsageError(f"{what}: expected {count} numbers, got {a.size}")
+        raise UsageError(f"{what}: expected {counted(count, 'number')}, got {a.size}")
     if not np.all(np.isfinite(a)):
         raise UsageError(f"{what}: values must be finite")
     return a
@@ -141,7 +143,7 @@ def joint_values(chain, values, deg: bool, what: str = "q") -> np.ndarray:
     q = numbers(values, what)
     if q.shape != (chain.n,):
         raise UsageError(
-            f"{what}: {chain.name} has {chain.n} joint variables ({', '.join(chain.joint_names)}), got {q.size} value(s)"
+            f"{what}: {chain.name} has {counted(chain.n, 'joint variable')} ({', '.join(chain.joint_names)}), got {q.size} value(s)"
         )
     if not np.all(np.isfinite(q)):
         raise UsageError(f"{what}: joint values must be finite")
@@ -154,8 +156,8 @@ def joint_values(chain, values, deg: bool, what: str = "q") -> np.ndarray:
 def note_outside_limits(chain, q) -> None:
     """FK and Jacobians are defined outside the limits too; say so on stderr, do not refuse."""
     outside = [
-        f"{name} = {value:g} not in [{lo:g}, {hi:g}]"
-        for name, value, lo, hi in zip(chain.joint_names, q, chain.lower, chain.upper)
+        f"{name} = {value:g} not in [{lo:g}, {hi:g}] {'m' if kind == 'P' else 'rad'}"
+        for name, kind, value, lo, hi in zip(chain.joint_names, chain.joint_types, q, chain.lower, chain.upper)
         if value < lo or value > hi
     ]
     if outside:
