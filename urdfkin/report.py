@@ -12,7 +12,11 @@ velocity and angular velocity; the body Jacobian has the same singular values). 
 values of J (= √det(J Jᵀ) for n ≥ 6, √det(Jᵀ J) for n ≤ 6).  ``position_yoshikawa`` is the
 same with the translational rows only (3, n), in m³ for n ≥ 3; it does not mix meters and radians.
 Condition number: largest / smallest of those singular values (inf at a singularity).  The "home"
-manipulability row is at q = 0 (every joint variable zero).
+manipulability row is at q = 0 (every joint variable zero); when q = 0 lies outside the joint limits
+(the Panda's joint 4), the report says so, and a "shown" row gives the configuration the page opens
+at: q = 0 clipped into the limits (:mod:`urdfkin.viz.shown`).  The page ``report.html`` is interactive
+(joint sliders, live tool pose, Jacobian and manipulability, :mod:`urdfkin.viz.interactive`) with the
+report's key numbers beside the scene.
 """
 
 from __future__ import annotations
@@ -23,35 +27,21 @@ from pathlib import Path
 import numpy as np
 
 from urdfkin import defaults
+from urdfkin.dexterity import SINGULAR_RTOL, manipulability  # noqa: F401 (SINGULAR_RTOL: public here too)
 from urdfkin.lie import screws
 from urdfkin.model.loading import load_robot
 from urdfkin.model.validation import DEFAULT_SAMPLES as DEFAULT_VALIDATION_SAMPLES
 from urdfkin.model.validation import DEFAULT_TOL, jsonable, validate
+from urdfkin.viz.shown import describe
 
 DEFAULT_OUT_DIR = defaults.ANALYSIS_OUT_DIR
 DEFAULT_ROBOT = defaults.ANALYSIS_ROBOT
 DEFAULT_ANALYSIS_SAMPLES = defaults.ANALYSIS_SAMPLES
 PROGRESS_EVERY = 250
 """Configurations between two progress messages while sampling."""
-SINGULAR_RTOL = 1e-12
-"""A singular value below this fraction of the largest one counts as 0 (a singular configuration)."""
 
 REPORT_MD, REPORT_JSON = "report.md", "report.json"
 REPORT_HTML = "report.html"
-
-
-def manipulability(J) -> tuple[np.ndarray, np.ndarray]:
-    """Yoshikawa's measure and the condition number of Jacobians J (..., r, n): products and ratios of
-    the min(r, n) largest singular values, shapes (...) each.  Singular values below SINGULAR_RTOL
-    times the largest count as 0 (w = 0, condition inf); also for n = 0."""
-    J = np.asarray(J, dtype=float)
-    k = min(J.shape[-2], J.shape[-1])
-    if k == 0:
-        return np.zeros(J.shape[:-2]), np.full(J.shape[:-2], np.inf)
-    s = np.linalg.svd(J, compute_uv=False)[..., :k]
-    s = np.where(s > SINGULAR_RTOL * s[..., :1], s, 0.0)  # rounding noise at a singularity is 0
-    cond = np.where(s[..., -1] > 0, s[..., 0] / np.where(s[..., -1] > 0, s[..., -1], 1.0), np.inf)
-    return np.prod(s, axis=-1), cond
 
 
 def _stats(x: np.ndarray) -> dict:
@@ -83,7 +73,7 @@ def _dexterity(chain, qs: np.ndarray, progress) -> dict:
 def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = None, locked=None,
             out_dir=DEFAULT_OUT_DIR, samples: int = DEFAULT_ANALYSIS_SAMPLES, seed: int = 0,
             validation_samples: int = DEFAULT_VALIDATION_SAMPLES, tol: float = DEFAULT_TOL,
-            progress=None, html: bool = True) -> dict:
+            progress=None, html: bool = True, interactive: bool = True) -> dict:
     """Analyse the chain base → tip of ``robot`` and write ``report.md``, ``report.json`` and (with
     ``html``) the self-contained Meshcat page ``report.html`` to ``out_dir``.
 
@@ -93,6 +83,7 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
         validation_samples, tol: passed to :func:`urdfkin.validate`.
         progress: called with one-line messages on the way (or None).
         html: also write the Meshcat page (meshes that cannot be used safely are left out, with a warning).
+        interactive: the page has joint sliders and the report's key numbers (else a static picture).
 
     Returns:
         The report as a JSON-ready dict; ``files`` lists the paths written.
@@ -106,6 +97,8 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
     say(f"sampling {samples} configurations")
     qs = chain.sample(int(samples), np.random.default_rng(seed))
     home = _dexterity(chain, np.zeros((1, chain.n)), None)
+    shown = describe(chain)  # what the page opens at: q = 0 clipped into the limits
+    at_shown = _dexterity(chain, shown.q[None, :], None)
     sampled = _dexterity(chain, qs, progress)
     specs = {j.name: j for j in loaded.robot.document.joints}
     S = chain.screw_axes
@@ -132,10 +125,13 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
         # T_base_tip at q = 0: differs from the home pose when a mimic joint has an offset (θ = offset there)
         "fk_q0": chain.fk(np.zeros(chain.n)) if np.any(chain.coupling.offset != 0) else None,
         "validation": check.to_dict(),
+        "shown": {**shown.to_dict(), "sentence": shown.sentence(chain)},
         "manipulability": {
             "jacobian": "world_aligned",
             "home": {"yoshikawa": home["w"][0], "condition": home["cond"][0],
                      "position_yoshikawa": home["wp"][0], "position_condition": home["condp"][0]},
+            "shown": {"yoshikawa": at_shown["w"][0], "condition": at_shown["cond"][0],
+                      "position_yoshikawa": at_shown["wp"][0], "position_condition": at_shown["condp"][0]},
             "sampled": {"samples": int(samples), "seed": int(seed), "yoshikawa": _stats(sampled["w"]),
                         "condition": _stats(sampled["cond"]), "position_yoshikawa": _stats(sampled["wp"]),
                         "position_condition": _stats(sampled["condp"])},
@@ -158,8 +154,10 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
 
         try:
             exported = export_html(robot, page, tip=chain.tip, base=chain.base, locked=locked or None,
-                                   on_mesh_error="skip", title=f"{chain.name}: {chain.base} → {chain.tip}")
-            report["page"] = {"file": str(page), "bytes": exported.bytes, "warnings": list(exported.warnings)}
+                                   on_mesh_error="skip", title=f"{chain.name}: {chain.base} → {chain.tip}",
+                                   interactive=interactive, summary=key_numbers(jsonable(report)) if interactive else None)
+            report["page"] = {"file": str(page), "bytes": exported.bytes, "warnings": list(exported.warnings),
+                              "interactive": bool(interactive)}
         except ExportLimitError as exc:  # the page is optional: the report is still written
             say(f"no page: {exc}")
             report["page"] = {"file": None, "bytes": 0, "warnings": [], "error": str(exc)}
@@ -172,6 +170,27 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
     write_atomic(md, [markdown(report)])
     say("wrote " + ", ".join(report["files"]))
     return report
+
+
+def key_numbers(r: dict) -> list[tuple[str, str]]:
+    """(label, value) pairs of a report dict (JSON-ready): what the interactive page shows beside the scene."""
+    v, m, w = r["validation"], r["manipulability"], r["workspace"]
+    errors = [v[k] for k in ("fk_position_max_error", "fk_rotation_max_error", "jacobian_space_max_error",
+                             "jacobian_body_max_error", "jacobian_world_aligned_max_error")]
+    worst = None if any(e is None for e in errors) else max(errors)
+    types = "".join(j["type"] for j in r["joints"])
+    rows = [("chain", f"{r['base']} → {r['tip']}, {r['n']} joints {types}"),
+            ("validation", f"{'passed' if v['passed'] else 'FAILED'}: max error {_err(worst)} over {v['samples']} "
+                           f"configurations (tol {v['tol']:g})"),
+            ("q = 0", "within the joint limits" if r["shown"]["zero_within_limits"] else "OUTSIDE the joint limits"),
+            ("w at q = 0", _num(m["home"]["yoshikawa"])),
+            ("w at home (shown)", _num(m["shown"]["yoshikawa"])),
+            (f"w median of {m['sampled']['samples']}", _num(m["sampled"]["yoshikawa"]["median"])),
+            ("condition median", _num(m["sampled"]["condition"]["median"], 2))]
+    if w["min"] is not None:
+        rows += [("reach (max |p|)", f"{_num(w['max_reach'])} m"),
+                 ("workspace x, y, z", ", ".join(f"[{_num(a, 3)}, {_num(b, 3)}]" for a, b in zip(w["min"], w["max"])) + " m")]
+    return rows
 
 
 def _md(text) -> str:
@@ -209,6 +228,9 @@ def markdown(r: dict) -> str:
     for j in r["joints"]:
         lines.append(f"| {_md(j['name'])} | {j['urdf_type']} | {j['type']} | {_num(j['lower'], unbounded='−∞')} | {_num(j['upper'])} | "
                      f"{', '.join(map(_md, j['factors']))} |")
+    if not r["shown"]["zero_within_limits"]:
+        lines += ["", f"q = 0 (every joint variable zero) is **outside the joint limits**; the page opens at q = 0 clipped "
+                  f"into the limits ({', '.join(map(_md, r['shown']['clipped']))} at a limit)."]
     lines += ["", "## Screw axes (base frame, at θ = 0 (every joint value zero))", "",
               "ξ = (ω, v); revolute: v = p × ω for any point p on the axis; axis point: the one nearest the base origin.", "",
               "| factor | variable | θ = a·q + b | ω | v | axis point | pitch |", "| --- | --- | --- | --- | --- | --- | ---: |"]
@@ -245,6 +267,10 @@ def markdown(r: dict) -> str:
               "| | w | condition | position w | position condition |", "| --- | ---: | ---: | ---: | ---: |",
               f"| q = 0 (every joint variable zero) | {_num(h['yoshikawa'])} | {_num(h['condition'], 2)} | {_num(h['position_yoshikawa'])} | "
               f"{_num(h['position_condition'], 2)} |"]
+    if r["shown"]["how"] != "q = 0":
+        sh = m["shown"]
+        lines.append(f"| shown: q = 0 clipped into the limits | {_num(sh['yoshikawa'])} | {_num(sh['condition'], 2)} | "
+                     f"{_num(sh['position_yoshikawa'])} | {_num(sh['position_condition'], 2)} |")
     for stat in ("min", "median", "mean", "max"):
         lines.append(f"| {stat} over {s['samples']} samples | {_num(s['yoshikawa'][stat])} | {_num(s['condition'][stat], 2)} | "
                      f"{_num(s['position_yoshikawa'][stat])} | {_num(s['position_condition'][stat], 2)} |")
@@ -255,7 +281,13 @@ def markdown(r: dict) -> str:
     if r.get("page", {}).get("error"):
         lines += ["", "## Picture", "", f"No page was written: {_md(r['page']['error'])}"]
     elif r.get("page"):
-        lines += ["", "## Picture", "", "[report.html](report.html): a self-contained Meshcat page (opens offline) with the "
-                  "robot at rest, its base and tip frames and every screw axis."]
+        if r["page"].get("interactive"):
+            what = ("an interactive, self-contained Meshcat page (opens offline): joint sliders move the robot, its "
+                    "screw axes and tool frame, with the tool pose, the space Jacobian and the manipulability computed "
+                    "live in the page, and this report's key numbers beside the scene; `report.html#q=v1,v2,…` "
+                    "(radians/metres) opens at a configuration.")
+        else:
+            what = "a self-contained Meshcat page (opens offline) with the robot, its base and tip frames and every screw axis."
+        lines += ["", "## Picture", "", f"[report.html](report.html): {what}", "", _md(r["shown"]["sentence"])]
         lines += [f"- left out: {_md(warning)}" for warning in r["page"]["warnings"]]
     return "\n".join(lines) + "\n"

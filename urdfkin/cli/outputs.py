@@ -30,11 +30,15 @@ def register(sub) -> None:
     p = sub.add_parser("export-html", help="write a self-contained Meshcat page of the robot (no server, no browser)")
     add_robot(p)
     p.add_argument("out", help="the .html file to write")
-    p.add_argument("--q", nargs="+", default=None, help="configuration shown (default: rest)")
+    p.add_argument("--q", nargs="+", default=None,
+                   help="configuration shown (default: q = 0, clipped into the joint limits where 0 is outside them)")
     p.add_argument("--deg", action="store_true", help="revolute joint values are in degrees")
     p.add_argument("--trajectory", help=".npy or .csv file, one configuration per row, animated in the page")
     p.add_argument("--package-dir", action="append", default=[], help="extra root for package:// and relative mesh paths (repeatable)")
     p.add_argument("--link-frames", action="store_true", help="also draw every link frame")
+    p.add_argument("--interactive", action="store_true",
+                   help="joint sliders, live tool pose, Jacobian and manipulability, computed in the page "
+                        "(page.html#q=v1,v2,... opens at a configuration)")
     p.set_defaults(handler=cmd_export_html)
 
     p = sub.add_parser("figures", help="write the tutorial's figures as PNG files, computed with urdfkin")
@@ -65,6 +69,8 @@ def cmd_export_html(args) -> int:
 
     if args.q is not None and args.trajectory is not None:
         raise UsageError("--q and --trajectory exclude each other (a page shows one configuration or one animation)")
+    if args.interactive and args.trajectory is not None:
+        raise UsageError("--interactive and --trajectory exclude each other (sliders or an animation)")
     q = trajectory = None
     robot = args.robot  # without q or a trajectory a robot with several leaves is drawn whole
     if args.q is not None or args.trajectory is not None:
@@ -78,9 +84,12 @@ def cmd_export_html(args) -> int:
             if args.deg:
                 trajectory = chain.from_degrees(trajectory)
     result = export_html(robot, args.out, tip=args.tip, base=args.base, q=q, trajectory=trajectory,
-                         package_dirs=tuple(args.package_dir), link_frames=args.link_frames)
+                         package_dirs=tuple(args.package_dir), link_frames=args.link_frames,
+                         interactive=args.interactive)
     for warning in result.warnings:
         print(f"urdfkin: warning: {warning}", file=sys.stderr)
+    if result.caption:
+        print(f"urdfkin: {result.caption}", file=sys.stderr)
     print(result.path)
     return EXIT_OK
 

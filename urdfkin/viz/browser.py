@@ -1,6 +1,8 @@
-"""Screenshots of exported pages in headless Chromium (software WebGL), off-screen and offline.
+"""Screenshots and DOM dumps of exported pages in headless Chromium (software WebGL), off-screen and offline.
 
-Used by the browser tests and by anyone who wants a PNG of a Meshcat page.  The browser runs
+Used by the browser tests and by anyone who wants a PNG of a Meshcat page, or the DOM an interactive
+page computed (``dump_dom(page, fragment="q=0.1,0.2,...")`` then ``#urdfkin-state``); for many
+steps in one page, :mod:`urdfkin.viz.devtools`.  The browser runs
 headless (no display: ``DISPLAY`` is removed from its environment), with SwiftShader for WebGL,
 background networking, component updates and sync off, in a throw-away profile directory; it is
 started in its own process group and that group is killed when the run ends, also on timeout or
@@ -71,7 +73,7 @@ def _group_alive(pgid: int) -> bool:
     return False
 
 
-def _kill_group(proc: subprocess.Popen) -> None:
+def kill_group(proc) -> None:
     """Kill the browser's process group (it was started in its own session) and wait until it is gone."""
     try:
         os.killpg(proc.pid, signal.SIGKILL)
@@ -106,10 +108,52 @@ def screenshot(html_path, png_path, *, size=DEFAULT_SIZE, budget_ms: int = DEFAU
         except subprocess.TimeoutExpired:
             raise BrowserError(f"Chromium did not finish rendering {html_path} within {timeout} s") from None
         finally:
-            _kill_group(proc)
-    console = [line for line in err.decode("utf-8", "replace").splitlines() if CONSOLE_MARK in line]
+            kill_group(proc)
+    console = _console(err)
     if not png_path.is_file():
         tail = err.decode("utf-8", "replace").strip().splitlines()[-3:]
         raise BrowserError(f"Chromium wrote no screenshot of {html_path} (exit {proc.returncode}): "
                            + " | ".join(tail))
     return Screenshot(png_path, console)
+
+
+def _console(err: bytes) -> list[str]:
+    return [line for line in err.decode("utf-8", "replace").splitlines() if CONSOLE_MARK in line]
+
+
+@dataclass
+class DomDump:
+    """A page's DOM after its scripts ran (``html``, serialised by Chromium) and its ``console``."""
+
+    html: str
+    console: list[str] = field(default_factory=list)
+
+
+def dump_dom(html_path, *, fragment: str | None = None, size=DEFAULT_SIZE, budget_ms: int = DEFAULT_BUDGET_MS,
+             timeout: float = DEFAULT_TIMEOUT_S, chromium: str | None = None) -> DomDump:
+    """Chromium's ``--dump-dom`` of the page ``html_path`` opened with the URL ``fragment`` (no '#').
+
+    Raises:
+        BrowserError: no Chromium, a timeout, or an empty dump.
+    """
+    exe = chromium or find_chromium()
+    if exe is None:
+        raise BrowserError(f"no Chromium found (install Debian's chromium, or set {CHROMIUM_ENV})")
+    url = Path(html_path).resolve().as_uri() + ("" if fragment is None else "#" + fragment)
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    with tempfile.TemporaryDirectory(prefix="urdfkin-chromium-") as profile:
+        args = [exe, *FLAGS, f"--user-data-dir={profile}", f"--window-size={size[0]},{size[1]}",
+                f"--virtual-time-budget={int(budget_ms)}", "--dump-dom", url]
+        proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env,
+                                start_new_session=True)
+        try:
+            out, err = proc.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            raise BrowserError(f"Chromium did not finish loading {url} within {timeout} s") from None
+        finally:
+            kill_group(proc)
+    page = out.decode("utf-8", "replace")
+    if not page.strip():
+        tail = err.decode("utf-8", "replace").strip().splitlines()[-3:]
+        raise BrowserError(f"Chromium dumped no DOM of {url} (exit {proc.returncode}): " + " | ".join(tail))
+    return DomDump(page, _console(err))

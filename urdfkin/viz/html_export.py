@@ -8,8 +8,13 @@ them into a page with the bundled ``meshcat/viewer/dist/main.min.js`` (three.js 
 inlined).  So no server process is ever started (nothing to leak or to stop on error), no port is
 opened, no display is needed and no browser is launched; meshcat's Python code is not even imported.
 
+A static page says in a caption which configuration it shows and whether it is within the joint limits.
+An interactive page (``interactive=True``, :mod:`urdfkin.viz.interactive`) adds a panel of joint
+sliders and live numbers beside the scene, and a third inline script that computes the forward
+kinematics in the browser.
+
 The page is self-contained and says so to the browser: a Content-Security-Policy allows only the
-page's two inline scripts (by SHA-256 hash), inline styles, and ``data:``/``blob:`` images; every
+page's inline scripts (by SHA-256 hash), inline styles, and ``data:``/``blob:`` images; every
 other load (scripts, fetches, textures by URL, fonts, frames) is refused.  Commands are decoded
 synchronously in order (no ``fetch`` of data URIs), each in its own ``try``: a mesh the viewer cannot
 parse is logged to the console (``urdfkin_failed`` counts them) without stopping the rest.  Pages are
@@ -64,13 +69,15 @@ class TrajectoryFileError(UrdfkinError):
 @dataclass
 class ExportResult:
     """What :func:`export_html` wrote: ``path``, its size in ``bytes``, ``frames`` of animation
-    (0 when static), ``warnings`` (meshes or textures left out) and the wall time ``seconds``."""
+    (0 when static), ``warnings`` (meshes or textures left out), the wall time ``seconds`` and the
+    ``caption`` (which configuration is shown, whether within the joint limits)."""
 
     path: Path
     bytes: int
     frames: int = 0
     warnings: list[str] = field(default_factory=list)
     seconds: float = 0.0
+    caption: str = ""
 
 
 def viewer_js_path() -> Path:
@@ -101,24 +108,46 @@ def _sha256(pieces: list[str]) -> str:
     return "'sha256-" + base64.b64encode(h.digest()).decode("ascii") + "'"
 
 
-def page_parts(scene: Scene, title: str | None = None) -> list[str]:
-    """The page as a list of strings (concatenate them for the HTML)."""
+STATIC_STYLE = ("body { margin: 0; } #meshcat-pane { width: 100vw; height: 100vh; overflow: hidden; }\n"
+                "#urdfkin-caption { position: absolute; left: 0; bottom: 0; max-width: 70vw; padding: 3px 8px; "
+                "font: 12px system-ui, sans-serif; color: #fff; background: rgba(0, 0, 0, 0.45); }")
+
+
+def page_parts(scene: Scene, title: str | None = None, summary=None) -> list[str]:
+    """The page as a list of strings (concatenate them for the HTML).  A scene built with
+    ``interactive=True`` gets the slider panel and its script; ``summary`` ((label, value) pairs)
+    is shown in that panel (the report's key numbers)."""
     viewer = viewer_js_path().read_text(encoding="utf-8")
     if "</script" in viewer.lower():
         raise UrdfkinError("meshcat's main.min.js contains '</script' and cannot be inlined")
     commands = _command_script(scene)
-    csp = f"script-src {_sha256([viewer])} {_sha256(commands)}; {CSP_FIXED}"
+    scripts = [_sha256([viewer]), _sha256(commands)]
     title = html.escape(title if title is not None else f"urdfkin: {scene.name}")
+    if scene.interactive is not None:
+        from urdfkin.viz import interactive
+
+        script = interactive.script_source()
+        scripts.append(_sha256([script]))
+        style = interactive.STYLE
+        body = ['<div id="urdfkin-scene"><div id="meshcat-pane"></div></div>\n',
+                interactive.panel_html(scene.interactive, summary),
+                interactive.data_block(scene.interactive)]
+        tail = ["</script>\n<script>", script, "</script>\n</body>\n</html>\n"]
+    else:
+        style = STATIC_STYLE
+        body = ['<div id="meshcat-pane"></div>\n',
+                f'<div id="urdfkin-caption">{html.escape(scene.caption)}</div>\n' if scene.caption else ""]
+        tail = ["</script>\n</body>\n</html>\n"]
+    csp = f"script-src {' '.join(scripts)}; {CSP_FIXED}"
     head = (f'<!DOCTYPE html>\n<html>\n<head>\n<meta charset="utf-8">\n'
             f'<meta http-equiv="Content-Security-Policy" content="{csp}">\n<title>{title}</title>\n'
-            '<style>body { margin: 0; } #meshcat-pane { width: 100vw; height: 100vh; overflow: hidden; }</style>\n'
-            '</head>\n<body>\n<div id="meshcat-pane"></div>\n<script>')
-    return [head, viewer, "</script>\n<script>", *commands, "</script>\n</body>\n</html>\n"]
+            f'<style>{style}</style>\n</head>\n<body>\n')
+    return [head, *body, "<script>", viewer, "</script>\n<script>", *commands, *tail]
 
 
-def render_html(scene: Scene, title: str | None = None) -> str:
+def render_html(scene: Scene, title: str | None = None, summary=None) -> str:
     """The self-contained HTML page of ``scene``."""
-    return "".join(page_parts(scene, title))
+    return "".join(page_parts(scene, title, summary))
 
 
 _COMMAND = re.compile(r'urdfkin_run\("([A-Za-z0-9+/=]*)"\);')
@@ -223,17 +252,22 @@ def _header_rows(path: Path) -> int:
 def export_html(robot_or_chain, out_path, tip=None, q=None, trajectory=None, package_dirs=(), *,
                 base=None, locked=None, deg: bool = False, link_frames: bool = False,
                 fps: float = DEFAULT_FPS, on_mesh_error: str = "raise",
-                limits: ExportLimits = DEFAULT_LIMITS, title: str | None = None) -> ExportResult:
+                limits: ExportLimits = DEFAULT_LIMITS, title: str | None = None, interactive: bool = False,
+                summary=None) -> ExportResult:
     """Write the self-contained Meshcat page of a robot or chain to ``out_path``, atomically.
 
     Args:
         robot_or_chain: robot reference (name, URDF path) or :class:`~urdfkin.chain.Chain`.
         out_path: the ``.html`` file (its directory must exist).
         tip, base, locked: the chain (see :func:`urdfkin.load`); ignored for a Chain.
-        q: (n,) configuration shown; trajectory: (N, n) array, or a ``.npy``/``.csv`` path, animated.
+        q: (n,) configuration shown (default: q = 0 clipped into the joint limits, said in the page);
+            trajectory: (N, n) array, or a ``.npy``/``.csv`` path, animated.
         package_dirs: extra mesh roots (``--package-dir``).
         deg: ``q`` and ``trajectory`` give revolute joints in degrees.
         link_frames, fps, on_mesh_error, limits: see :func:`urdfkin.viz.meshcat_scene.build_scene`.
+        interactive: joint sliders and live numbers, the forward kinematics computed in the page
+            (:mod:`urdfkin.viz.interactive`); ``q`` is then its ``home``; excludes ``trajectory``.
+        summary: (label, value) pairs shown in the interactive panel (the report's key numbers).
 
     Raises:
         The loader's errors, InvalidInputError, TrajectoryFileError, MeshError subclasses (when
@@ -255,6 +289,7 @@ def export_html(robot_or_chain, out_path, tip=None, q=None, trajectory=None, pac
         trajectory = None if trajectory is None else chain.from_degrees(chain.check_q(trajectory))
     scene = build_scene(robot_or_chain, tip=tip, base=base, locked=locked, q=q, trajectory=trajectory,
                         package_dirs=package_dirs, link_frames=link_frames, fps=fps,
-                        on_mesh_error=on_mesh_error, limits=limits)
-    written = write_atomic(out_path, page_parts(scene, title))
-    return ExportResult(out_path, written, scene.frames, list(scene.warnings), time.monotonic() - start)
+                        on_mesh_error=on_mesh_error, limits=limits, interactive=interactive)
+    written = write_atomic(out_path, page_parts(scene, title, summary))
+    return ExportResult(out_path, written, scene.frames, list(scene.warnings), time.monotonic() - start,
+                        scene.caption)

@@ -13,12 +13,14 @@ chain's **base frame**,
   and sits, at configuration q, on the axis of column i of the space Jacobian (App. C);
 - optionally every link frame as a small triad;
 
-at one configuration ``q``, or animated through the rows of ``trajectory`` (one keyframe per row).
+at one configuration ``q`` (default: q = 0 clipped into the joint limits, :mod:`urdfkin.viz.shown`),
+or animated through the rows of ``trajectory`` (one keyframe per row).  With ``interactive=True`` the
+scene also carries what the page's joint sliders need (:mod:`urdfkin.viz.interactive`).
 A robot with several leaves and no ``tip`` (no chain to speak of) is drawn whole at Pinocchio's neutral
 configuration, with the axis of every 1-dof joint and no tool frame.
 The scene is centred on the robot (the root node is shifted by −centre) and the camera placed to
-frame it; Meshcat's own grid and axes are hidden.  Nothing is opened but the URDF and the meshes
-the resolver allows; no Meshcat server is started (see :mod:`urdfkin.viz.html_export`).
+frame it from a three-quarter view (:data:`VIEW_DIRECTION`); Meshcat's own grid and axes are hidden.
+Nothing is opened but the URDF and the meshes the resolver allows; no Meshcat server is started (see :mod:`urdfkin.viz.html_export`).
 """
 
 from __future__ import annotations
@@ -34,14 +36,16 @@ from urdfkin.errors import InvalidInputError
 from urdfkin.viz import scene_parts as parts
 from urdfkin.viz.limits import DEFAULT_LIMITS, Budget, ExportLimits
 from urdfkin.viz.meshes import MeshError, load_mesh, mesh_roots
+from urdfkin.viz.shown import default_configuration, describe
 from urdfkin.viz.urdf_visuals import read_visuals
 
 ROOT = "/meshcat/urdfkin"
 DEFAULT_FPS = 30.0
 CAMERA_FOV_DEG = 50.0
 CAMERA_MARGIN = 1.5
-VIEW_TILT = 0.35
-"""Camera direction: the axis of least extent, plus this much of each other axis."""
+VIEW_DIRECTION = (1.0, -0.75, 0.6)
+"""Camera direction from the robot's centre, in the base frame (z up): a three-quarter view from the
+front (+x), the right (−y) and above, the way robot arms are usually pictured."""
 BASE_TRIAD, LINK_TRIAD, AXIS_LENGTH, AXIS_RADIUS, SKELETON_RADIUS = 0.15, 0.06, 0.35, 0.004, 0.012
 """Sizes as fractions of the robot's extent."""
 MOVING_TOL = 1e-12
@@ -59,6 +63,8 @@ class Scene:
     warnings: list[str] = field(default_factory=list)
     frames: int = 0
     embedded_bytes: int = 0
+    caption: str = ""  # which configuration is shown, whether within the limits (one line)
+    interactive: dict | None = None  # the sliders' data (urdfkin.viz.interactive.page_data), or None
 
 
 @dataclass
@@ -73,17 +79,20 @@ class PosedRobot:
     visuals: list = field(default_factory=list)
     roots: object = None
     skeleton: Chain | None = None  # a bare chain, drawn as a stick figure
+    chain: Chain | None = None  # the chain whose variables Q are (None for a whole robot)
+    document: object = None  # the URDF's intake document (None for a bare chain)
 
 
 def configurations(chain: Chain, q=None, trajectory=None, limits: ExportLimits = DEFAULT_LIMITS) -> np.ndarray:
-    """The (N, n) configurations shown: the ``trajectory`` rows if given, else ``q`` (default zeros)."""
+    """The (N, n) configurations shown: the ``trajectory`` rows if given, else ``q`` (default: q = 0
+    clipped into the joint limits, :func:`urdfkin.viz.shown.default_configuration`)."""
     if trajectory is not None:
         T = chain.check_q(trajectory)
         if T.ndim != 2 or T.shape[0] < 1:
             raise InvalidInputError(f"trajectory: expected shape (N, {chain.n}), got {T.shape}")
         Budget(limits).check_count("max_frames", T.shape[0], "trajectory")
         return T
-    return (np.zeros((1, chain.n)) if q is None else chain.check_q(q).reshape(1, chain.n))
+    return (default_configuration(chain) if q is None else chain.check_q(q)).reshape(1, chain.n)
 
 
 def chain_axes(chain: Chain) -> list:
@@ -131,7 +140,7 @@ def pose_robot(robot, *, tip=None, base=None, locked=None, q=None, trajectory=No
     if isinstance(robot, Chain) and getattr(robot, "source", None) is None:
         Q = configurations(robot, q, trajectory, limits)
         poses = {name: P for name, P in zip(robot.link_names, np.moveaxis(robot.link_poses(Q), 1, 0))}
-        return PosedRobot(robot.name, Q, poses, chain_axes(robot), robot.fk(Q), skeleton=robot)
+        return PosedRobot(robot.name, Q, poses, chain_axes(robot), robot.fk(Q), skeleton=robot, chain=robot)
     if isinstance(robot, Chain):  # a UrdfChain: reopen its URDF
         opened = open_robot(robot.source, ignore_broken_mimic=robot.ignore_broken_mimic)
         tip, base, locked = robot.tip, robot.base, robot.locked
@@ -151,7 +160,8 @@ def pose_robot(robot, *, tip=None, base=None, locked=None, q=None, trajectory=No
     frame_ids = {link: convert.link_frame_id(model, name, link) for link in opened.document.links}
     poses = _pose_tree(model, loaded.data, frame_ids, loaded.base_frame_id, [loaded.pinocchio_q(x) for x in Q],
                        budget)
-    return PosedRobot(name, Q, poses, chain_axes(chain), chain.fk(Q), visuals, roots)
+    return PosedRobot(name, Q, poses, chain_axes(chain), chain.fk(Q), visuals, roots, chain=chain,
+                      document=opened.document)
 
 
 def _whole_robot(opened, base, visuals, roots, budget) -> PosedRobot:
@@ -166,7 +176,7 @@ def _whole_robot(opened, base, visuals, roots, budget) -> PosedRobot:
     base_link = doc.root if base is None else convert.resolve_frame(doc, opened.name, base)
     frame_ids = {link: convert.link_frame_id(model, opened.name, link) for link in doc.links}
     poses = _pose_tree(model, opened.check_data, frame_ids, frame_ids[base_link], [pin.neutral(model)], budget)
-    return PosedRobot(opened.name, np.zeros((1, 0)), poses, _urdf_joint_axes(doc), None, visuals, roots)
+    return PosedRobot(opened.name, np.zeros((1, 0)), poses, _urdf_joint_axes(doc), None, visuals, roots, document=doc)
 
 
 def _extent(posed: PosedRobot) -> tuple[np.ndarray, np.ndarray]:
@@ -177,13 +187,10 @@ def _extent(posed: PosedRobot) -> tuple[np.ndarray, np.ndarray]:
     return (lo + hi) / 2, hi - lo
 
 
-def _camera(extent: np.ndarray, radius: float) -> list[dict]:
+def _camera(radius: float) -> list[dict]:
     """Commands placing the default camera to frame a sphere of ``radius`` at the (shifted) origin,
-    looking along the axis of least ``extent`` (tilted), and hiding Meshcat's grid and axes."""
-    k = int(np.argmin(extent))
-    direction = np.full(3, VIEW_TILT)
-    direction[k] = 1.0
-    direction /= np.linalg.norm(direction)
+    seen from :data:`VIEW_DIRECTION`, and hiding Meshcat's grid and axes."""
+    direction = np.asarray(VIEW_DIRECTION, float) / np.linalg.norm(VIEW_DIRECTION)
     distance = CAMERA_MARGIN * radius / np.sin(np.radians(CAMERA_FOV_DEG) / 2)
     X, Y, Z = direction * distance
     camera = parts.perspective_camera(CAMERA_FOV_DEG, distance / 100, distance * 100)
@@ -266,14 +273,15 @@ def _animation(moving: dict, frames: int, fps: float, budget: Budget) -> dict:
 
 def build_scene(robot, *, tip: str | None = None, base: str | None = None, locked=None, q=None,
                 trajectory=None, package_dirs=(), link_frames: bool = False, fps: float = DEFAULT_FPS,
-                on_mesh_error: str = "raise", limits: ExportLimits = DEFAULT_LIMITS) -> Scene:
+                on_mesh_error: str = "raise", limits: ExportLimits = DEFAULT_LIMITS,
+                interactive: bool = False) -> Scene:
     """The Meshcat scene of ``robot`` (a name, URDF path, or Chain) at ``q`` or along ``trajectory``.
 
     Args:
         robot: robot reference (see :func:`urdfkin.load`) or a :class:`Chain` (a chain from
             ``urdfkin.load`` draws its URDF; any other chain a stick figure).
         tip, base, locked: the chain, as for :func:`urdfkin.load` (ignored for a Chain).
-        q: (n,) configuration shown (default zeros), radians/meters.
+        q: (n,) configuration shown (default: q = 0 clipped into the joint limits), radians/meters.
         trajectory: (N, n) configurations, played as an animation at ``fps`` rows per second
             (the page opens at its first row; ``q`` is then ignored).
         package_dirs: extra mesh roots (``--package-dir``), see :mod:`urdfkin.viz.meshes`.
@@ -281,20 +289,28 @@ def build_scene(robot, *, tip: str | None = None, base: str | None = None, locke
         on_mesh_error: ``"raise"`` the first MeshError, or ``"skip"`` the visual and list it in
             ``Scene.warnings``.
         limits: :class:`~urdfkin.viz.limits.ExportLimits`.
+        interactive: also attach the data of the page's joint sliders (``Scene.interactive``); needs a
+            chain (a tip) and excludes ``trajectory``.
     """
     if on_mesh_error not in MESH_ERROR_POLICIES:
         raise InvalidInputError(f"on_mesh_error must be one of {MESH_ERROR_POLICIES}, got {on_mesh_error!r}")
     if not (np.isfinite(fps) and fps > 0):
         raise InvalidInputError(f"fps must be positive, got {fps!r}")
+    if interactive and trajectory is not None:
+        raise InvalidInputError("interactive and trajectory exclude each other (sliders or an animation)")
     budget = Budget(limits)
     posed = pose_robot(robot, tip=tip, base=base, locked=locked, q=q, trajectory=trajectory,
                        package_dirs=package_dirs, limits=limits, budget=budget)
+    if interactive and posed.chain is None:  # an interactive page needs a chain
+        from urdfkin.errors import AmbiguousTipError
+
+        raise AmbiguousTipError(posed.name, posed.document.leaves)
     center, extent = _extent(posed)
     size = max(float(np.linalg.norm(extent)), 1e-3)
     ids, names, warnings = parts.Ids(), parts.Names(), []
     node_path = lambda link: f"{ROOT}/links/{names(link)}"  # noqa: E731
 
-    cmds = _camera(extent, size / 2)
+    cmds = _camera(size / 2)
     cmds.append(parts.set_transform(ROOT, se3.translation(-center)))
     cmds += parts.triad(f"{ROOT}/base/frame", BASE_TRIAD * size, ids)
     for link, P in posed.poses.items():
@@ -321,5 +337,23 @@ def build_scene(robot, *, tip: str | None = None, base: str | None = None, locke
                        if np.max(np.abs(P - P[0])) > MOVING_TOL})
         cmds.append(_animation(moving, frames, fps, budget))
     budget.check_time("building the scene")
-    return Scene(posed.name, cmds, warnings, frames=frames if frames > 1 else 0,
-                 embedded_bytes=budget.embedded_bytes)
+    scene = Scene(posed.name, cmds, warnings, frames=frames if frames > 1 else 0,
+                  embedded_bytes=budget.embedded_bytes, caption=_caption(posed, q, trajectory))
+    if interactive:
+        from urdfkin.viz.interactive import page_data
+
+        scene.interactive = page_data(posed, node_path, -center, size, describe(posed.chain, q))
+    return scene
+
+
+def _caption(posed: PosedRobot, q, trajectory) -> str:
+    """One line saying what is shown: the configuration and whether it is within the joint limits."""
+    chain = posed.chain
+    if chain is None:
+        return f"{posed.name}: every link at Pinocchio's neutral configuration (no chain: several leaves, no tip)."
+    head = f"{chain.name}: {chain.base} → {chain.tip}. "
+    if trajectory is not None:
+        outside = int(np.count_nonzero(~chain.within_limits(posed.Q)))
+        return head + (f"Animation of {len(posed.Q)} configurations, "
+                       + ("all within the joint limits." if not outside else f"{outside} OUTSIDE the joint limits."))
+    return head + describe(chain, q).sentence(chain)
