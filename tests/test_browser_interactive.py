@@ -26,7 +26,7 @@ from urdfkin.viz.browser import dump_dom, find_chromium
 from urdfkin.viz.devtools import DevToolsPage
 from urdfkin.viz.html_export import export_html
 from urdfkin.viz.limits import ExportLimits
-from urdfkin.viz.meshcat_scene import ROOT, pose_robot
+from urdfkin.viz.meshcat_scene import ROOT, VIEW_DIRECTION, pose_robot
 from urdfkin.viz.scene_parts import Names
 from urdfkin.viz.shown import describe
 
@@ -86,6 +86,43 @@ def node_poses(browser, paths) -> dict:
     return {p: np.array(m).reshape(4, 4).T for p, m in got.items()}
 
 
+def scene_poses(browser, paths) -> dict:
+    """The pose (4, 4) of Meshcat nodes in the robot's base frame (relative to the scene's root node)."""
+    got = browser.evaluate(
+        "(function (root, paths) { viewer.scene.updateMatrixWorld(true);"
+        " var inv = viewer.scene_tree.find(root).object.matrixWorld.clone().invert(), out = {};"
+        " paths.forEach(function (p) { var o = viewer.scene_tree.find(p.split('/').filter(Boolean)).object;"
+        " out[p] = Array.from(inv.clone().multiply(o.matrixWorld).elements); }); return out; })("
+        + json.dumps(ROOT.strip("/").split("/")) + ", " + json.dumps(paths) + ")")
+    return {p: np.array(m).reshape(4, 4).T for p, m in got.items()}
+
+
+def moved_axes(chain, q) -> np.ndarray:
+    """App. C: axis i at q is Ad(P_{i−1}) ξ̄_i, P_{i−1} = link_poses[i−1] link_homes[i−1]⁻¹ (m, 6)."""
+    from urdfkin.lie import se3
+
+    L = chain.link_poses(q)
+    P = [np.eye(4)] + [L[i] @ se3.inverse(chain.link_homes[i]) for i in range(chain.m - 1)]
+    return np.array([se3.adjoint(P[i]) @ chain.screw_axes[i] for i in range(chain.m)])
+
+
+def check_axes(browser, chain, paths, q):
+    """Each screw axis is drawn along its moved twist: a revolute axis as a rod along ω' through a point p
+    with p × ω' = v'; a prismatic one as an arrow along v'."""
+    rods = {i: paths[chain.link_names[i]] + f"/axis{i + 1}" + ("/shaft" if not np.any(xi[:3]) else "")
+            for i, xi in enumerate(chain.screw_axes)}
+    drawn = scene_poses(browser, list(rods.values()))
+    for i, xi in enumerate(moved_axes(chain, q)):
+        T = drawn[rods[i]]
+        direction, point = T[:3, 1], T[:3, 3]  # a rod's axis is its local y
+        if np.any(chain.screw_axes[i, :3]):
+            w = xi[:3] * np.sign(direction @ xi[:3])
+            np.testing.assert_allclose(direction, w, atol=1e-9, err_msg=f"axis {i + 1}")
+            np.testing.assert_allclose(np.cross(point, w), xi[3:] * np.sign(direction @ xi[:3]), atol=1e-9)
+        else:
+            np.testing.assert_allclose(direction, xi[3:], atol=1e-9, err_msg=f"axis {i + 1}")
+
+
 def check_console(browser):
     bad = [line for line in browser.console if any(m in line for m in BAD_CONSOLE)]
     assert not bad, bad
@@ -119,6 +156,7 @@ def test_browser_fk_matches_the_chain(browser, pages, name):
         for link, path in paths.items():
             np.testing.assert_allclose(drawn[path], reference[link][0], rtol=0, atol=1e-12, err_msg=link)
         np.testing.assert_allclose(drawn[f"{ROOT}/tool"], chain.fk(q), rtol=0, atol=1e-12)
+        check_axes(browser, chain, paths, q)
     # no fragment: home, the default configuration (q = 0 clipped into the limits, issue 15), said so
     browser.set_fragment("")
     home = describe(chain)
@@ -191,6 +229,17 @@ def test_view_panel_and_configurations_in_the_pincher_page(browser, pages, tmp_p
     # on the frame's border (against the same view with the robot hidden)
     ndc = projected_box(browser)
     assert np.all(np.abs(ndc[:, :2]) <= 1) and np.all(np.abs(ndc[:, 2]) < 1)
+    # seen from the three-quarter direction, looking at the centre of the robot's box (the origin)
+    camera = np.array(browser.evaluate("(function () { viewer.scene.updateMatrixWorld(true);"
+                                       " var p = viewer.camera.getWorldPosition(new MeshCat.THREE.Vector3());"
+                                       " p.applyMatrix4(viewer.scene.matrixWorld.clone().invert());"  # Meshcat's z-up
+                                       " return [p.x, p.y, p.z]; })()"))
+    np.testing.assert_allclose(camera / np.linalg.norm(camera), np.array(VIEW_DIRECTION) / np.linalg.norm(VIEW_DIRECTION),
+                               atol=1e-9)
+    center = browser.evaluate("(function () { var b = new MeshCat.THREE.Box3().setFromObject(viewer.scene_tree.find(%s)"
+                              ".object), c = b.getCenter(new MeshCat.THREE.Vector3()); return [c.x, c.y, c.z]; })()"
+                              % json.dumps(ROOT.strip("/").split("/")))
+    np.testing.assert_allclose(center, 0, atol=1e-9)
     home = pixels(browser.screenshot(tmp_path / "home.png"))
     browser.evaluate(f"viewer.scene_tree.find({json.dumps(ROOT.strip('/').split('/'))}).object.visible = false; "
                      "viewer.set_dirty(); true")

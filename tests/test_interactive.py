@@ -193,3 +193,19 @@ def test_page_commands_unchanged_by_interactivity(tmp_path):
     export_html("pincher", tmp_path / "s.html")
     export_html("pincher", tmp_path / "i.html", interactive=True)
     assert read_page_commands((tmp_path / "s.html").read_text()) == read_page_commands((tmp_path / "i.html").read_text())
+
+
+def test_legend_and_slider_colours_are_the_axes_colours(tmp_path):
+    """The legend's swatch i has the colour the scene gives screw axis i (its rods' material)."""
+    export_html(GRIPPER, tmp_path / "g.html", tip="tool", interactive=True)
+    page = (tmp_path / "g.html").read_text()
+    legend = re.search(r'<div class="uk-legend">(.*?)</div>\n<pre', page, re.S).group(1)
+    swatches = re.findall(r'background:#([0-9a-f]{6})"></span> axis (\d+)', legend)
+    drawn = {}
+    for c in read_page_commands(page):
+        match = re.search(r"/axis(\d+)(/shaft)?$", c["path"])
+        if c["type"] == "set_object" and match:
+            drawn[int(match.group(1))] = c["object"]["materials"][0]["color"]
+    assert len(swatches) == 4 and {int(i): int(h, 16) for h, i in swatches} == drawn
+    rows = re.findall(r'<div class="uk-row" id="urdfkin-row-(\d)"[^>]*><span class="uk-swatch" style="background:#([0-9a-f]{6})"', page)
+    assert [(int(k), int(h, 16)) for k, h in rows] == [(0, drawn[1]), (1, drawn[3]), (2, drawn[4])]  # j1, j3, j4

@@ -163,7 +163,8 @@
   function fitCamera() {
     var THREE = MeshCat.THREE, root = viewer.scene_tree.find(D.root.split("/").filter(Boolean));
     viewer.scene.updateMatrixWorld(true);
-    var box = new THREE.Box3().setFromObject(root.object);
+    // three.js world coordinates are y-up: Meshcat rotates its scene; the box is wanted in Meshcat's (z-up)
+    var box = new THREE.Box3().setFromObject(root.object).applyMatrix4(viewer.scene.matrixWorld.clone().invert());
     if (box.isEmpty()) return;
     var c = box.getCenter(new THREE.Vector3()), o = D.root_offset;
     var shift = [o[0] - c.x, o[1] - c.y, o[2] - c.z];
