@@ -184,7 +184,7 @@ def key_numbers(r: dict) -> list[tuple[str, str]]:
                            f"configurations (tol {v['tol']:g})"),
             ("q = 0", "within the joint limits" if r["shown"]["zero_within_limits"] else "OUTSIDE the joint limits"),
             ("w at q = 0", _num(m["home"]["yoshikawa"])),
-            ("w at home (shown)", _num(m["shown"]["yoshikawa"])),
+            ("w at home", _num(m["shown"]["yoshikawa"])),
             (f"w median of {m['sampled']['samples']}", _num(m["sampled"]["yoshikawa"]["median"])),
             ("condition median", _num(m["sampled"]["condition"]["median"], 2))]
     if w["min"] is not None:

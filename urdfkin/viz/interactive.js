@@ -196,7 +196,13 @@
   var DEG = 180 / Math.PI;
   function shown(k, x) { return D.joints[k].type === "P" ? x.toFixed(4) : (x * DEG).toFixed(2); }
   function fixed(x, digits) { var s = x.toFixed(digits); return /^-0\.0*$/.test(s) ? s.slice(1) : s; }
-  function message(text) { var el = $("urdfkin-message"); el.textContent = text || ""; el.hidden = !text; }
+  var notes = {view: "", link: ""};  // a problem of the 3D view stays; one of the link goes with the link
+  function message(text, slot) {
+    notes[slot || "link"] = text || "";
+    var el = $("urdfkin-message"), all = [notes.view, notes.link].filter(Boolean).join(" ");
+    el.textContent = all;
+    el.hidden = !all;
+  }
 
   function update(K) {
     var outside = [];
@@ -226,10 +232,12 @@
     $("urdfkin-state").textContent = JSON.stringify({q: q, T: rows(T, 4, 4), J: rows(K.J, 6, n), w: mw.w});
   }
 
+  // Without a viewer (no WebGL) the numbers still work; the scene is left alone.
+  var hasViewer = typeof viewer !== "undefined" && typeof MeshCat !== "undefined";
   function apply(newQ) {
     q = newQ.slice();
     var K = kinematics(q);
-    pose(K);
+    if (hasViewer) pose(K);
     update(K);
     return K;
   }
@@ -300,10 +308,11 @@
 
   try {
     apply(D.home);
-    fitCamera();
+    if (hasViewer) fitCamera();
+    else message("The 3D view could not start (WebGL unavailable?); the numbers below still follow the sliders.", "view");
     fromHash();
   } catch (e) {
-    message("urdfkin: the page's script failed: " + e);
+    message("urdfkin: the page's script failed: " + e, "view");
     throw e;
   }
 })();

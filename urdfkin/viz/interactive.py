@@ -141,6 +141,9 @@ table.uk-num {{ border-collapse: collapse; font: 12px/1.3 ui-monospace, monospac
 table.uk-num td, table.uk-num th {{ padding: 1px 5px; text-align: right; }}
 table.uk-num th {{ color: #515a6e; font-weight: normal; }}
 .uk-wide {{ overflow-x: auto; }}
+#urdfkin-summary {{ font: 12px/1.3 system-ui, sans-serif; }}
+#urdfkin-summary th {{ text-align: left; white-space: nowrap; vertical-align: top; padding-left: 0; }}
+#urdfkin-summary td {{ text-align: left; }}
 #urdfkin-w.uk-warn {{ background: #d62728; color: white; padding: 1px 5px; border-radius: 3px; }}
 #urdfkin-limits.uk-warn {{ color: #a31515; font-weight: 600; }}
 .uk-legend div {{ margin: 1px 0; }}
