@@ -318,3 +318,23 @@ def test_bad_fragments_sliders_and_buttons(browser, pages):
     browser.evaluate("document.getElementById('urdfkin-home').click(); true")
     assert state(browser)["q"] == [0.0] * 4
     check_console(browser)
+
+
+def test_devtools_page_leaves_no_process(chromium):
+    """Closing the page (also after its browser died) kills the browser's whole process group."""
+    import signal
+
+    from urdfkin.viz.browser import BrowserError, _group_alive
+
+    page = DevToolsPage((320, 240), chromium=chromium)
+    group = page._proc.pid
+    assert page.evaluate("1 + 1") == 2 and _group_alive(group)
+    page.close()
+    assert not _group_alive(group)
+    page = DevToolsPage((320, 240), chromium=chromium)
+    group = page._proc.pid
+    os.kill(group, signal.SIGKILL)  # the browser's main process dies
+    with pytest.raises(BrowserError):
+        page.evaluate("1 + 1")
+    page.close()
+    assert not _group_alive(group)

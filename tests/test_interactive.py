@@ -209,3 +209,11 @@ def test_legend_and_slider_colours_are_the_axes_colours(tmp_path):
     assert len(swatches) == 4 and {int(i): int(h, 16) for h, i in swatches} == drawn
     rows = re.findall(r'<div class="uk-row" id="urdfkin-row-(\d)"[^>]*><span class="uk-swatch" style="background:#([0-9a-f]{6})"', page)
     assert [(int(k), int(h, 16)) for k, h in rows] == [(0, drawn[1]), (1, drawn[3]), (2, drawn[4])]  # j1, j3, j4
+
+
+def test_animation_caption_counts_configurations_outside_the_limits(tmp_path):
+    Q = np.zeros((3, 4))
+    Q[1, 3] = 3.0  # the pincher's joints are limited to ±2.618 rad
+    result = export_html("pincher", tmp_path / "a.html", trajectory=Q)
+    assert result.caption.endswith("Animation of 3 configurations, 1 OUTSIDE the joint limits.")
+    assert result.caption in (tmp_path / "a.html").read_text()

@@ -111,8 +111,11 @@ class DevToolsPage:
         if self._session is not None:
             message["sessionId"] = self._session
         data = json.dumps(message).encode() + b"\0"
-        while data:
-            data = data[os.write(self._command_w, data):]
+        try:
+            while data:
+                data = data[os.write(self._command_w, data):]
+        except BrokenPipeError:
+            raise BrowserError(f"Chromium exited before {method}: " + self._log_tail()) from None
         return self._next_id
 
     def _receive(self, done, what: str) -> dict:
