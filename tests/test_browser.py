@@ -12,24 +12,15 @@ import os
 import numpy as np
 import pytest
 
-from urdfkin.viz.browser import find_chromium, screenshot
+from urdfkin.viz.browser import screenshot
 from urdfkin.viz.html_export import export_html, render_html
 from urdfkin.viz.meshcat_scene import Scene, build_scene
 
-REQUIRE_ENV = "URDFKIN_REQUIRE_BROWSER"
 SIZE = (640, 480)
 CHANGED = 24  # a pixel differs when one channel differs by more than this (0..255)
 BAD_CONSOLE = ("Content Security Policy", "Refused to", "urdfkin: a scene command failed", "Uncaught")
 
 
-@pytest.fixture(scope="module")
-def chromium():
-    exe = find_chromium()
-    if exe is None:
-        if os.environ.get(REQUIRE_ENV) == "1":
-            pytest.fail(f"{REQUIRE_ENV}=1 but no Chromium is installed (apt-get install chromium)")
-        pytest.skip(f"no Chromium installed (apt-get install chromium; {REQUIRE_ENV}=1 makes this a failure)")
-    return exe
 
 
 def pixels(path) -> np.ndarray:

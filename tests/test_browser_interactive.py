@@ -22,7 +22,7 @@ import pytest
 
 import urdfkin
 from urdfkin.dexterity import manipulability
-from urdfkin.viz.browser import dump_dom, find_chromium
+from urdfkin.viz.browser import dump_dom
 from urdfkin.viz.devtools import DevToolsPage
 from urdfkin.viz.html_export import export_html
 from urdfkin.viz.limits import ExportLimits
@@ -30,7 +30,6 @@ from urdfkin.viz.meshcat_scene import ROOT, VIEW_DIRECTION, pose_robot
 from urdfkin.viz.scene_parts import Names
 from urdfkin.viz.shown import describe
 
-REQUIRE_ENV = "URDFKIN_REQUIRE_BROWSER"
 SIZE = (1000, 700)
 CONFIGURATIONS = 6  # one opened afresh, five by changing the fragment
 GRIPPER = Path(__file__).parent / "urdf_cases" / "mimic_gripper.urdf"
@@ -45,14 +44,6 @@ ROBOTS = {  # name: (robot, tip, export options)
 }
 
 
-@pytest.fixture(scope="module")
-def chromium():
-    exe = find_chromium()
-    if exe is None:
-        if os.environ.get(REQUIRE_ENV) == "1":
-            pytest.fail(f"{REQUIRE_ENV}=1 but no Chromium is installed (apt-get install chromium)")
-        pytest.skip(f"no Chromium installed (apt-get install chromium; {REQUIRE_ENV}=1 makes this a failure)")
-    return exe
 
 
 @pytest.fixture(scope="module")

@@ -85,6 +85,14 @@ def kill_group(proc) -> None:
         time.sleep(KILL_POLL_S)
 
 
+def require_chromium(chromium: str | None = None) -> str:
+    """``chromium`` if given, else the one :func:`find_chromium` finds; BrowserError if there is none."""
+    exe = chromium or find_chromium()
+    if exe is None:
+        raise BrowserError(f"no Chromium found (install Debian's chromium, or set {CHROMIUM_ENV})")
+    return exe
+
+
 def screenshot(html_path, png_path, *, size=DEFAULT_SIZE, budget_ms: int = DEFAULT_BUDGET_MS,
                timeout: float = DEFAULT_TIMEOUT_S, chromium: str | None = None) -> Screenshot:
     """Render the page ``html_path`` to the PNG ``png_path`` after ``budget_ms`` of virtual time.
@@ -92,9 +100,7 @@ def screenshot(html_path, png_path, *, size=DEFAULT_SIZE, budget_ms: int = DEFAU
     Raises:
         BrowserError: no Chromium, a timeout, or no screenshot written.
     """
-    exe = chromium or find_chromium()
-    if exe is None:
-        raise BrowserError(f"no Chromium found (install Debian's chromium, or set {CHROMIUM_ENV})")
+    exe = require_chromium(chromium)
     html_path, png_path = Path(html_path).resolve(), Path(png_path).resolve()
     png_path.unlink(missing_ok=True)
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
@@ -136,9 +142,7 @@ def dump_dom(html_path, *, fragment: str | None = None, size=DEFAULT_SIZE, budge
     Raises:
         BrowserError: no Chromium, a timeout, or an empty dump.
     """
-    exe = chromium or find_chromium()
-    if exe is None:
-        raise BrowserError(f"no Chromium found (install Debian's chromium, or set {CHROMIUM_ENV})")
+    exe = require_chromium(chromium)
     url = Path(html_path).resolve().as_uri() + ("" if fragment is None else "#" + fragment)
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     with tempfile.TemporaryDirectory(prefix="urdfkin-chromium-") as profile:

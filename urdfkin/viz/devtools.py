@@ -23,7 +23,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from urdfkin.viz.browser import CHROMIUM_ENV, DEFAULT_TIMEOUT_S, FLAGS, BrowserError, find_chromium, kill_group
+from urdfkin.viz.browser import DEFAULT_TIMEOUT_S, FLAGS, BrowserError, kill_group, require_chromium
 
 COMMAND_FD, ANSWER_FD = 3, 4
 """The descriptors Chromium's --remote-debugging-pipe reads commands from and writes answers to."""
@@ -68,9 +68,7 @@ class DevToolsPage:
     """
 
     def __init__(self, size=(1200, 800), *, timeout: float = DEFAULT_TIMEOUT_S, chromium: str | None = None):
-        exe = chromium or find_chromium()
-        if exe is None:
-            raise BrowserError(f"no Chromium found (install Debian's chromium, or set {CHROMIUM_ENV})")
+        exe = require_chromium(chromium)
         self.size, self.timeout, self.console = tuple(size), float(timeout), []
         self._buffer, self._next_id, self._session = b"", 0, None
         self._profile = tempfile.mkdtemp(prefix="urdfkin-chromium-")
