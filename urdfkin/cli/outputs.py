@@ -37,7 +37,6 @@ def register(sub) -> None:
                         "(default: q = 0, clipped into the joint limits where 0 is outside them)")
     p.add_argument("--deg", action="store_true", help=DEG_HELP)
     p.add_argument("--trajectory", help=".npy or .csv file, one configuration per row (rad / m; degrees with --deg), animated in the page")
-    p.add_argument("--package-dir", action="append", default=[], help="extra root for package:// and relative mesh paths (repeatable)")
     p.add_argument("--link-frames", action="store_true", help="also draw every link frame")
     p.add_argument("--interactive", action="store_true",
                    help="joint sliders, live tool pose, Jacobian and manipulability, computed in the page "
