@@ -55,7 +55,8 @@ def test_method_lists_its_choices(capsys):
 def test_prismatic_joints_are_in_metres_everywhere(capsys):
     """The scara's joint4 is prismatic (urdf/scara.urdf): its values are m, never rad."""
     code, out, _ = run(capsys, "info", "scara")
-    rows = {line.split()[0]: line.split() for line in out.splitlines() if line.split()[:1] and line.split()[0].startswith("joint")}
+    table = out.split("\n\n")[1].splitlines()  # the joints table (after the robot/chain/family lines)
+    rows = {line.split()[0]: line.split() for line in table[1:]}
     assert rows["joint4"][1] == "P" and rows["joint4"][-1] == "m" and rows["joint1"][-1] == "rad"
     code, out, err = run(capsys, "ik", "scara", "--position", "0.3", "0.2", "0.1")
     assert code == 0, err
