@@ -19,6 +19,7 @@ kernels' packed copy (``packed``) is made once; limits and names are plain attri
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -37,6 +38,7 @@ BACKENDS = backends.BACKENDS
 UNBOUNDED_SAMPLE_RANGE = np.pi
 
 _F64 = np.dtype(np.float64)
+_NO_TIPS = np.empty((0, 4, 4))  # "no tip poses wanted" for the kernels
 _kernels = {}  # "fk": urdfkin.kernels.fk once imported (an import cache: never changes a result)
 
 
@@ -194,6 +196,8 @@ class Chain:
     @backend.setter
     def backend(self, name: str) -> None:
         object.__setattr__(self, "_backend", backends.check(name))
+        # what a call on one configuration runs on: fixed by the backend alone, so resolved once here
+        object.__setattr__(self, "_backend_single", self.backend_for(1))
 
     def backend_for(self, count: int = 1, backend: str | None = None) -> str:
         """The backend ("numpy" or "compiled") a call on ``count`` configurations runs on, with the call's
@@ -209,6 +213,11 @@ class Chain:
         reference builds its result and copies it in); see also :meth:`fk_chunks`.
         backend: None (the chain's), "auto", "numpy" or "compiled" (see :meth:`backend_for`).
         """
+        if out is None and self._is_one_configuration(q) and (
+                self._backend_single if backend is None else self.backend_for(1, backend)) == backends.COMPILED:
+            T = np.empty((1, 4, 4))  # one configuration, compiled: nothing else to pay for (~1 µs of kernel)
+            if _fk_kernels().fk_batch(self.packed, q.reshape(1, self.n), T, self._no_links) == 0:
+                return T[0]
         return self._compute("fk", q, out, backend)
 
     def link_poses(self, q, out=None, *, backend: str | None = None) -> np.ndarray:
@@ -289,6 +298,12 @@ class Chain:
         """
         if frame not in JACOBIAN_FRAMES:
             raise InvalidInputError(f"frame: must be one of {', '.join(JACOBIAN_FRAMES)}, got {frame!r}")
+        if out is None and self._is_one_configuration(q) and (
+                self._backend_single if backend is None else self.backend_for(1, backend)) == backends.COMPILED:
+            K = _fk_kernels()  # one configuration, compiled: as in fk
+            J = np.empty((1, 6, self.n))
+            if K.jacobian_batch(self.packed, q.reshape(1, self.n), K.FRAME_CODES[frame], J, _NO_TIPS) == 0:
+                return J[0]
         return self._compute("jacobian", q, out, backend, frame)
 
     def jacobian_reference(self, q, frame: str = "space") -> np.ndarray:
@@ -330,10 +345,14 @@ class Chain:
         return (se3.adjoint(se3.inverse(self.home)) @ self.screw_axes.T).T
 
     # ------------------------------------------------------------------ dispatch to numpy or kernels
+    def _is_one_configuration(self, q) -> bool:
+        """q is one configuration the kernels can read as it is: a C-contiguous float64 (n,) array."""
+        return type(q) is np.ndarray and q.dtype is _F64 and q.shape == self._q_shape and q.flags.c_contiguous
+
     def _compute(self, what: str, q, out, backend, frame: str = "space") -> np.ndarray:
         """fk / links / jacobian of q (..., n) on the resolved backend, into ``out`` if given."""
-        if type(q) is np.ndarray and q.dtype is _F64 and q.shape == self._q_shape and q.flags.c_contiguous:
-            a = q  # the hot single-configuration path: finiteness is checked by the kernel or check_q
+        if self._is_one_configuration(q):
+            a = q  # finiteness is checked by the kernel or check_q
         elif isinstance(q, np.ndarray) and q.dtype.kind in "fiub" and q.ndim >= 1 and q.shape[-1] == self.n:
             a = q
         else:
@@ -342,7 +361,7 @@ class Chain:
         shape = lead + {"fk": (4, 4), "links": (self.m, 4, 4), "jacobian": (6, self.n)}[what]
         if out is not None:
             _check_out(out, shape)
-        count = int(np.prod(lead, dtype=np.int64))
+        count = math.prod(lead)  # Python ints: np.prod costs ~10 µs, a single fk ~1 µs
         if self.backend_for(count, backend) == backends.NUMPY:
             if what == "fk":
                 result = self.fk_reference(a)
@@ -364,20 +383,27 @@ class Chain:
         coef = self.packed
         N = Q.shape[0]
         step = N if (Q.dtype is _F64 and Q.flags.c_contiguous) else CHUNK_SIZE
-        no_tips, no_links = np.empty((0, 4, 4)), np.empty((0, self.m, 4, 4))
+        no_links = self._no_links if what != "links" else None
         for start in range(0, N, max(step, 1)):
-            Qc = np.ascontiguousarray(Q[start:start + step], dtype=np.float64)
-            oc = out[start:start + step]
+            Qc = Q if step == N else np.ascontiguousarray(Q[start:start + step], dtype=np.float64)
+            oc = out if step == N else out[start:start + step]
             parallel = Qc.shape[0] >= K.PARALLEL_MIN
             if what == "jacobian":
                 run = K.jacobian_batch_parallel if parallel else K.jacobian_batch
-                bad = run(coef, Qc, K.FRAME_CODES[frame], oc, no_tips)
+                bad = run(coef, Qc, K.FRAME_CODES[frame], oc, _NO_TIPS)
             else:
                 run = K.fk_batch_parallel if parallel else K.fk_batch
-                bad = run(coef, Qc, oc, no_links) if what == "fk" else run(coef, Qc, no_tips, oc)
+                bad = run(coef, Qc, oc, no_links) if what == "fk" else run(coef, Qc, _NO_TIPS, oc)
             if bad:
                 self.check_q(Qc)  # raises with the reference path's message
                 raise InvalidInputError("q: a joint angle multiplier · q + offset is not finite")
+
+    @property
+    def _no_links(self) -> np.ndarray:
+        """A (0, m, 4, 4) array: "no link poses wanted" for the FK kernel (made once per chain)."""
+        if self._empty_links is None:
+            object.__setattr__(self, "_empty_links", np.empty((0, self.m, 4, 4)))
+        return self._empty_links
 
     @property
     def packed(self) -> np.ndarray:
@@ -393,6 +419,7 @@ class Chain:
     def __setattr__(self, name, value):
         if name in _PACKED_ATTRIBUTES:  # replacing a kinematic array invalidates the packed copy
             object.__setattr__(self, "_packed", None)
+            object.__setattr__(self, "_empty_links", None)
         object.__setattr__(self, name, value)
 
     # ------------------------------------------------------------------ configurations
