@@ -11,3 +11,7 @@ ANALYSIS_OUT_DIR = "urdfkin-report"
 """Where ``urdfkin analyze`` writes its report."""
 ANALYSIS_SAMPLES = 1000
 """Configurations sampled for manipulability and the workspace."""
+ANALYSIS_MAP_SAMPLES = 20_000
+"""Configurations behind the workspace point cloud in ``analyze``'s page (numpy, a second or so)."""
+ANALYSIS_MAP_VOXELS_ACROSS = 40
+"""Voxels across the reachable box of that cloud."""

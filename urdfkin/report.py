@@ -151,6 +151,8 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
     out.mkdir(parents=True, exist_ok=True)
     md, js, page = out / REPORT_MD, out / REPORT_JSON, out / REPORT_HTML
     if html:
+        say(f"sampling the workspace cloud of the page ({defaults.ANALYSIS_MAP_SAMPLES} configurations)")
+        cloud, report["page_workspace"] = _workspace_cloud(chain, seed)
         say(f"writing the Meshcat page {page}")
         from urdfkin.viz import export_html
 
@@ -158,7 +160,8 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
 
         try:
             exported = export_html(robot, page, tip=chain.tip, base=chain.base, locked=locked or None,
-                                   on_mesh_error="skip", title=f"{chain.name}: {chain.base} → {chain.tip}")
+                                   on_mesh_error="skip", title=f"{chain.name}: {chain.base} → {chain.tip}",
+                                   overlay=cloud["commands"], frame_points=cloud["frame"])
             report["page"] = {"file": str(page), "bytes": exported.bytes, "warnings": list(exported.warnings)}
         except ExportLimitError as exc:  # the page is optional: the report is still written
             say(f"no page: {exc}")
@@ -172,6 +175,23 @@ def analyze(robot=DEFAULT_ROBOT, tip: str | None = None, *, base: str | None = N
     write_atomic(md, [markdown(report)])
     say("wrote " + ", ".join(report["files"]))
     return report
+
+
+def _workspace_cloud(chain, seed: int) -> tuple[dict, dict]:
+    """The page's workspace point cloud (urdfkin.workspace, numpy reference: no compile wait) and its
+    summary for the report."""
+    from urdfkin.workspace import page as cloud_page
+    from urdfkin.workspace.grid import voxel_across
+    from urdfkin.workspace.run import workspace_map
+
+    voxel = voxel_across(chain, defaults.ANALYSIS_MAP_VOXELS_ACROSS)
+    result = workspace_map(chain, defaults.ANALYSIS_MAP_SAMPLES, voxel, seed=seed, compiled=False,
+                           singularity_starts=0)
+    vmap = result.map
+    _, _, colour = cloud_page.cloud_values(vmap)
+    summary = {"samples": defaults.ANALYSIS_MAP_SAMPLES, "voxel": voxel, "reached_voxels": int(np.count_nonzero(vmap.counts)),
+               "coloured_by": colour}
+    return {"commands": cloud_page.cloud_commands(vmap), "frame": cloud_page.frame_points(vmap)}, summary
 
 
 def _md(text) -> str:
@@ -257,5 +277,10 @@ def markdown(r: dict) -> str:
     elif r.get("page"):
         lines += ["", "## Picture", "", "[report.html](report.html): a self-contained Meshcat page (opens offline) with the "
                   "robot at rest, its base and tip frames and every screw axis."]
+        cloud = r.get("page_workspace")
+        if cloud:
+            lines.append(f"The page also shows the workspace: the {cloud['reached_voxels']} voxels of {_num(cloud['voxel'])} m "
+                         f"reached by {cloud['samples']} random configurations, coloured by the best {cloud['coloured_by']} "
+                         "seen in each (viridis: dark low, yellow high; `urdfkin workspace` makes the full map).")
         lines += [f"- left out: {_md(warning)}" for warning in r["page"]["warnings"]]
     return "\n".join(lines) + "\n"

@@ -10,12 +10,12 @@ import argparse
 import sys
 
 from urdfkin import __version__
-from urdfkin.cli import bench, checks, ik, kinematics, outputs
+from urdfkin.cli import bench, checks, ik, kinematics, outputs, workspace
 from urdfkin.cli.args import EXIT_BAD_INPUT, EXIT_BROKEN_PIPE, Parser, UsageError, is_number
 from urdfkin.errors import UrdfkinError
 
 # One module per group of commands; each registers its sub-commands with a ``handler``.
-COMMAND_MODULES = (kinematics, checks, ik, outputs, bench)
+COMMAND_MODULES = (kinematics, checks, ik, outputs, bench, workspace)
 
 
 def build_parser() -> argparse.ArgumentParser:

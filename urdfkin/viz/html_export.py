@@ -20,6 +20,7 @@ a reader never sees half a page, and a failed export leaves no file.
 from __future__ import annotations
 
 import base64
+import contextlib
 import hashlib
 import html
 import importlib.util
@@ -144,8 +145,10 @@ def _check_target(path: Path) -> None:
         raise InvalidInputError(f"{path}: the directory {path.parent} does not exist")
 
 
-def write_atomic(path, pieces) -> int:
-    """Write ``pieces`` (str, written as UTF-8, or bytes) to ``path`` atomically; returns the bytes written.
+@contextlib.contextmanager
+def atomic_file(path):
+    """A binary file object whose contents replace ``path`` atomically when the block ends without error
+    (a temporary file in the same directory, flushed to disk, then renamed); on error nothing is left.
 
     An existing file keeps its permission bits; a new one gets 0o666 less the umask."""
     path = Path(path)
@@ -157,13 +160,9 @@ def write_atomic(path, pieces) -> int:
         os.umask(umask)
         mode = NEW_FILE_MODE & ~umask
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=TEMP_PREFIX, suffix=TEMP_SUFFIX)
-    written = 0
     try:
         with os.fdopen(fd, "wb") as f:
-            for piece in pieces:
-                data = piece if isinstance(piece, bytes) else piece.encode("utf-8")
-                f.write(data)
-                written += len(data)
+            yield f
             f.flush()
             os.fsync(f.fileno())
         os.chmod(tmp, mode)
@@ -171,6 +170,17 @@ def write_atomic(path, pieces) -> int:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def write_atomic(path, pieces) -> int:
+    """Write ``pieces`` (str, written as UTF-8, or bytes) to ``path`` atomically (:func:`atomic_file`);
+    returns the bytes written."""
+    written = 0
+    with atomic_file(path) as f:
+        for piece in pieces:
+            data = piece if isinstance(piece, bytes) else piece.encode("utf-8")
+            f.write(data)
+            written += len(data)
     return written
 
 
@@ -223,7 +233,8 @@ def _header_rows(path: Path) -> int:
 def export_html(robot_or_chain, out_path, tip=None, q=None, trajectory=None, package_dirs=(), *,
                 base=None, locked=None, deg: bool = False, link_frames: bool = False,
                 fps: float = DEFAULT_FPS, on_mesh_error: str = "raise",
-                limits: ExportLimits = DEFAULT_LIMITS, title: str | None = None) -> ExportResult:
+                limits: ExportLimits = DEFAULT_LIMITS, title: str | None = None, overlay=(),
+                frame_points=None) -> ExportResult:
     """Write the self-contained Meshcat page of a robot or chain to ``out_path``, atomically.
 
     Args:
@@ -234,6 +245,10 @@ def export_html(robot_or_chain, out_path, tip=None, q=None, trajectory=None, pac
         package_dirs: extra mesh roots (``--package-dir``).
         deg: ``q`` and ``trajectory`` give revolute joints in degrees.
         link_frames, fps, on_mesh_error, limits: see :func:`urdfkin.viz.meshcat_scene.build_scene`.
+        overlay: further lowered Meshcat commands drawn after the robot (e.g. a workspace point cloud
+            from :func:`urdfkin.viz.scene_parts.point_cloud` under :data:`~urdfkin.viz.meshcat_scene.ROOT`,
+            whose coordinates are the chain's base frame); frame_points: (k, 3) points the camera should
+            frame as well (base frame).
 
     Raises:
         The loader's errors, InvalidInputError, TrajectoryFileError, MeshError subclasses (when
@@ -255,6 +270,7 @@ def export_html(robot_or_chain, out_path, tip=None, q=None, trajectory=None, pac
         trajectory = None if trajectory is None else chain.from_degrees(chain.check_q(trajectory))
     scene = build_scene(robot_or_chain, tip=tip, base=base, locked=locked, q=q, trajectory=trajectory,
                         package_dirs=package_dirs, link_frames=link_frames, fps=fps,
-                        on_mesh_error=on_mesh_error, limits=limits)
+                        on_mesh_error=on_mesh_error, limits=limits, frame_points=frame_points)
+    scene.commands.extend(overlay)
     written = write_atomic(out_path, page_parts(scene, title))
     return ExportResult(out_path, written, scene.frames, list(scene.warnings), time.monotonic() - start)

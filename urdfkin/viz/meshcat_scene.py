@@ -169,9 +169,12 @@ def _whole_robot(opened, base, visuals, roots, budget) -> PosedRobot:
     return PosedRobot(opened.name, np.zeros((1, 0)), poses, _urdf_joint_axes(doc), None, visuals, roots)
 
 
-def _extent(posed: PosedRobot) -> tuple[np.ndarray, np.ndarray]:
-    """Centre (3,) and extent (3,) of the box around the base, the tips and every link origin."""
+def _extent(posed: PosedRobot, frame_points=None) -> tuple[np.ndarray, np.ndarray]:
+    """Centre (3,) and extent (3,) of the box around the base, the tips, every link origin and
+    ``frame_points`` (k, 3)."""
     pts = [np.zeros((1, 3))] + ([posed.tips[:, :3, 3]] if posed.tips is not None else [])
+    if frame_points is not None:
+        pts.append(np.asarray(frame_points, dtype=float).reshape(-1, 3))
     pts = np.concatenate(pts + [P[:, :3, 3] for P in posed.poses.values()])
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     return (lo + hi) / 2, hi - lo
@@ -266,7 +269,7 @@ def _animation(moving: dict, frames: int, fps: float, budget: Budget) -> dict:
 
 def build_scene(robot, *, tip: str | None = None, base: str | None = None, locked=None, q=None,
                 trajectory=None, package_dirs=(), link_frames: bool = False, fps: float = DEFAULT_FPS,
-                on_mesh_error: str = "raise", limits: ExportLimits = DEFAULT_LIMITS) -> Scene:
+                on_mesh_error: str = "raise", limits: ExportLimits = DEFAULT_LIMITS, frame_points=None) -> Scene:
     """The Meshcat scene of ``robot`` (a name, URDF path, or Chain) at ``q`` or along ``trajectory``.
 
     Args:
@@ -281,6 +284,7 @@ def build_scene(robot, *, tip: str | None = None, base: str | None = None, locke
         on_mesh_error: ``"raise"`` the first MeshError, or ``"skip"`` the visual and list it in
             ``Scene.warnings``.
         limits: :class:`~urdfkin.viz.limits.ExportLimits`.
+        frame_points: (k, 3) further points (base frame) the camera should frame, e.g. a workspace cloud.
     """
     if on_mesh_error not in MESH_ERROR_POLICIES:
         raise InvalidInputError(f"on_mesh_error must be one of {MESH_ERROR_POLICIES}, got {on_mesh_error!r}")
@@ -289,12 +293,13 @@ def build_scene(robot, *, tip: str | None = None, base: str | None = None, locke
     budget = Budget(limits)
     posed = pose_robot(robot, tip=tip, base=base, locked=locked, q=q, trajectory=trajectory,
                        package_dirs=package_dirs, limits=limits, budget=budget)
-    center, extent = _extent(posed)
+    _, extent = _extent(posed)  # sizes of triads and axes: the robot's
+    center, view = _extent(posed, frame_points)  # what the camera frames
     size = max(float(np.linalg.norm(extent)), 1e-3)
     ids, names, warnings = parts.Ids(), parts.Names(), []
     node_path = lambda link: f"{ROOT}/links/{names(link)}"  # noqa: E731
 
-    cmds = _camera(extent, size / 2)
+    cmds = _camera(view, max(float(np.linalg.norm(view)), 1e-3) / 2)
     cmds.append(parts.set_transform(ROOT, se3.translation(-center)))
     cmds += parts.triad(f"{ROOT}/base/frame", BASE_TRIAD * size, ids)
     for link, P in posed.poses.items():

@@ -167,6 +167,29 @@ def mesh(path: str, mesh_file: MeshFile, rgba, ids: Ids) -> list[dict]:
     return [set_mesh(path, geometry, lambert(rgb_int(rgba), rgba[3]), ids)]
 
 
+def point_cloud(path: str, points, colors, size: float, ids: Ids, opacity: float = 1.0) -> dict:
+    """set_object of a three.js Points cloud at ``path``: points (k, 3) in the parent frame (m), colors
+    (k, 3) RGB in [0, 1], drawn as squares of ``size`` (m, shrinking with distance), see-through below
+    opacity 1 (then they do not hide one another or the robot); as meshcat's PointCloud lowers it
+    (float32 attributes)."""
+    import umsgpack
+
+    def attribute(a):
+        data = np.ascontiguousarray(a, dtype=np.float32).tobytes()
+        return {"itemSize": 3, "type": "Float32Array", "normalized": False,
+                "array": umsgpack.Ext(FLOAT32_EXT_CODE, data)}
+
+    geometry = {"uuid": ids.next(), "type": "BufferGeometry",
+                "data": {"attributes": {"position": attribute(points), "color": attribute(colors)}}}
+    material = {"uuid": ids.next(), "type": "PointsMaterial", "color": 0xFFFFFF, "size": float(size),
+                "vertexColors": 2, "transparent": bool(opacity < 1), "opacity": float(opacity),
+                "depthWrite": bool(opacity >= 1)}
+    obj = {"metadata": {"version": 4.5, "type": "Object"}, "geometries": [geometry], "materials": [material],
+           "object": {"uuid": ids.next(), "type": "Points", "geometry": geometry["uuid"],
+                      "material": material["uuid"], "matrix": list(IDENTITY16)}}
+    return {"type": "set_object", "path": path, "object": obj}
+
+
 def _translation(p) -> np.ndarray:
     T = np.eye(4)
     T[:3, 3] = p

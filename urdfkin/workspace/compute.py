@@ -1,0 +1,110 @@
+"""The work itself: a picklable :class:`MapSpec` (everything a process needs to compute chunks) and
+:func:`compute_chunks`, which the single-process driver and every Dask task run alike."""
+
+from __future__ import annotations
+
+import json
+import threading
+from dataclasses import dataclass
+
+import numpy as np
+
+from urdfkin.workspace.grid import VoxelGrid
+from urdfkin.workspace.measures import OrientationBins, TaskSpace, accumulate
+from urdfkin.workspace.sampling import BLOCK_SAMPLES, ChunkPlan, chunk_configurations
+from urdfkin.workspace.voxelmap import SparseMap, VoxelMap
+
+FORMAT_VERSION = 1
+
+
+@dataclass(frozen=True)
+class MapSpec:
+    """A map to compute: the chain, the chunk plan, the joint box [lo, hi] (n,), the grid, the
+    orientation bins, the task space (None: positions and orientations only, no Jacobians) and
+    whether the compiled kernels compute it (a map's bits depend on that choice, nothing else)."""
+
+    chain: object
+    plan: ChunkPlan
+    lo: tuple
+    hi: tuple
+    grid: VoxelGrid
+    bins: OrientationBins
+    space: TaskSpace | None
+    compiled: bool
+
+    def parameters(self) -> dict:
+        """The JSON-ready parameters that decide every bit of the map (compared on --resume)."""
+        c, s = self.chain, self.space
+        return {
+            "format": FORMAT_VERSION, "robot": c.name, "base": c.base, "tip": c.tip,
+            "joint_names": list(c.joint_names), "screw_axes": np.asarray(c.screw_axes).tolist(),
+            "home": np.asarray(c.home).tolist(), "coupling": [np.asarray(x).tolist() for x in vars(c.coupling).values()],
+            "samples": int(self.plan.samples), "chunk_samples": int(self.plan.chunk_samples), "seed": int(self.plan.seed),
+            "lower": list(self.lo), "upper": list(self.hi), "voxel": self.grid.voxel, "origin": list(self.grid.origin),
+            "shape": list(self.grid.shape), "approach_axis": "xyz"[self.bins.axis], "bands": self.bins.bands,
+            "sectors": self.bins.sectors, "manipulability": s is not None,
+            "task": None if s is None else s.name, "length_scale": None if s is None else s.length,
+            "rank": None if s is None else s.rank,
+            "basis": None if s is None or s.basis is None else np.asarray(s.basis).tolist(),
+            "compiled": bool(self.compiled),
+        }
+
+    def parameters_json(self) -> str:
+        return json.dumps(self.parameters(), sort_keys=True)
+
+
+def _kinematics(chain, Q, with_jacobian: bool, compiled: bool):
+    """Tip poses (k, 4, 4) and space Jacobians (k, 6, n) or None, by the backend the spec names."""
+    if compiled:
+        return chain.fk(Q), (chain.jacobian(Q, "space") if with_jacobian else None)
+    return chain.fk_reference(Q), (chain.jacobian_reference(Q, "space") if with_jacobian else None)
+
+
+def compute_chunks(spec: MapSpec, chunks, vmap: VoxelMap, after_chunk=None) -> int:
+    """Accumulate the samples of ``chunks`` (chunk indices) into ``vmap``; returns Jacobi solves made.
+
+    after_chunk(chunk, samples) is called after each chunk is complete (and only then)."""
+    if spec.compiled:
+        from urdfkin import chain as chain_module
+
+        chain_module.load_kernels()  # the compiled FK/Jacobian for every batch size, small last blocks too
+    work: dict = {}
+    solves = 0
+    with_jacobian = spec.space is not None
+    for chunk in chunks:
+        for Q in chunk_configurations(spec.plan, chunk, spec.lo, spec.hi, BLOCK_SAMPLES):
+            T, J = _kinematics(spec.chain, Q, with_jacobian, spec.compiled)
+            solves += accumulate(vmap, T, J, spec.space, spec.compiled, work)
+        if after_chunk is not None:
+            after_chunk(chunk, spec.plan.size(chunk))
+    return solves
+
+
+_scratch = threading.local()
+_kernel_lock = threading.Lock()
+"""One task at a time per process runs the compiled kernels: numba's parallel loops already use every
+core, and its default threading layer does not take launches from two threads at once."""
+
+
+def compute_sparse(spec: MapSpec, chunks, threads: int | None = None) -> SparseMap:
+    """One Dask task: the chunks' map in sparse form (occupied voxels only), from a per-thread scratch map."""
+    if threads is not None and spec.compiled:
+        import numba
+
+        numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+    key = (spec.grid, spec.bins)
+    vmap = getattr(_scratch, "maps", {}).get(key)
+    if vmap is None:
+        vmap = VoxelMap.empty(spec.grid, spec.bins)
+        _scratch.maps = {key: vmap}  # one grid at a time per thread
+    try:
+        with _kernel_lock:
+            solves = compute_chunks(spec, chunks, vmap)
+        part = vmap.to_sparse()
+        vmap.clear(part.index)
+    except BaseException:
+        vmap.clear()
+        raise
+    part.chunks = list(chunks)
+    part.solves = solves
+    return part

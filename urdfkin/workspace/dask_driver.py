@@ -1,0 +1,123 @@
+"""Running a map on Dask's distributed scheduler (the optional extra ``urdfkin[dask]``).
+
+Chunks are grouped into tasks (a few per worker, at most MAX_CHUNKS_PER_TASK chunks each); each task
+returns the sparse map of its chunks (:func:`urdfkin.workspace.compute.compute_sparse`), and the driver
+merges the parts as they complete — in any order, since merging is exact. At most
+IN_FLIGHT_PER_WORKER tasks per worker are queued at once, so results never pile up in memory.
+
+Only this module imports dask, and only when called: the single-process path needs none of it.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+
+from urdfkin.errors import InvalidInputError, UrdfkinError
+
+MAX_CHUNKS_PER_TASK = 8
+TASKS_PER_WORKER = 4
+"""Aim for this many tasks per worker (load balance) before capping the task size."""
+IN_FLIGHT_PER_WORKER = 2
+CONNECT_TIMEOUT_S = 10
+"""How long --scheduler waits for a scheduler to answer."""
+MAX_LOCAL_WORKERS = 256
+
+
+class DaskUnavailableError(UrdfkinError):
+    """dask[distributed] is not installed."""
+
+
+def _distributed():
+    try:
+        import distributed
+    except ImportError:
+        raise DaskUnavailableError("Dask is not installed: pip install 'urdfkin[dask]' "
+                                   "(or dask[distributed]) for --workers / --scheduler") from None
+    return distributed
+
+
+@contextlib.contextmanager
+def local_client(workers: int):
+    """A Client of a new LocalCluster of ``workers`` processes (one thread each), closed on exit."""
+    if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_LOCAL_WORKERS:
+        raise InvalidInputError(f"workers: expected an integer from 1 to {MAX_LOCAL_WORKERS}, got {workers!r}")
+    distributed = _distributed()
+    import dask
+
+    with dask.config.set({"distributed.worker.daemon": False, "logging.distributed": "error"}):
+        cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                           dashboard_address=None, silence_logs=40)
+    try:
+        with distributed.Client(cluster) as client:
+            yield client
+    finally:
+        cluster.close()
+
+
+@contextlib.contextmanager
+def remote_client(address: str, timeout: float | None = None):
+    """A Client connected to the scheduler at ``address``; InvalidInputError if none answers in
+    ``timeout`` s (default CONNECT_TIMEOUT_S)."""
+    distributed = _distributed()
+    try:
+        client = distributed.Client(address, timeout=CONNECT_TIMEOUT_S if timeout is None else timeout)
+    except (OSError, TimeoutError, ValueError) as exc:
+        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise InvalidInputError(f"scheduler {address}: cannot connect ({reason})") from None
+    try:
+        yield client
+    finally:
+        client.close()
+
+
+def worker_threads(client) -> dict:
+    """Worker address → threads it runs tasks on."""
+    return {addr: info.get("nthreads", 1) for addr, info in client.scheduler_info()["workers"].items()}
+
+
+def run_on_client(client, spec, chunks, on_part, local_threads: int | None = None) -> int:
+    """Compute ``chunks`` (chunk indices) on ``client``; on_part(SparseMap) for each finished task.
+
+    local_threads: numba threads per task (None: the workers' default). Returns the Jacobi solves."""
+    distributed = _distributed()
+    from urdfkin.workspace.compute import compute_sparse
+
+    slots = max(1, sum(worker_threads(client).values()))
+    per_task = max(1, min(MAX_CHUNKS_PER_TASK, -(-len(chunks) // (TASKS_PER_WORKER * slots))))
+    groups = [list(chunks[i:i + per_task]) for i in range(0, len(chunks), per_task)]
+    spec_future = client.scatter(spec, broadcast=True, hash=False)
+    pending = iter(groups)
+    window = distributed.as_completed()
+    live = set()
+
+    def submit_next() -> bool:
+        group = next(pending, None)
+        if group is None:
+            return False
+        future = client.submit(compute_sparse, spec_future, group, local_threads, pure=False)
+        live.add(future)
+        window.add(future)
+        return True
+
+    for _ in range(IN_FLIGHT_PER_WORKER * slots):
+        if not submit_next():
+            break
+    solves = 0
+    try:
+        for future in window:
+            part = future.result()
+            live.discard(future)
+            future.release()
+            solves += part.solves
+            on_part(part)
+            submit_next()
+    finally:
+        for future in live:
+            future.cancel()
+    return solves
+
+
+def default_local_threads(workers: int) -> int:
+    """numba threads per local worker: the machine's cores shared out."""
+    return max(1, (os.cpu_count() or 1) // workers)
