@@ -137,3 +137,19 @@ def test_a_page_over_its_limits_leaves_the_report_written(tmp_path, monkeypatch)
     r = analyze("pincher", out_dir=tmp_path, samples=5, validation_samples=3)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report.json", "report.md"]
     assert r["page"]["error"] and "No page was written" in (tmp_path / "report.md").read_text()
+
+
+def test_the_page_shows_the_workspace_cloud(pincher_report):
+    """report.html carries the workspace map as one point cloud: a point per reached voxel, inside the reach."""
+    from urdfkin.viz.html_export import read_page_commands
+
+    out, report, _ = pincher_report
+    cloud = report["page_workspace"]
+    commands = read_page_commands((out / "report.html").read_text())
+    points = [c for c in commands if c["type"] == "set_object" and c["object"]["object"]["type"] == "Points"]
+    assert len(points) == 1
+    xyz = np.frombuffer(points[0]["object"]["geometries"][0]["data"]["attributes"]["position"]["array"].data,
+                        dtype=np.float32).reshape(-1, 3)
+    assert len(xyz) == cloud["reached_voxels"] > 500
+    assert np.linalg.norm(xyz, axis=1).max() <= PINCHER_LENGTH + cloud["voxel"]
+    assert "The page also shows the workspace" in (out / "report.md").read_text()

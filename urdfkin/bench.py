@@ -49,18 +49,24 @@ GOALS = {
 }
 
 
-def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str | None = None) -> dict:
-    """Measure ``what`` ("all", "fk", "jacobian", "ik") on ``robot``; returns {"machine": ..., "rows": [...]}.
+BENCH_WHAT = ("all", "fk", "jacobian", "ik", "workspace")
+
+
+def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str | None = None,
+              samples: int | None = None) -> dict:
+    """Measure ``what`` ("all", "fk", "jacobian", "ik", or "workspace" — not part of "all": its runs
+    take minutes) on ``robot``; returns {"machine": ..., "rows": [...]}.
 
     tip: the chain's tip; when None and the robot has several leaves, the first leaf is used
     (machine["chain"] says which). progress: optional callable taking a one-line message.
+    samples: N of the workspace rows (default urdfkin.workspace.bench.DEFAULT_SAMPLES).
     """
     from urdfkin import chain as chain_module
     from urdfkin.errors import AmbiguousTipError, InvalidInputError
     from urdfkin.model.loading import load_robot
 
-    if what not in ("all", "fk", "jacobian", "ik"):
-        raise InvalidInputError(f"bench: what must be all, fk, jacobian or ik, got {what!r}")
+    if what not in BENCH_WHAT:
+        raise InvalidInputError(f"bench: what must be one of {', '.join(BENCH_WHAT)}, got {what!r}")
     say = progress or (lambda message: None)
     try:
         loaded = load_robot(robot, tip)
@@ -82,6 +88,10 @@ def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str |
         chain.jacobian(chain.sample(PARALLEL_MIN, 0), "body")
     machine["kernels_first_call_s"] = round(time.perf_counter() - t, 3)
     machine["backend"] = f"{chain_module.get_backend()} ({'numba kernels' if compiled else 'numpy only'})"
+    if what == "workspace":
+        from urdfkin.workspace.bench import DEFAULT_SAMPLES, bench_workspace
+
+        return {"machine": machine, "rows": bench_workspace(chain, samples or DEFAULT_SAMPLES, progress=say)}
     pin_side = PinocchioSide(loaded)
     machine["pinocchio_model"] = pin_side.description
     rows = []

@@ -4,13 +4,18 @@ from __future__ import annotations
 
 from urdfkin.cli import format as fmt
 from urdfkin.cli.args import EXIT_OK, JSON_HELP, print_json, progress
+from urdfkin.cli.workspace import sample_count
 
 
 def register(sub) -> None:
     p = sub.add_parser("bench", help="benchmarks against Pinocchio, measured side by side")
-    p.add_argument("what", nargs="?", default="all", choices=["all", "fk", "jacobian", "ik"])
+    p.add_argument("what", nargs="?", default="all", choices=["all", "fk", "jacobian", "ik", "workspace"],
+                   help="what to measure (workspace: not part of all; samples/s of urdfkin workspace, in this "
+                        "process and on a 2-worker LocalCluster)")
     p.add_argument("--robot", default="panda", help="robot to measure (default: panda)")
     p.add_argument("--tip", help="tip frame (default: the robot's first leaf)")
+    p.add_argument("--samples", type=sample_count, default=None,
+                   help="samples per workspace run (default 1e8)")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.set_defaults(handler=cmd_bench)
 
@@ -18,6 +23,6 @@ def register(sub) -> None:
 def cmd_bench(args) -> int:
     from urdfkin.bench import run_bench
 
-    result = run_bench(args.what, robot=args.robot, tip=args.tip, progress=progress)
+    result = run_bench(args.what, robot=args.robot, tip=args.tip, progress=progress, samples=args.samples)
     print_json(result) if args.json else print(fmt.bench_text(result))
     return EXIT_OK

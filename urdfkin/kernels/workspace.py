@@ -9,23 +9,28 @@ Per sample i (tip pose T[i] (4, 4) in the base frame, space Jacobian J[i] (6, n)
 - voxel: ``flat = (ix · ny + iy) · nz + iz`` with ``ik = floor((p_k − origin_k) · inv_voxel)`` clamped
   into the grid (the grid bounds every reachable point; clamping only absorbs rounding);
 - orientation bin of the approach direction a = T[i][:3, axis]: ``band · sectors + sector`` with
-  ``band = floor((a_z + 1) · band_scale)`` (equal-area bands in z) and
-  ``sector = floor((atan2(a_y, a_x) + π) · sector_scale)``;
+  ``band = floor((a_z + 1) · band_scale)`` (equal-area bands in z) and sector the azimuth's share of
+  the circle, found without atan2: the pseudo-angle ψ(a_x, a_y) (:func:`pseudo_angle`, increasing
+  with atan2 from −2 at −π to 2 at π) is compared with the pseudo-angles ``bounds`` of the sector
+  boundaries −π + 2πk/sectors (so the sectors are those of equal azimuth);
 - the task Jacobian J̃ (d × n): world-aligned rows (ω; (v − t × ω) / L) for TASK_POSE, (v − t × ω) / L
   for TASK_POSITION (t the tip position, L the length scale), optionally projected on an orthonormal
   ``basis`` (r × d) of the rows the arm can move in (planar arms: the plane);
 - G = J̃ J̃ᵀ (d ≤ n) or J̃ᵀ J̃ (s = min(d, n)); manipulability w = ∏ of the ``rank`` largest singular
   values of J̃ times L^(translational rows): with rank = s, w = √det G · L^k by Cholesky;
-- inverse condition number κ⁻¹ = σ_rank / σ_1 of J̃ (eigenvalues by cyclic Jacobi). It is needed only
-  where it can beat the voxel's best so far, so each sample first gets an upper bound from two
+- inverse condition number κ⁻¹ = σ_rank / σ_1 of J̃ (eigenvalues of G by cyclic Jacobi). It is needed
+  only where it can beat the voxel's best so far, so each sample first gets an upper bound from two
   Rayleigh quotients (x_a after inverse iteration: R(x_a) ≥ λ_min; x_b after power iteration:
-  R(x_b) ≤ λ_max; U = √(R(x_a) / R(x_b)) ≥ κ⁻¹); the Jacobi solve (in the parallel pass) runs only
-  when U + PRUNE_MARGIN reaches the voxel's best from earlier blocks (or that best is below
-  PRUNE_FLOOR). A skipped sample cannot beat that best, so the maxima are exact and the same whatever
-  the order of the samples, the blocks or the chunks.
+  R(x_b) ≤ λ_max; U = √(R(x_a) / R(x_b)) ≥ κ⁻¹); the Jacobi solve runs only when U + PRUNE_MARGIN
+  reaches the voxel's best from earlier blocks (or that best is below PRUNE_FLOOR). A skipped sample
+  cannot beat that best, so the maxima are exact and the same whatever the order of the samples,
+  the blocks or the chunks.
 
-Accumulation (:func:`scatter`) is serial: counts add, maxima max, orientation bits OR — exact operations,
-so maps merged in any order are bit-identical.
+:func:`sample_values` computes the Jacobian measures in parallel, SOA samples at a time stored
+structure-of-arrays (one row per matrix entry, one column per sample) so that the loops run across
+samples and vectorise. :func:`scatter` accumulates (counts add, maxima max, orientation bits OR —
+exact operations, so maps merged in any order are bit-identical), in parallel over disjoint sets of
+voxels (equal ranges of the flat index).
 """
 
 from __future__ import annotations
@@ -34,15 +39,15 @@ import math
 
 import numpy as np
 
-from urdfkin.kernels.jit import AVAILABLE, njit, prange
+from urdfkin.kernels.jit import AVAILABLE, FASTMATH, njit, prange
 
 __all__ = ["AVAILABLE", "sample_values", "scatter", "inverse_condition", "TASK_POSE", "TASK_POSITION"]
 
 TASK_POSE, TASK_POSITION = 0, 1
 GRAM_MAX = 6
 """Largest Gram matrix: min(task rows, n) ≤ 6."""
-BLOCK = 256
-"""Samples per parallel block (the block's small work arrays are allocated once)."""
+SOA = 64
+"""Samples per structure-of-arrays block of :func:`sample_values` (its work arrays stay in L1/L2)."""
 POWER_STEPS, INVERSE_STEPS = 2, 2
 """Iterations behind the Rayleigh-quotient bound of κ⁻¹ (more: a tighter bound, fewer Jacobi solves)."""
 JACOBI_SWEEPS = 40
@@ -67,135 +72,34 @@ def _voxel(p0, p1, p2, origin, inv_voxel, shape) -> int:
 
 
 @njit(cache=True)
-def _orientation(ax, ay, az, bands, sectors, band_scale, sector_scale) -> int:
-    """Equal-area bin of the unit direction (ax, ay, az): band in z, sector in azimuth."""
+def pseudo_angle(x, y) -> float:
+    """A number in [−2, 2] increasing with atan2(y, x) (−2 at −π, 0 at 0, 2 at π); one division."""
+    d = y / (abs(x) + abs(y)) if (x != 0.0 or y != 0.0) else 0.0
+    if x >= 0.0:
+        return d
+    return 2.0 - d if y >= 0.0 else -2.0 - d
+
+
+@njit(cache=True)
+def _orientation(ax, ay, az, bands, band_scale, bounds) -> int:
+    """Equal-area bin of the unit direction (ax, ay, az): band in z, sector in azimuth (see module)."""
     band = int(math.floor((az + 1.0) * band_scale))
     band = min(max(band, 0), bands - 1)
-    sector = int(math.floor((math.atan2(ay, ax) + math.pi) * sector_scale))
-    sector = min(max(sector, 0), sectors - 1)
-    return band * sectors + sector
-
-
-@njit(cache=True)
-def _task_rows(T, J, task, inv_scale, out) -> int:
-    """World-aligned task Jacobian rows of one sample into out (r, n); returns r."""
-    n = J.shape[1]
-    t0, t1, t2 = T[0, 3], T[1, 3], T[2, 3]
-    r0 = 3 if task == TASK_POSE else 0
-    for j in range(n):
-        w0, w1, w2 = J[0, j], J[1, j], J[2, j]
-        if task == TASK_POSE:
-            out[0, j] = w0
-            out[1, j] = w1
-            out[2, j] = w2
-        out[r0, j] = (J[3, j] - (t1 * w2 - t2 * w1)) * inv_scale
-        out[r0 + 1, j] = (J[4, j] - (t2 * w0 - t0 * w2)) * inv_scale
-        out[r0 + 2, j] = (J[5, j] - (t0 * w1 - t1 * w0)) * inv_scale
-    return r0 + 3
-
-
-@njit(cache=True)
-def _gram(A, d, n, G) -> int:
-    """G = A Aᵀ (d ≤ n) or Aᵀ A of A[:d, :n]; returns its size s = min(d, n)."""
-    if d <= n:
-        for a in range(d):
-            for b in range(a, d):
-                acc = 0.0
-                for k in range(n):
-                    acc += A[a, k] * A[b, k]
-                G[a, b] = acc
-                G[b, a] = acc
-        return d
-    for a in range(n):
-        for b in range(a, n):
-            acc = 0.0
-            for k in range(d):
-                acc += A[k, a] * A[k, b]
-            G[a, b] = acc
-            G[b, a] = acc
-    return n
-
-
-@njit(cache=True)
-def _cholesky(G, s, L) -> bool:
-    """Lower Cholesky factor of G[:s, :s] into L; False when a pivot is not positive."""
-    for j in range(s):
-        acc = G[j, j]
-        for k in range(j):
-            acc -= L[j, k] * L[j, k]
-        if not acc > 0.0:
-            return False
-        L[j, j] = math.sqrt(acc)
-        for i in range(j + 1, s):
-            acc2 = G[i, j]
-            for k in range(j):
-                acc2 -= L[i, k] * L[j, k]
-            L[i, j] = acc2 / L[j, j]
-    return True
-
-
-@njit(cache=True)
-def _rayleigh(G, s, x) -> float:
-    """xᵀ G x / xᵀ x."""
-    num = 0.0
-    den = 0.0
-    for a in range(s):
-        acc = 0.0
-        for b in range(s):
-            acc += G[a, b] * x[b]
-        num += x[a] * acc
-        den += x[a] * x[a]
-    return num / den if den > 0.0 else 0.0
-
-
-@njit(cache=True)
-def _bound(G, s, L, x, y) -> float:
-    """Upper bound √(R(x_a) / R(x_b)) of κ⁻¹ from inverse and power iteration (L: Cholesky of G).
-
-    No normalisation between steps (the Rayleigh quotient does not see scale; with Cholesky's pivots
-    above 1e-16 · λ_max nothing over- or underflows in these few steps)."""
-    for a in range(s):
-        y[a] = 1.0 / L[a, a]  # y holds the reciprocal pivots until the power iteration
-    start = 0
-    for a in range(1, s):  # inverse iteration from the unit vector of the smallest diagonal entry
-        if G[a, a] < G[start, start]:
-            start = a
-    for a in range(s):
-        x[a] = 1.0 if a == start else 0.0
-    for _ in range(INVERSE_STEPS):  # x ← G⁻¹ x: L z = x (z into x, in place), then Lᵀ x = z
-        for a in range(s):
-            acc = x[a]
-            for k in range(a):
-                acc -= L[a, k] * x[k]
-            x[a] = acc * y[a]
-        for a in range(s - 1, -1, -1):
-            acc = x[a]
-            for k in range(a + 1, s):
-                acc -= L[k, a] * x[k]
-            x[a] = acc * y[a]
-    low = _rayleigh(G, s, x)
-    top = 0
-    for a in range(1, s):  # power iteration from the column of the largest diagonal entry
-        if G[a, a] > G[top, top]:
-            top = a
-    for a in range(s):
-        y[a] = G[a, top]
-    for step in range(POWER_STEPS):
-        src, dst = (y, x) if step % 2 == 0 else (x, y)
-        for a in range(s):
-            acc = 0.0
-            for b in range(s):
-                acc += G[a, b] * src[b]
-            dst[a] = acc
-    high = _rayleigh(G, s, y if POWER_STEPS % 2 == 0 else x)
-    if not high > 0.0:
-        return 1.0
-    return min(math.sqrt(max(low, 0.0) / high), 1.0)
+    psi = pseudo_angle(ax, ay)
+    last = bounds.shape[0]  # sectors − 1
+    sector = int((psi + 2.0) * ((last + 1) * 0.25))  # the guess is within a sector or two of the answer
+    sector = min(max(sector, 0), last)
+    while sector < last and psi >= bounds[sector]:
+        sector += 1
+    while sector > 0 and psi < bounds[sector - 1]:
+        sector -= 1
+    return band * (last + 1) + sector
 
 
 @njit(cache=True)
 def _eigenvalues(G, s, A, out) -> None:
-    """Eigenvalues of the symmetric G[:s, :s] into out[:s], descending (cyclic Jacobi on the copy A)."""
+    """Eigenvalues of the symmetric G[:s, :s] into out[:s], descending: cyclic Jacobi on the copy A
+    (rotation formulas of Numerical Recipes §11.1, updating the symmetric entries only)."""
     for a in range(s):
         for b in range(s):
             A[a, b] = G[a, b]
@@ -219,16 +123,20 @@ def _eigenvalues(G, s, A, out) -> None:
                     t = -t
                 c = 1.0 / math.sqrt(t * t + 1.0)
                 sn = t * c
+                tau = sn / (1.0 + c)
+                A[p, p] -= t * apq
+                A[q, q] += t * apq
+                A[p, q] = 0.0
+                A[q, p] = 0.0
                 for k in range(s):
-                    akp = A[k, p]
-                    akq = A[k, q]
-                    A[k, p] = c * akp - sn * akq
-                    A[k, q] = sn * akp + c * akq
-                for k in range(s):
-                    apk = A[p, k]
-                    aqk = A[q, k]
-                    A[p, k] = c * apk - sn * aqk
-                    A[q, k] = sn * apk + c * aqk
+                    if k == p or k == q:
+                        continue
+                    g = A[k, p]
+                    h = A[k, q]
+                    A[k, p] = g - sn * (h + g * tau)
+                    A[k, q] = h + sn * (g - h * tau)
+                    A[p, k] = A[k, p]
+                    A[q, k] = A[k, q]
     for a in range(s):
         out[a] = A[a, a]
     for a in range(1, s):  # insertion sort, descending
@@ -249,102 +157,244 @@ def inverse_condition(G, s, rank, A, ev) -> float:
     return math.sqrt(max(ev[rank - 1], 0.0) / ev[0])
 
 
-@njit(cache=True, parallel=True)
-def sample_values(T, J, origin, inv_voxel, shape, axis, bands, sectors, band_scale, sector_scale, task,
-                  basis, inv_scale, w_factor, rank, best_ic, flat, orient, w, ic):
-    """Per-sample values of one block, in parallel.
+@njit(cache=True, fastmath=FASTMATH)
+def _rayleigh_soa(G, s, x, m, out) -> None:
+    """out[b] = x_bᵀ G_b x_b / x_bᵀ x_b for the m samples of a block (G (6, 6, SOA), x (6, SOA))."""
+    for b in range(m):
+        out[b] = 0.0
+    for a in range(s):
+        for c in range(s):
+            for b in range(m):
+                out[b] += x[a, b] * G[a, c, b] * x[c, b]
+    for b in range(m):
+        den = 0.0
+        for a in range(s):
+            den += x[a, b] * x[a, b]
+        out[b] = out[b] / den if den > 0.0 else 0.0
 
-    T (k, 4, 4) tip poses; J (k, 6, n) space Jacobians, or (0, 6, n) for positions and orientations only;
-    origin (3,), inv_voxel = 1 / edge, shape (3,) int64; axis 0/1/2: the tool axis giving the approach
-    direction; basis (r, d) orthonormal columns, or (0, 0) for no projection; inv_scale = 1 / L;
-    w_factor: L^k, the units of w back from the scaled rows (w = √det G · w_factor); best_ic (V,): the
-    map's best κ⁻¹ so far (read only). Outputs (k,): flat voxel index, orientation bin, manipulability w
-    and κ⁻¹, or −1 where the bound shows it cannot beat best_ic.
+
+@njit(cache=True, fastmath=FASTMATH)
+def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin, inv_voxel, shape,
+                    flat, w, ic, R, P, G, L, inv, x, y, low, high, ok, A, ev) -> None:
+    """The manipulability and κ⁻¹ of samples start … start + m − 1 (structure of arrays, see module)."""
+    n = J.shape[2]
+    r0 = 3 if task == TASK_POSE else 0
+    r = r0 + 3
+    for b in range(m):  # gather: world-aligned, scaled task rows R[row, joint, sample]
+        i = start + b
+        t0, t1, t2 = T[i, 0, 3], T[i, 1, 3], T[i, 2, 3]
+        flat[i] = _voxel(t0, t1, t2, origin, inv_voxel, shape)
+        for j in range(n):
+            w0, w1, w2 = J[i, 0, j], J[i, 1, j], J[i, 2, j]
+            if task == TASK_POSE:
+                R[0, j, b] = w0
+                R[1, j, b] = w1
+                R[2, j, b] = w2
+            R[r0, j, b] = (J[i, 3, j] - (t1 * w2 - t2 * w1)) * inv_scale
+            R[r0 + 1, j, b] = (J[i, 4, j] - (t2 * w0 - t0 * w2)) * inv_scale
+            R[r0 + 2, j, b] = (J[i, 5, j] - (t0 * w1 - t1 * w0)) * inv_scale
+    d = r
+    rows = R
+    if basis.shape[0] > 0:  # project on the directions the arm moves in
+        d = basis.shape[1]
+        for a in range(d):
+            for j in range(n):
+                for b in range(m):
+                    P[a, j, b] = 0.0
+                for c in range(r):
+                    coef = basis[c, a]
+                    for b in range(m):
+                        P[a, j, b] += coef * R[c, j, b]
+        rows = P
+    s = min(d, n)
+    for a in range(s):  # Gram matrix G = J̃ J̃ᵀ (d ≤ n) or J̃ᵀ J̃
+        for c in range(a, s):
+            for b in range(m):
+                G[a, c, b] = 0.0
+            if d <= n:
+                for j in range(n):
+                    for b in range(m):
+                        G[a, c, b] += rows[a, j, b] * rows[c, j, b]
+            else:
+                for k in range(d):
+                    for b in range(m):
+                        G[a, c, b] += rows[k, a, b] * rows[k, c, b]
+            for b in range(m):
+                G[c, a, b] = G[a, c, b]
+    if rank < s:  # a chain whose generic rank is below s: eigenvalues for both measures, sample by sample
+        for b in range(m):
+            for a in range(s):
+                for c in range(s):
+                    A[a, c] = G[a, c, b]
+            _eigenvalues(A, s, A, ev)
+            prod = 1.0
+            for a in range(rank):
+                prod *= max(ev[a], 0.0)
+            w[start + b] = math.sqrt(prod) * w_factor
+            ic[start + b] = math.sqrt(max(ev[rank - 1], 0.0) / ev[0]) if ev[0] > 0.0 else 0.0
+        return
+    for b in range(m):
+        ok[b] = True
+    for jj in range(s):  # Cholesky G = L Lᵀ; inv holds the reciprocal pivots
+        for b in range(m):
+            low[b] = G[jj, jj, b]
+        for kk in range(jj):
+            for b in range(m):
+                low[b] -= L[jj, kk, b] * L[jj, kk, b]
+        for b in range(m):
+            ok[b] = ok[b] and low[b] > 0.0
+            L[jj, jj, b] = math.sqrt(low[b]) if low[b] > 0.0 else 1.0
+            inv[jj, b] = 1.0 / L[jj, jj, b]
+        for ii in range(jj + 1, s):
+            for b in range(m):
+                high[b] = G[ii, jj, b]
+            for kk in range(jj):
+                for b in range(m):
+                    high[b] -= L[ii, kk, b] * L[jj, kk, b]
+            for b in range(m):
+                L[ii, jj, b] = high[b] * inv[jj, b]
+    for b in range(m):  # w = √det G · w_factor = ∏ L_jj · w_factor
+        low[b] = 1.0
+    for jj in range(s):
+        for b in range(m):
+            low[b] *= L[jj, jj, b]
+    for b in range(m):
+        w[start + b] = low[b] * w_factor if ok[b] else 0.0
+    for b in range(m):  # inverse iteration from the unit vector of the smallest diagonal entry
+        best = 0
+        for a in range(1, s):
+            if G[a, a, b] < G[best, best, b]:
+                best = a
+        for a in range(s):
+            x[a, b] = 1.0 if a == best else 0.0
+    for _ in range(INVERSE_STEPS):  # x ← G⁻¹ x: L z = x, then Lᵀ x = z (in place; no normalising needed)
+        for a in range(s):
+            for kk in range(a):
+                for b in range(m):
+                    x[a, b] -= L[a, kk, b] * x[kk, b]
+            for b in range(m):
+                x[a, b] *= inv[a, b]
+        for a in range(s - 1, -1, -1):
+            for kk in range(a + 1, s):
+                for b in range(m):
+                    x[a, b] -= L[kk, a, b] * x[kk, b]
+            for b in range(m):
+                x[a, b] *= inv[a, b]
+    _rayleigh_soa(G, s, x, m, low)  # ≥ λ_min
+    for b in range(m):  # power iteration from the column of the largest diagonal entry
+        top = 0
+        for a in range(1, s):
+            if G[a, a, b] > G[top, top, b]:
+                top = a
+        for a in range(s):
+            y[a, b] = G[a, top, b]
+    for _ in range(POWER_STEPS):
+        for a in range(s):
+            for b in range(m):
+                x[a, b] = 0.0
+            for c in range(s):
+                for b in range(m):
+                    x[a, b] += G[a, c, b] * y[c, b]
+        for a in range(s):
+            for b in range(m):
+                y[a, b] = x[a, b]
+    _rayleigh_soa(G, s, y, m, high)  # ≤ λ_max
+    for b in range(m):
+        i = start + b
+        if not ok[b]:  # numerically singular (κ⁻¹ ≲ 1e-8): w and κ⁻¹ count as 0, which never raises a best
+            ic[i] = -1.0
+            continue
+        best = best_ic[flat[i]]
+        bound = min(math.sqrt(max(low[b], 0.0) / high[b]), 1.0) if high[b] > 0.0 else 1.0
+        if best < PRUNE_FLOOR or bound + PRUNE_MARGIN >= best:
+            for a in range(s):
+                for c in range(s):
+                    A[a, c] = G[a, c, b]
+            ic[i] = inverse_condition(A, s, rank, A, ev)
+        else:
+            ic[i] = -1.0
+
+
+@njit(cache=True, parallel=True)
+def sample_values(T, J, origin, inv_voxel, shape, task, basis, inv_scale, w_factor, rank, best_ic, flat, w, ic):
+    """Voxel, manipulability and inverse condition of every sample of a block, in parallel.
+
+    T (k, 4, 4) tip poses, J (k, 6, n) space Jacobians; origin (3,), inv_voxel = 1 / edge, shape (3,)
+    int64; basis (r, d) orthonormal columns, or (0, 0) for no projection; inv_scale = 1 / L; w_factor:
+    L^k, the units of w back from the scaled rows (w = √det G · w_factor); best_ic (V,): the map's best
+    κ⁻¹ so far (read only). Outputs (k,): flat voxel index, w, and κ⁻¹ or −1 where the bound shows it
+    cannot beat best_ic.
     """
     k = T.shape[0]
-    with_jacobian = J.shape[0] > 0
     n = J.shape[2]
-    project = basis.shape[0] > 0
-    nblocks = (k + BLOCK - 1) // BLOCK
+    nblocks = (k + SOA - 1) // SOA
     for blk in prange(nblocks):
-        rows = np.empty((6, max(n, 1)))
-        proj = np.empty((6, max(n, 1)))
-        G = np.empty((GRAM_MAX, GRAM_MAX))
-        L = np.zeros((GRAM_MAX, GRAM_MAX))
+        R = np.empty((6, n, SOA))
+        P = np.empty((6, n, SOA))
+        G = np.empty((GRAM_MAX, GRAM_MAX, SOA))
+        L = np.zeros((GRAM_MAX, GRAM_MAX, SOA))
+        inv = np.empty((GRAM_MAX, SOA))
+        x = np.empty((GRAM_MAX, SOA))
+        y = np.empty((GRAM_MAX, SOA))
+        low = np.empty(SOA)
+        high = np.empty(SOA)
+        ok = np.empty(SOA, dtype=np.bool_)
         A = np.empty((GRAM_MAX, GRAM_MAX))
-        x = np.empty(GRAM_MAX)
-        y = np.empty(GRAM_MAX)
-        for i in range(blk * BLOCK, min(k, (blk + 1) * BLOCK)):
-            Ti = T[i]
-            flat[i] = _voxel(Ti[0, 3], Ti[1, 3], Ti[2, 3], origin, inv_voxel, shape)
-            orient[i] = _orientation(Ti[0, axis], Ti[1, axis], Ti[2, axis], bands, sectors, band_scale,
-                                     sector_scale)
-            if not with_jacobian:
-                continue
-            r = _task_rows(Ti, J[i], task, inv_scale, rows)
-            d = r
-            A_task = rows
-            if project:
-                d = basis.shape[1]
-                for a in range(d):
-                    for j in range(n):
-                        acc = 0.0
-                        for b in range(r):
-                            acc += basis[b, a] * rows[b, j]
-                        proj[a, j] = acc
-                A_task = proj
-            s = _gram(A_task, d, n, G)
-            if rank == s:
-                if not _cholesky(G, s, L):
-                    w[i] = 0.0  # numerically singular (κ⁻¹ ≲ 1e-8): w and κ⁻¹ count as 0,
-                    ic[i] = -1.0  # which never raises a best
-                    continue
-                det_root = 1.0
-                for a in range(s):
-                    det_root *= L[a, a]
-                w[i] = det_root * w_factor
-                best = best_ic[flat[i]]
-                if best < PRUNE_FLOOR or _bound(G, s, L, x, y) + PRUNE_MARGIN >= best:
-                    ic[i] = inverse_condition(G, s, rank, A, x)
-                else:
-                    ic[i] = -1.0
-            else:  # a chain whose generic rank is below s: eigenvalues for both measures
-                _eigenvalues(G, s, A, x)
-                prod = 1.0
-                for a in range(rank):
-                    prod *= max(x[a], 0.0)
-                w[i] = math.sqrt(prod) * w_factor
-                ic[i] = math.sqrt(max(x[rank - 1], 0.0) / x[0]) if x[0] > 0.0 else 0.0
+        ev = np.empty(GRAM_MAX)
+        start = blk * SOA
+        _block_measures(T, J, start, min(SOA, k - start), task, basis, inv_scale, w_factor, rank, best_ic, origin,
+                        inv_voxel, shape, flat, w, ic, R, P, G, L, inv, x, y, low, high, ok, A, ev)
 
 
-@njit(cache=True)
-def scatter(T, flat, orient, w, ic, with_jacobian, counts, best_w, best_ic, bits, stats) -> int:
-    """Accumulate one block into the map (serial; exact operations). Returns the κ⁻¹ values used
-    (samples not skipped by the bound).
+@njit(cache=True, parallel=True)
+def scatter(T, flat, origin, inv_voxel, shape, axis, bands, band_scale, bounds, w, ic, parts,
+            counts, best_w, best_ic, bits, stats) -> int:
+    """Accumulate one block into the map; returns the κ⁻¹ values used (samples not skipped by the bound).
 
+    flat (k,) from :func:`sample_values`, or (0,) to compute the voxels here (maps without Jacobians,
+    then w and ic are (0,) too); the approach axis (0/1/2), bands, band_scale and the sectors' bounds
+    (sectors − 1,) as in the module docstring; parts: disjoint ranges of voxels worked on in parallel.
     counts (V,) int64, best_w (V,), best_ic (V,) float64, bits (V, W) uint64; stats (7,):
-    [max |p|, min x, min y, min z, max x, max y, max z] of the tip positions."""
-    solved = 0
+    [max |p|, min x, y, z, max x, y, z] of the tip positions.
+    """
+    k = T.shape[0]
+    V = counts.shape[0]
+    have_flat = flat.shape[0] > 0
+    with_jacobian = w.shape[0] > 0
+    partial = np.empty((parts, 8))  # one 64-byte row per part
+    solved = np.zeros((parts, 8), dtype=np.int64)
     one = np.uint64(1)
-    for i in range(flat.shape[0]):
-        v = flat[i]
-        counts[v] += 1
-        b = orient[i]
-        bits[v, b >> 6] |= one << np.uint64(b & 63)
-        p0, p1, p2 = T[i, 0, 3], T[i, 1, 3], T[i, 2, 3]
-        stats[0] = max(stats[0], math.sqrt(p0 * p0 + p1 * p1 + p2 * p2))
-        stats[1] = min(stats[1], p0)
-        stats[2] = min(stats[2], p1)
-        stats[3] = min(stats[3], p2)
-        stats[4] = max(stats[4], p0)
-        stats[5] = max(stats[5], p1)
-        stats[6] = max(stats[6], p2)
-        if not with_jacobian:
-            continue
-        if w[i] > best_w[v]:
-            best_w[v] = w[i]
-        if ic[i] >= 0.0:
-            solved += 1
-            if ic[i] > best_ic[v]:
-                best_ic[v] = ic[i]
-    return solved
+    for part in prange(parts):
+        first = part * V // parts
+        last = (part + 1) * V // parts
+        reach, x0, y0, z0, x1, y1, z1 = 0.0, np.inf, np.inf, np.inf, -np.inf, -np.inf, -np.inf
+        used = 0
+        for i in range(k):
+            p0, p1, p2 = T[i, 0, 3], T[i, 1, 3], T[i, 2, 3]
+            v = flat[i] if have_flat else _voxel(p0, p1, p2, origin, inv_voxel, shape)
+            if v < first or v >= last:
+                continue
+            counts[v] += 1
+            b = _orientation(T[i, 0, axis], T[i, 1, axis], T[i, 2, axis], bands, band_scale, bounds)
+            bits[v, b >> 6] |= one << np.uint64(b & 63)
+            reach = max(reach, p0 * p0 + p1 * p1 + p2 * p2)
+            x0, y0, z0 = min(x0, p0), min(y0, p1), min(z0, p2)
+            x1, y1, z1 = max(x1, p0), max(y1, p1), max(z1, p2)
+            if with_jacobian:
+                if w[i] > best_w[v]:
+                    best_w[v] = w[i]
+                if ic[i] >= 0.0:
+                    used += 1
+                    if ic[i] > best_ic[v]:
+                        best_ic[v] = ic[i]
+        partial[part, 0] = math.sqrt(reach)
+        partial[part, 1], partial[part, 2], partial[part, 3] = x0, y0, z0
+        partial[part, 4], partial[part, 5], partial[part, 6] = x1, y1, z1
+        solved[part, 0] = used
+    for part in range(parts):
+        stats[0] = max(stats[0], partial[part, 0])
+        for c in range(1, 4):
+            stats[c] = min(stats[c], partial[part, c])
+        for c in range(4, 7):
+            stats[c] = max(stats[c], partial[part, c])
+    return solved[:, 0].sum()

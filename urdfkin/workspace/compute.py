@@ -53,11 +53,16 @@ class MapSpec:
         return json.dumps(self.parameters(), sort_keys=True)
 
 
-def _kinematics(chain, Q, with_jacobian: bool, compiled: bool):
-    """Tip poses (k, 4, 4) and space Jacobians (k, 6, n) or None, by the backend the spec names."""
-    if compiled:
-        return chain.fk(Q), (chain.jacobian(Q, "space") if with_jacobian else None)
-    return chain.fk_reference(Q), (chain.jacobian_reference(Q, "space") if with_jacobian else None)
+def _kinematics(chain, Q, with_jacobian: bool, compiled: bool, work: dict):
+    """Tip poses (k, 4, 4) and space Jacobians (k, 6, n) or None, by the backend the spec names
+    (compiled: into buffers kept in ``work``, reused block after block)."""
+    if not compiled:
+        return chain.fk_reference(Q), (chain.jacobian_reference(Q, "space") if with_jacobian else None)
+    k = len(Q)
+    if work.get("rows", -1) < k:
+        work.update(rows=k, T=np.empty((k, 4, 4)), J=np.empty((k, 6, chain.n)))
+    T = chain.fk(Q, out=work["T"][:k])
+    return T, (chain.jacobian(Q, "space", out=work["J"][:k]) if with_jacobian else None)
 
 
 def compute_chunks(spec: MapSpec, chunks, vmap: VoxelMap, after_chunk=None) -> int:
@@ -73,7 +78,7 @@ def compute_chunks(spec: MapSpec, chunks, vmap: VoxelMap, after_chunk=None) -> i
     with_jacobian = spec.space is not None
     for chunk in chunks:
         for Q in chunk_configurations(spec.plan, chunk, spec.lo, spec.hi, BLOCK_SAMPLES):
-            T, J = _kinematics(spec.chain, Q, with_jacobian, spec.compiled)
+            T, J = _kinematics(spec.chain, Q, with_jacobian, spec.compiled, work)
             solves += accumulate(vmap, T, J, spec.space, spec.compiled, work)
         if after_chunk is not None:
             after_chunk(chunk, spec.plan.size(chunk))

@@ -5,8 +5,9 @@ Per sample (tip pose T (4, 4), space Jacobian J (6, n)):
 
 - its voxel (see :mod:`urdfkin.workspace.grid`) and its **orientation bin**: the approach direction
   a = T[:3, axis] (a tool axis, z by default) falls in one of ``bands × sectors`` equal-area cells of
-  the unit sphere (bands of equal width in a_z, sectors of equal azimuth); an odd number of bands puts
-  the equator (a planar arm's tool axes) in the middle of a band;
+  the unit sphere (bands of equal width in a_z, sectors of equal azimuth, found by a pseudo-angle
+  rather than atan2); an odd number of bands puts the equator (a planar arm's tool axes) in the middle
+  of a band;
 - its **task Jacobian** J̃: the world-aligned Jacobian (tip-origin velocity v − t × ω, angular velocity
   ω, base axes), rows (ω; v/L) for arms that reach full rank 6 (``task="pose"``), else the velocity rows
   v/L (``task="position"``), projected on the directions the arm can move in at all (the plane of a
@@ -68,8 +69,19 @@ class OrientationBins:
         return 0.5 * self.bands
 
     @property
-    def sector_scale(self) -> float:
-        return self.sectors / (2 * np.pi)
+    def sector_bounds(self) -> np.ndarray:
+        """Pseudo-angles (sectors − 1,) of the sector boundaries −π + 2πk/sectors, k = 1 … sectors − 1."""
+        phi = -np.pi + 2 * np.pi * np.arange(1, self.sectors) / self.sectors
+        return pseudo_angle(np.cos(phi), np.sin(phi))
+
+
+def pseudo_angle(x, y) -> np.ndarray:
+    """Numpy reference of :func:`urdfkin.kernels.workspace.pseudo_angle`: increasing with atan2(y, x),
+    −2 at −π, 0 at 0, 2 at π."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    den = np.abs(x) + np.abs(y)
+    d = np.divide(y, den, out=np.zeros_like(den), where=den != 0)
+    return np.where(x >= 0, d, np.where(y >= 0, 2.0 - d, -2.0 - d))
 
 
 @dataclass(frozen=True)
@@ -169,10 +181,10 @@ def voxel_index(p, grid) -> np.ndarray:
 
 
 def orientation_bin(a, bins: OrientationBins) -> np.ndarray:
-    """Orientation bins (k,) int64 of unit directions a (k, 3)."""
+    """Orientation bins (k,) int64 of unit directions a (k, 3): z band, then the azimuth sector."""
     band = np.clip(np.floor((a[:, 2] + 1.0) * bins.band_scale).astype(np.int64), 0, bins.bands - 1)
-    sector = np.floor((np.arctan2(a[:, 1], a[:, 0]) + np.pi) * bins.sector_scale).astype(np.int64)
-    return band * bins.sectors + np.clip(sector, 0, bins.sectors - 1)
+    sector = np.searchsorted(bins.sector_bounds, pseudo_angle(a[:, 0], a[:, 1]), side="right")
+    return band * bins.sectors + sector
 
 
 def task_jacobian(T, J, space: TaskSpace) -> np.ndarray:
@@ -218,19 +230,22 @@ def accumulate(vmap, T, J, space: TaskSpace | None, compiled: bool, work: dict |
     k = T.shape[0]
     work = {} if work is None else work
     if work.get("k", -1) < k:
-        work.update(k=k, flat=np.empty(k, np.int64), orient=np.empty(k, np.int64), w=np.empty(k), ic=np.empty(k))
-    flat, orient, w, ic = (work[x][:k] for x in ("flat", "orient", "w", "ic"))
-    with_jacobian = J is not None
-    if with_jacobian:
-        basis = space.basis if space.basis is not None else np.empty((0, 0))
-        J = np.ascontiguousarray(J)
-        task, inv_scale, w_factor, rank = space.task, 1.0 / space.length, space.w_factor, space.rank
-    else:
-        basis, J = np.empty((0, 0)), np.empty((0, 6, 1))
-        task, inv_scale, w_factor, rank = 1, 1.0, 1.0, 1
+        work.update(k=k, flat=np.empty(k, np.int64), w=np.empty(k), ic=np.empty(k))
     T = np.ascontiguousarray(T)
-    K.sample_values(T, J, np.asarray(g.origin, float), 1.0 / g.voxel, np.asarray(g.shape, np.int64), bins.axis,
-                    bins.bands, bins.sectors, bins.band_scale, bins.sector_scale, task, np.ascontiguousarray(basis),
-                    inv_scale, w_factor, rank, vmap.best_ic, flat, orient, w, ic)
-    return int(K.scatter(T, flat, orient, w, ic, with_jacobian, vmap.counts, vmap.best_w, vmap.best_ic, vmap.bits,
-                         vmap.stats))
+    origin, inv_voxel, shape = np.asarray(g.origin, float), 1.0 / g.voxel, np.asarray(g.shape, np.int64)
+    if J is not None:
+        flat, w, ic = (work[x][:k] for x in ("flat", "w", "ic"))
+        basis = space.basis if space.basis is not None else np.empty((0, 0))
+        K.sample_values(T, np.ascontiguousarray(J), origin, inv_voxel, shape, space.task, np.ascontiguousarray(basis),
+                        1.0 / space.length, space.w_factor, space.rank, vmap.best_ic, flat, w, ic)
+    else:
+        flat, w, ic = np.empty(0, np.int64), np.empty(0), np.empty(0)
+    return int(K.scatter(T, flat, origin, inv_voxel, shape, bins.axis, bins.bands, bins.band_scale, bins.sector_bounds,
+                         w, ic, scatter_parts(), vmap.counts, vmap.best_w, vmap.best_ic, vmap.bits, vmap.stats))
+
+
+def scatter_parts() -> int:
+    """Disjoint voxel sets the compiled scatter works on in parallel: numba's thread count."""
+    import numba
+
+    return max(1, int(numba.get_num_threads()))

@@ -36,8 +36,8 @@ class ProgressBar:
         self.last = -1e300
         self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
 
-    def line(self, done: int, total: int) -> str:
-        elapsed = max(self.clock() - self.t0, 1e-9)
+    def line(self, done: int, total: int, now: float) -> str:
+        elapsed = max(now - self.t0, 1e-9)
         rate = (done - self.start) / elapsed
         fraction = done / total if total else 1.0
         filled = int(BAR_WIDTH * fraction)
@@ -52,7 +52,7 @@ class ProgressBar:
         if not final and now - self.last < (REDRAW_S if self.tty else LOG_EVERY_S):
             return
         self.last = now
-        text = self.line(done, total)
+        text = self.line(done, total, now)
         if self.tty:
             self.stream.write("\r" + text + ("\n" if final else ""))
         else:

@@ -59,12 +59,19 @@ def chunk_generator(seed: int, chunk: int) -> np.random.Generator:
 
 
 def chunk_configurations(plan: ChunkPlan, chunk: int, lo, hi, block: int = BLOCK_SAMPLES):
-    """Yield the configurations of chunk ``chunk`` as (k, n) blocks of at most ``block`` rows."""
+    """Yield the configurations of chunk ``chunk`` as (k, n) blocks of at most ``block`` rows.
+
+    Every block is written into the same buffer: use (or copy) it before asking for the next."""
     rng = chunk_generator(plan.seed, chunk)
     lo = np.asarray(lo, dtype=float)
     span = np.asarray(hi, dtype=float) - lo
     left = plan.size(chunk)
+    buffer = np.empty((min(block, left), lo.shape[0]))
     while left > 0:
         k = min(block, left)
-        yield lo + span * rng.random((k, lo.shape[0]))
+        Q = buffer[:k]
+        rng.random(out=Q)  # the same stream as rng.random((k, n)): row by row
+        Q *= span
+        Q += lo
+        yield Q
         left -= k

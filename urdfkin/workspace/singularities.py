@@ -12,12 +12,14 @@ For each singular configuration q*:
 
 - ``null``: the right singular vector v, the joint motion that moves the tip nowhere in the task
   space, and ``joints``: the joints taking part in it (|v_j| ≥ SUPPORT_TOL · max |v|);
-- ``normal``: ∇f / ‖∇f‖, the direction that leaves the singular set, i.e. the joints whose values
-  make the singularity;
-- ``kind``, from the normal: ``wrist`` when only wrist joints (the last three of an arm with six or
-  more) define it (UR5: θ5 = 0); ``elbow`` when one joint other than the first alone defines it
-  (UR5: θ3 = 0, arm stretched or folded; planar 2R: θ2 = 0, π); ``shoulder`` when several joints
-  including the first three define it (UR5: the wrist centre over the base axis); else ``other``;
+- ``defining``: each joint's share of the normal space of the singular set (spanned by ∇(uᵀ J̃ v) over
+  the null vectors v), i.e. which joints' values make the singularity, and ``defined_by`` those above
+  DEFINING_TOL;
+- ``kind``, from those shares: ``wrist`` when only wrist joints (the last three of an arm with six or
+  more) define it (UR5: θ5 = 0); ``elbow`` when each defining joint fixes it alone (share 1), none of
+  them the first (UR5: θ3 = 0, the arm stretched or folded; planar 2R: θ2 = 0, π); ``shoulder`` when
+  a relation between joints, one of the first three among them, defines it (UR5: the wrist over the
+  plane of axes 1 and 2); else ``other``;
 - ``boundary``: the tip lies on the edge of the reached positions (its voxel has an unreached
   neighbour in the map), as stretched or folded arms do.
 """
@@ -33,7 +35,10 @@ from urdfkin.workspace.measures import TaskSpace, task_jacobian
 SINGULAR_RTOL = 1e-8
 """σ_rank / σ_1 of the dimensionless task Jacobian below this: singular."""
 SUPPORT_TOL = 0.05
-"""A joint takes part in a direction (null motion, normal) when its share is at least this of the largest."""
+"""A joint takes part in the null motion when its share is at least this of the largest."""
+DEFINING_TOL = 1e-6
+"""A joint defines the singular set when its share of the normal space exceeds this; it fixes it alone
+(an elbow) when its share is within this of 1 (finite differences make errors of ~1e-10)."""
 REFINE_STEPS = 40
 MAX_STEP = 0.5
 """Largest Newton step (rad or m): a start far from any singularity does not jump across the joint box."""
@@ -53,7 +58,7 @@ class Singularities:
     q (K, n); sigma (K,) σ_rank/σ_1 there; null (K, n) the null motion v (unit, largest entry positive)
     and null_joints (K,) the names taking part, joined by '+'; defining (K, n) each joint's share
     P_jj ∈ [0, 1] of the normal space of the singular set (1: that joint's value alone fixes it) and
-    defined_by (K,) the names with a share ≥ SUPPORT_TOL; kind (K,) wrist / elbow / shoulder / other;
+    defined_by (K,) the names with a share above DEFINING_TOL; kind (K,) wrist / elbow / shoulder / other;
     tip (K, 3) tip positions (m); boundary (K,) bool; starts: configurations the search began from;
     names: the joint names."""
 
@@ -121,11 +126,11 @@ def _gradients(chain, Q, space, u, v) -> np.ndarray:
 
 def _classify(share: np.ndarray, n: int, task: int) -> str:
     """The kind of a singular set from each joint's share (n,) of its normal space (see the module)."""
-    support = np.flatnonzero(share >= SUPPORT_TOL)
+    support = np.flatnonzero(share > DEFINING_TOL)
     wrist = set(range(n - WRIST_JOINTS, n)) if (task == 0 and n >= 6) else set()
     if support.size and set(support.tolist()) <= wrist:
         return "wrist"
-    if support.size and 0 not in support and np.all(share[support] >= 1 - SUPPORT_TOL):
+    if support.size and 0 not in support and np.all(share[support] >= 1 - DEFINING_TOL):
         return "elbow"  # each defining joint at a value of its own: stretched or folded links
     if support.size and np.any(support < WRIST_JOINTS):
         return "shoulder"
@@ -141,7 +146,7 @@ def _normal_shares(chain, Q, space, U, Vt) -> np.ndarray:
     u = U[:, :, space.rank - 1]
     grads = np.stack([_gradients(chain, Q, space, u, Vt[:, k, :]) for k in range(space.rank - 1, n)], axis=1)
     _, s, basis = np.linalg.svd(grads, full_matrices=False)  # (K, c, n): rows span the normal space
-    keep = s > SUPPORT_TOL * s[:, :1]
+    keep = s > DEFINING_TOL * s[:, :1]
     return np.einsum("kc,kcn->kn", keep, basis ** 2)
 
 
@@ -203,7 +208,7 @@ def find_singularities(chain, space: TaskSpace, lo, hi, *, starts: int = DEFAULT
     text = lambda rows: np.array(rows, dtype=str).reshape(-1)  # noqa: E731
     return Singularities(
         q=Q, sigma=ratio[keep], null=v, null_joints=text([_support_names(x, names) for x in v]),
-        defining=shares, defined_by=text(["+".join(nm for nm, sh in zip(names, x) if sh >= SUPPORT_TOL)
+        defining=shares, defined_by=text(["+".join(nm for nm, sh in zip(names, x) if sh > DEFINING_TOL)
                                           for x in shares]),
         kind=text([_classify(x, n, space.task) for x in shares]), tip=tips, boundary=_on_boundary(vmap, tips),
         starts=int(starts), names=names)

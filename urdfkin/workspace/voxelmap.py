@@ -8,6 +8,9 @@ Arrays are flat over the voxels (C order of [ix, iy, iz]):
 - ``bits`` (V, W) uint64: bit b set when some sample reached orientation bin b from the voxel;
 - ``stats`` (7,): largest tip distance from the base origin, then min x, y, z and max x, y, z of the tips.
 
+The first four are views of one (V, 3 + W) uint64 array of cells, one row per voxel, so that a sample
+updates one cache line (the map is far larger than the caches).
+
 Merging adds counts, takes maxima (minima for the lower corner) and ORs bits: exact operations, so
 the merged map does not depend on the order or grouping of the parts (associative and commutative).
 """
@@ -35,15 +38,33 @@ def merge_stats(a: np.ndarray, b: np.ndarray) -> None:
     a[4:7] = np.maximum(a[4:7], b[4:7])
 
 
+CELL_COUNT, CELL_W, CELL_IC, CELL_BITS = 0, 1, 2, 3
+"""Columns of a voxel's cell (one uint64 row, so that a sample touches one cache line): the count
+(int64), best w and best κ⁻¹ (float64 bit patterns), then the orientation bit words."""
+
+
+def _views(cells: np.ndarray):
+    """(counts int64, best_w float64, best_ic float64, bits uint64 (·, W)) views of cells (·, 3 + W)."""
+    return (cells[:, CELL_COUNT].view(np.int64), cells[:, CELL_W].view(np.float64),
+            cells[:, CELL_IC].view(np.float64), cells[:, CELL_BITS:])
+
+
+def _merge_cells(a: np.ndarray, b: np.ndarray) -> None:
+    """Cells a ← a merged with b (same shape): counts add, maxima max, bits OR."""
+    ca, wa, ia, ba = _views(a)
+    cb, wb, ib, bb = _views(b)
+    ca += cb
+    np.maximum(wa, wb, out=wa)
+    np.maximum(ia, ib, out=ia)
+    np.bitwise_or(ba, bb, out=ba)
+
+
 @dataclass
 class SparseMap:
-    """The occupied voxels of a map: flat indices (k,) int64 and their values; picklable, small."""
+    """The occupied voxels of a map: flat indices (k,) int64 and their cells (k, 3 + W); picklable, small."""
 
     index: np.ndarray
-    counts: np.ndarray
-    best_w: np.ndarray
-    best_ic: np.ndarray
-    bits: np.ndarray
+    cells: np.ndarray
     stats: np.ndarray
     chunks: list = field(default_factory=list)
     solves: int = 0
@@ -51,61 +72,66 @@ class SparseMap:
 
 @dataclass
 class VoxelMap:
+    """grid, bins, cells (V, 3 + W) uint64 (see CELL_*; read through ``counts``, ``best_w``,
+    ``best_ic`` and ``bits``), stats (7,)."""
+
     grid: VoxelGrid
     bins: OrientationBins
-    counts: np.ndarray
-    best_w: np.ndarray
-    best_ic: np.ndarray
-    bits: np.ndarray
+    cells: np.ndarray
     stats: np.ndarray
 
     @classmethod
     def empty(cls, grid: VoxelGrid, bins: OrientationBins) -> "VoxelMap":
-        V = grid.size
-        return cls(grid, bins, np.zeros(V, np.int64), np.zeros(V), np.zeros(V), np.zeros((V, bins.words), np.uint64),
-                   empty_stats())
+        return cls(grid, bins, np.zeros((grid.size, CELL_BITS + bins.words), np.uint64), empty_stats())
+
+    @property
+    def counts(self) -> np.ndarray:
+        return _views(self.cells)[0]
+
+    @property
+    def best_w(self) -> np.ndarray:
+        return _views(self.cells)[1]
+
+    @property
+    def best_ic(self) -> np.ndarray:
+        return _views(self.cells)[2]
+
+    @property
+    def bits(self) -> np.ndarray:
+        return _views(self.cells)[3]
 
     def clear(self, index=None) -> None:
         """Zero the voxels ``index`` (all when None) and the stats."""
-        sel = slice(None) if index is None else index
-        for a in (self.counts, self.best_w, self.best_ic, self.bits):
-            a[sel] = 0
+        self.cells[slice(None) if index is None else index] = 0
         self.stats[:] = empty_stats()
 
     def merge(self, other: "VoxelMap") -> None:
         """self ← self merged with ``other`` (same grid and bins)."""
         self._check(other.grid, other.bins)
-        self.counts += other.counts
-        np.maximum(self.best_w, other.best_w, out=self.best_w)
-        np.maximum(self.best_ic, other.best_ic, out=self.best_ic)
-        np.bitwise_or(self.bits, other.bits, out=self.bits)
+        _merge_cells(self.cells, other.cells)
         merge_stats(self.stats, other.stats)
 
     def merge_sparse(self, part: SparseMap) -> None:
         """self ← self merged with a sparse part (its indices are distinct)."""
-        i = part.index
-        self.counts[i] += part.counts
-        self.best_w[i] = np.maximum(self.best_w[i], part.best_w)
-        self.best_ic[i] = np.maximum(self.best_ic[i], part.best_ic)
-        self.bits[i] |= part.bits
+        rows = self.cells[part.index]
+        _merge_cells(rows, part.cells)
+        self.cells[part.index] = rows
         merge_stats(self.stats, part.stats)
 
     def to_sparse(self) -> SparseMap:
         i = np.flatnonzero(self.counts)
-        return SparseMap(i, self.counts[i], self.best_w[i], self.best_ic[i], self.bits[i], self.stats.copy())
+        return SparseMap(i, self.cells[i], self.stats.copy())
 
     def _check(self, grid, bins) -> None:
         if grid != self.grid or bins != self.bins:
             raise ValueError("maps on different grids or orientation bins cannot be merged")
 
-    # ------------------------------------------------------------------ derived views, [ix, iy, iz] shaped
-    def grid_array(self, flat: np.ndarray) -> np.ndarray:
-        return flat.reshape(self.grid.shape)
-
+    # ------------------------------------------------------------------ derived views
     @property
     def reached_bins(self) -> np.ndarray:
         """Orientation bins reached from each voxel (V,) int64 (popcount of the bits)."""
-        return _BYTE_POPCOUNT[self.bits.view(np.uint8)].reshape(len(self.counts), -1).sum(axis=1, dtype=np.int64)
+        bits = np.ascontiguousarray(self.bits)
+        return _BYTE_POPCOUNT[bits.view(np.uint8)].reshape(len(bits), -1).sum(axis=1, dtype=np.int64)
 
     @property
     def dexterity(self) -> np.ndarray:
@@ -115,8 +141,8 @@ class VoxelMap:
     @property
     def attainable_bins(self) -> int:
         """Orientation bins reached from any voxel."""
-        union = np.bitwise_or.reduce(self.bits, axis=0) if len(self.bits) else np.zeros(self.bins.words, np.uint64)
-        return int(_BYTE_POPCOUNT[union.view(np.uint8)].sum())
+        union = np.bitwise_or.reduce(self.bits, axis=0) if len(self.cells) else np.zeros(self.bins.words, np.uint64)
+        return int(_BYTE_POPCOUNT[np.ascontiguousarray(union).view(np.uint8)].sum())
 
     def arrays(self) -> dict:
         """The map's arrays, grid shaped, as written to workspace.npz."""
@@ -124,18 +150,21 @@ class VoxelMap:
         return {"counts": self.counts.reshape(shape), "manipulability": self.best_w.reshape(shape),
                 "inverse_condition": self.best_ic.reshape(shape),
                 "dexterity": self.dexterity.reshape(shape),
-                "orientation_bits": self.bits.reshape(shape + (self.bins.words,)), "tip_stats": self.stats}
+                "orientation_bits": np.ascontiguousarray(self.bits).reshape(shape + (self.bins.words,)),
+                "tip_stats": self.stats}
 
     @classmethod
     def from_arrays(cls, grid: VoxelGrid, bins: OrientationBins, data) -> "VoxelMap":
         """The map back from :meth:`arrays` (a dict or an opened npz), checked against grid and bins."""
         V = grid.size
+        vmap = cls.empty(grid, bins)
         try:
-            vmap = cls(grid, bins, np.array(data["counts"], np.int64).reshape(V),
-                       np.array(data["manipulability"], float).reshape(V),
-                       np.array(data["inverse_condition"], float).reshape(V),
-                       np.array(data["orientation_bits"], np.uint64).reshape(V, bins.words),
-                       np.array(data["tip_stats"], float).reshape(7))
+            counts, best_w, best_ic, bits = _views(vmap.cells)
+            counts[:] = np.asarray(data["counts"], np.int64).reshape(V)
+            best_w[:] = np.asarray(data["manipulability"], float).reshape(V)
+            best_ic[:] = np.asarray(data["inverse_condition"], float).reshape(V)
+            bits[:] = np.asarray(data["orientation_bits"], np.uint64).reshape(V, bins.words)
+            vmap.stats[:] = np.asarray(data["tip_stats"], float).reshape(7)
         except (KeyError, ValueError) as exc:
             raise ValueError(f"not a workspace map of this grid: {exc}") from None
         return vmap

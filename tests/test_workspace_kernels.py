@@ -1,0 +1,127 @@
+"""urdfkin.kernels.workspace against its numpy reference (urdfkin.workspace.measures), and the grid's bounds."""
+
+import numpy as np
+import pytest
+
+import urdfkin
+from urdfkin.chain import Chain
+from urdfkin.workspace import grid, measures
+from urdfkin.workspace.run import prepare
+from urdfkin.workspace.sampling import chunk_configurations
+from urdfkin.workspace.voxelmap import VoxelMap
+
+from test_workspace_maps import planar_2r
+
+ROBOTS = [("ur5", "tool0"), ("planar_3r", None), ("pincher", None)]
+
+
+def _maps(chain, samples=30000, voxel_fraction=0.06):
+    """The same tip poses and Jacobians accumulated by the compiled kernels and by the numpy reference."""
+    lo, hi = grid.reach_box(chain)
+    spec = prepare(chain, samples, voxel_fraction * float(np.max(hi - lo)), chunk_samples=10000, seed=3)
+    compiled, reference = VoxelMap.empty(spec.grid, spec.bins), VoxelMap.empty(spec.grid, spec.bins)
+    for chunk in range(spec.plan.chunks):
+        for Q in chunk_configurations(spec.plan, chunk, spec.lo, spec.hi, block=4096):
+            T, J = chain.fk(Q), chain.jacobian(Q, "space")
+            measures.accumulate(compiled, T, J, spec.space, compiled=True)
+            measures.accumulate(reference, T, J, spec.space, compiled=False)
+    return spec, compiled, reference
+
+
+def collinear_2r() -> Chain:
+    """Two joints about the same axis (z through the origin), tool 1 m out: rank 1 below the Gram size 2."""
+    M = np.eye(4)
+    M[0, 3] = 1.0
+    return Chain([[0, 0, 1, 0, 0, 0]] * 2, M, lower=[-np.pi] * 2, upper=[np.pi] * 2, name="collinear")
+
+
+@pytest.mark.parametrize("robot,tip", ROBOTS + [(collinear_2r, None)])
+def test_compiled_map_agrees_with_the_numpy_reference(robot, tip):
+    chain = robot() if callable(robot) else urdfkin.load(robot, tip=tip)
+    spec, compiled, reference = _maps(chain)
+    assert compiled.counts.sum() == reference.counts.sum() == spec.plan.samples
+    np.testing.assert_array_equal(compiled.counts, reference.counts)  # voxels: the same floor((p − o) / edge)
+    np.testing.assert_array_equal(compiled.bits, reference.bits)  # orientation bins: the same pseudo-angles
+    reached = compiled.counts > 0
+    # Cholesky / Jacobi against singular values: rounding only (relative to the largest value: near a
+    # singularity the Gram matrix's eigenvalues lose digits)
+    top = reference.best_w.max()
+    np.testing.assert_allclose(compiled.best_w[reached], reference.best_w[reached], rtol=1e-9, atol=1e-10 * top)
+    np.testing.assert_allclose(compiled.best_ic[reached], reference.best_ic[reached], rtol=1e-8, atol=1e-12)
+    np.testing.assert_array_equal(compiled.stats, reference.stats)
+    assert np.all(compiled.best_ic <= 1.0) and np.any(compiled.best_ic > 0.05)
+
+
+def test_a_chain_of_lower_rank_is_measured_on_its_rank():
+    """Collinear joints: rank 1, w = σ_1 = |d p / d(θ1 + θ2)| · √2 = √2 m, κ⁻¹ = 1 (one singular value)."""
+    space = measures.task_space(collinear_2r())
+    assert (space.name, space.size, space.rank) == ("position", 2, 1)
+    _, compiled, _ = _maps(collinear_2r(), samples=5000)
+    reached = compiled.counts > 0
+    np.testing.assert_allclose(compiled.best_w[reached], np.sqrt(2), rtol=1e-12)
+    np.testing.assert_allclose(compiled.best_ic[reached], 1.0, rtol=1e-12)
+
+
+def test_manipulability_matches_yoshikawa_of_the_world_aligned_jacobian():
+    """Pose arms: w = √det(J Jᵀ) of the (6, n) world-aligned Jacobian, computed here directly."""
+    chain = urdfkin.load("ur5", tip="tool0")
+    space = measures.task_space(chain)
+    assert (space.name, space.rank, space.basis) == ("pose", 6, None)
+    Q = chain.sample(200, np.random.default_rng(0))
+    w, ic = measures.manipulability_and_inverse_condition(chain.fk(Q), chain.jacobian(Q, "space"), space)
+    J = chain.jacobian(Q, "world_aligned")
+    yoshikawa = np.sqrt(np.linalg.det(J @ np.swapaxes(J, 1, 2)))
+    np.testing.assert_allclose(w, yoshikawa, rtol=1e-9, atol=1e-10 * yoshikawa.max())
+    scaled = np.concatenate([J[:, :3], J[:, 3:] / space.length], axis=1)
+    s = np.linalg.svd(scaled, compute_uv=False)
+    np.testing.assert_allclose(ic, s[:, -1] / s[:, 0], rtol=1e-12)
+
+
+def test_planar_arm_is_measured_in_its_plane():
+    """planar_2r: position task projected on the xy plane; w = |det J_xy| = l1 l2 |sin θ2| (l1 = l2 = 1)."""
+    chain = urdfkin.load("planar_2r")
+    space = measures.task_space(chain)
+    assert space.name == "position" and space.rank == 2
+    np.testing.assert_array_equal(space.basis, np.eye(3)[:, :2])
+    Q = chain.sample(100, np.random.default_rng(1))
+    w, ic = measures.manipulability_and_inverse_condition(chain.fk(Q), chain.jacobian(Q, "space"), space)
+    np.testing.assert_allclose(w, np.abs(np.sin(Q[:, 1])), atol=1e-12)
+
+
+def test_orientation_bins_are_equal_azimuth_sectors():
+    """The pseudo-angle bins equal atan2's sectors (away from their boundaries)."""
+    bins = measures.OrientationBins(axis=2, bands=5, sectors=12)
+    rng = np.random.default_rng(2)
+    a = rng.normal(size=(200000, 3))
+    a /= np.linalg.norm(a, axis=1, keepdims=True)
+    phi = np.arctan2(a[:, 1], a[:, 0])
+    sector = np.floor((phi + np.pi) / (2 * np.pi) * 12)
+    band = np.floor((a[:, 2] + 1) / 2 * 5)
+    away = np.abs((phi + np.pi) / (2 * np.pi) * 12 - np.round((phi + np.pi) / (2 * np.pi) * 12)) > 1e-9
+    got = measures.orientation_bin(a, bins)
+    np.testing.assert_array_equal(got[away], (band * 12 + sector)[away])
+    counts = np.bincount(got, minlength=60)  # equal areas: uniform directions fill the bins evenly
+    assert counts.min() > 0.9 * counts.mean() and counts.max() < 1.1 * counts.mean()  # ±5.8 σ
+
+
+@pytest.mark.parametrize("robot,tip,tight", [(r, t, True) for r, t in ROBOTS] + [("scara", None, False),
+                                                                               ("panda", "panda_hand_tcp", False)])
+def test_reach_box_holds_every_tip_position(robot, tip, tight):
+    chain = urdfkin.load(robot, tip=tip)
+    lo, hi = grid.reach_box(chain)
+    P = chain.fk(chain.sample(20000, np.random.default_rng(4)))[:, :3, 3]
+    assert np.all(P >= lo) and np.all(P <= hi)
+    if tight:  # joints without narrow limits: the samples come within 15 % of the box on every side
+        side = float(np.max(hi - lo))
+        assert np.all(P.min(axis=0) - lo <= 0.15 * side) and np.all(hi - P.max(axis=0) <= 0.15 * side)
+
+
+def test_reach_box_of_a_planar_arm_is_flat_and_exact():
+    """A 2R arm of links 1 and 0.6 about z: |x|, |y| ≤ 1.6, z = 0 exactly."""
+    chain = planar_2r(1.0, 0.6)
+    lo, hi = grid.reach_box(chain)
+    np.testing.assert_allclose(lo, [-1.6, -1.6, 0.0], atol=1e-8)
+    np.testing.assert_allclose(hi, [1.6, 1.6, 0.0], atol=1e-8)
+    g = grid.make_grid(chain, 0.1)
+    assert g.shape[2] == 1 and g.origin[2] == -0.05  # z = 0 is the centre of the one layer
+
