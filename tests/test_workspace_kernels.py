@@ -7,7 +7,7 @@ import urdfkin
 from urdfkin.chain import Chain
 from urdfkin.workspace import grid, measures
 from urdfkin.workspace.run import prepare
-from urdfkin.workspace.sampling import chunk_configurations
+from urdfkin.workspace.sampling import ChunkPlan, chunk_configurations
 from urdfkin.workspace.voxelmap import VoxelMap
 
 from test_workspace_maps import planar_2r
@@ -125,3 +125,19 @@ def test_reach_box_of_a_planar_arm_is_flat_and_exact():
     g = grid.make_grid(chain, 0.1)
     assert g.shape[2] == 1 and g.origin[2] == -0.05  # z = 0 is the centre of the one layer
 
+
+
+def test_counter_generator_compiled_equals_numpy_and_does_not_depend_on_blocks():
+    """The chunk's stream: the same bits compiled (any block size) and in numpy; uniform in the box."""
+    plan = ChunkPlan(300_000, 200_000, seed=11)
+    lo, hi = np.array([-np.pi, 0.0, -2.0]), np.array([np.pi, 0.5, 2.0])
+    compiled = np.concatenate([q.copy() for q in chunk_configurations(plan, 1, lo, hi, block=7777, compiled=True)])
+    reference = np.concatenate(list(chunk_configurations(plan, 1, lo, hi, block=100_000, compiled=False)))
+    np.testing.assert_array_equal(compiled, reference)
+    assert compiled.shape == (100_000, 3) and np.all(compiled >= lo) and np.all(compiled < hi)
+    u = (compiled - lo) / (hi - lo)
+    np.testing.assert_allclose(u.mean(axis=0), 0.5, atol=0.005)  # ±5.5 σ
+    np.testing.assert_allclose(u.var(axis=0), 1 / 12, atol=0.002)
+    assert abs(np.corrcoef(u[:-1, 0], u[1:, 0])[0, 1]) < 0.02 and abs(np.corrcoef(u[:, 0], u[:, 1])[0, 1]) < 0.02
+    other = np.concatenate(list(chunk_configurations(plan, 0, lo, hi)))[:1000]  # chunks differ
+    assert not np.any(np.all(other == compiled[:1000], axis=1))

@@ -77,7 +77,7 @@ def compute_chunks(spec: MapSpec, chunks, vmap: VoxelMap, after_chunk=None) -> i
     solves = 0
     with_jacobian = spec.space is not None
     for chunk in chunks:
-        for Q in chunk_configurations(spec.plan, chunk, spec.lo, spec.hi, BLOCK_SAMPLES):
+        for Q in chunk_configurations(spec.plan, chunk, spec.lo, spec.hi, BLOCK_SAMPLES, spec.compiled):
             T, J = _kinematics(spec.chain, Q, with_jacobian, spec.compiled, work)
             solves += accumulate(vmap, T, J, spec.space, spec.compiled, work)
         if after_chunk is not None:

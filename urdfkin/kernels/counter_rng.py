@@ -1,0 +1,48 @@
+"""A counter-based uniform generator (SplitMix64 in counter mode), compiled and parallel.
+
+Value number c (c = 0, 1, …) of the stream with 64-bit ``key`` is
+
+    z = key + (c + 1) · γ  (mod 2⁶⁴),   γ = 0x9E3779B97F4A7C15
+    z = (z ⊕ (z ≫ 30)) · 0xBF58476D1CE4E5B9;  z = (z ⊕ (z ≫ 27)) · 0x94D049BB133111EB;  z = z ⊕ (z ≫ 31)
+    u = (z ≫ 11) · 2⁻⁵³ ∈ [0, 1)
+
+(Steele, Lea & Flood, "Fast splittable pseudorandom number generators", OOPSLA 2014; the generator of
+Java's SplittableRandom). Every value depends on (key, c) alone, so any block of the stream can be
+made by any thread or process, in any order, with the same bits — what a chunked, distributed map
+needs. Only integer arithmetic and one exact float product: the numpy reference
+(:func:`urdfkin.workspace.sampling.uniform_reference`) gives the same bits.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from urdfkin.kernels.jit import AVAILABLE, njit, prange
+
+__all__ = ["AVAILABLE", "GAMMA", "MIX1", "MIX2", "uniform_box"]
+
+GAMMA = 0x9E3779B97F4A7C15
+MIX1 = 0xBF58476D1CE4E5B9
+MIX2 = 0x94D049BB133111EB
+UNIT = 2.0 ** -53
+
+
+@njit(cache=True)
+def _value(key, counter) -> float:
+    z = key + (counter + np.uint64(1)) * np.uint64(GAMMA)
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(MIX1)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(MIX2)
+    z = z ^ (z >> np.uint64(31))
+    return float(z >> np.uint64(11)) * UNIT
+
+
+@njit(cache=True, parallel=True)
+def uniform_box(key, first, lo, span, out) -> None:
+    """out[i, j] = lo[j] + span[j] · u(key, (first + i) · n + j) for the (k, n) array ``out``: rows first …
+    first + k − 1 of the stream read as configurations in the box [lo, lo + span]. key: uint64."""
+    k, n = out.shape
+    key = np.uint64(key)
+    for i in prange(k):
+        base = np.uint64(first + i) * np.uint64(n)
+        for j in range(n):
+            out[i, j] = lo[j] + span[j] * _value(key, base + np.uint64(j))
