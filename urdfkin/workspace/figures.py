@@ -41,7 +41,7 @@ def figure_png(vmap, plane: str, title: str) -> bytes:
 
     panels = [("samples per voxel", vmap.counts.astype(float), "log")]
     attainable = vmap.attainable_bins / vmap.bins.count  # the largest dexterity any voxel can show
-    panels.append((f"dexterity (of {vmap.bins.count} bins; {vmap.attainable_bins} reached anywhere)",
+    panels.append((f"dexterity ({vmap.attainable_bins} of {vmap.bins.count} bins reachable)",
                    vmap.dexterity, (0.0, max(attainable, 1e-9))))
     if np.any(vmap.best_w > 0):
         panels.append(("best manipulability", vmap.best_w, None))
