@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from urdfkin.workspace.measures import TaskSpace, task_jacobian
+from urdfkin.workspace.sampling import chunk_generator
 
 SINGULAR_RTOL = 1e-8
 """σ_rank / σ_1 of the dimensionless task Jacobian below this: singular."""
@@ -177,7 +178,7 @@ def find_singularities(chain, space: TaskSpace, lo, hi, *, starts: int = DEFAULT
                        vmap=None) -> Singularities:
     """Walk ``starts`` seeded configurations in [lo, hi] onto the singular set and classify them."""
     n = chain.n
-    rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(int(seed), spawn_key=(SINGULARITY_STREAM,))))
+    rng = chunk_generator(seed, SINGULARITY_STREAM)
     lo, hi = np.asarray(lo, float), np.asarray(hi, float)
     Q = lo + (hi - lo) * rng.random((int(starts), n))
     active = np.ones(len(Q), dtype=bool)
