@@ -167,3 +167,19 @@ def test_report_of_a_mimic_chain_says_why_there_is_no_dh_table(tmp_path):
     assert (r["n"], len(r["screw_axes"])) == (2, 4)  # j2 follows j1, j4 follows j3
     assert set(r["dh"]) == {"error"} and "mimic" in r["dh"]["error"] and "No DH table: " in md
     assert "mimic" in r["geometry"]["family"] and len(r["geometry"]["pairs"]) == 3
+
+
+def test_the_page_shows_the_workspace_cloud(pincher_report):
+    """report.html carries the workspace map as one point cloud: a point per reached voxel, inside the reach."""
+    from urdfkin.viz.html_export import read_page_commands
+
+    out, report, _ = pincher_report
+    cloud = report["page_workspace"]
+    commands = read_page_commands((out / "report.html").read_text())
+    points = [c for c in commands if c["type"] == "set_object" and c["object"]["object"]["type"] == "Points"]
+    assert len(points) == 1
+    xyz = np.frombuffer(points[0]["object"]["geometries"][0]["data"]["attributes"]["position"]["array"].data,
+                        dtype=np.float32).reshape(-1, 3)
+    assert len(xyz) == cloud["reached_voxels"] > 500
+    assert np.linalg.norm(xyz, axis=1).max() <= PINCHER_LENGTH + cloud["voxel"]
+    assert "The page also shows the workspace" in (out / "report.md").read_text()

@@ -46,21 +46,26 @@ CHECK_TOL = 1e-9  # the reduced Pinocchio model must reproduce the chain's FK to
 JACOBIAN_FRAMES = {"space": "WORLD", "body": "LOCAL"}
 
 
+BENCH_WHAT = ("all", "fk", "jacobian", "ik", "workspace")
+
+
 def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str | None = None,
-              size: int = BATCH_N) -> dict:
-    """Measure ``what`` ("all", "fk", "jacobian", "ik") on ``robot``; returns {"machine": ..., "rows": [...]}.
+              size: int = BATCH_N, samples: int | None = None) -> dict:
+    """Measure ``what`` ("all", "fk", "jacobian", "ik", or "workspace" — not part of "all": its runs
+    take minutes) on ``robot``; returns {"machine": ..., "rows": [...]}.
 
     tip: the chain's tip; when None and the robot has several leaves, the first leaf is used
     (machine["chain"] says which). progress: optional callable taking a one-line message.
     size: configurations per batched call (the chunked row runs CHUNKED_PER_BATCH · size, the single
     calls and IK targets are capped by it).
+    samples: N of the workspace rows (default urdfkin.workspace.bench.DEFAULT_SAMPLES).
     """
     from urdfkin import backends
     from urdfkin.errors import AmbiguousTipError, InvalidInputError
     from urdfkin.model.loading import load_robot
 
-    if what not in ("all", "fk", "jacobian", "ik"):
-        raise InvalidInputError(f"bench: what must be all, fk, jacobian or ik, got {what!r}")
+    if what not in BENCH_WHAT:
+        raise InvalidInputError(f"bench: what must be one of {', '.join(BENCH_WHAT)}, got {what!r}")
     if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size < 1:
         raise InvalidInputError(f"bench: size must be a positive integer, got {size!r}")
     size = int(size)
@@ -86,6 +91,10 @@ def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str |
         chain.jacobian(chain.sample(PARALLEL_MIN, 0), "body")
     machine["kernels_first_call_s"] = round(time.perf_counter() - t, 3)
     machine["backend"] = f"{chain.backend} ({'numba kernels' if compiled else 'numpy only: numba is not installed'})"
+    if what == "workspace":
+        from urdfkin.workspace.bench import DEFAULT_SAMPLES, bench_workspace
+
+        return {"machine": machine, "rows": bench_workspace(chain, samples or DEFAULT_SAMPLES, progress=say)}
     pin_side = PinocchioSide(loaded)
     machine["pinocchio_model"] = pin_side.description
     rows = []
