@@ -146,7 +146,8 @@ def test_sp2_known_angles(rng):
     t1, t2 = rng.uniform(-np.pi, np.pi, N), rng.uniform(-np.pi, np.pi, N)
     p2 = apply(k2, -t2, apply(k1, t1, p1))  # R(k1, t1) p1 = R(k2, t2) p2
     s = spm.sp2(p1, p2, k1, k2)
-    assert s.theta1.shape == (N, 2) and np.all(s.count == 2) and np.all(s.exact) and not np.any(s.free)
+    assert s.theta1.shape == (N, 2) and np.all(s.count == 2) and np.all(s.exact)
+    assert not np.any(s.free1 | s.free2)
     err = np.maximum(angle_diff(s.theta1, t1[:, None]), angle_diff(s.theta2, t2[:, None]))
     assert np.max(np.min(err, axis=1)) < 1e-7
     for j in range(2):  # both pairs solve it
@@ -176,15 +177,15 @@ def test_sp2_parallel_axes_and_tangent_circles():
     k = np.array([0.0, 0.0, 1.0])
     p1, p2 = np.array([1.0, 0.0, 0.5]), np.array([0.0, 1.0, 0.5])
     s = spm.sp2(p1, p2, k, k)
-    assert s.free and s.exact and s.count == 1 and s.theta2[0] == 0.0
+    assert s.free1 and s.free2 and s.exact and s.count == 1 and s.theta2[0] == 0.0
     assert angle_diff(s.theta1[0], np.pi / 2) < 1e-12
     # tangent: the common image x lies in the plane of k1, k2 (γ = 0)
     k1, k2 = np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0])
     x = unit(np.array([1.0, 0.0, 1.0]))
     p1, p2 = apply(k1, -0.7, x), apply(k2, 1.1, x)
     s = spm.sp2(p1, p2, k1, k2)
-    assert s.count == 1 and s.exact and not s.free
+    assert s.count == 1 and s.exact and not (s.free1 or s.free2)
     assert angle_diff(s.theta1[0], 0.7) < 1e-6 and angle_diff(s.theta2[0], -1.1) < 1e-6
     # p2 on its axis: θ2 free
     s = spm.sp2(apply(k1, -0.3, k2), k2, k1, k2)
-    assert s.free and s.exact and angle_diff(s.theta1[0], 0.3) < 1e-9
+    assert s.free2 and not s.free1 and s.exact and angle_diff(s.theta1[0], 0.3) < 1e-9

@@ -152,7 +152,7 @@ def planar_solutions(arm: PlanarArm, x, y, theta=None, tol: float = 0.0, q1=None
     return wrap_angle(np.stack(cols, axis=-1)), reachable, why, free
 
 
-def _into_limits(chain, q, q0):
+def into_limits(chain, q, q0):
     """Shift each angle by multiples of 2π to lie within the limits, nearest q0 among the choices."""
     k = np.round((q0 - q) / (2 * np.pi))
     best = q + 2 * np.pi * k
@@ -184,7 +184,7 @@ def solve_chain(chain, kind: str, T_d, Q0, position_tolerance: float, rotation_t
     sols, reachable, why, free = planar_solutions(arm, xyt[:, 0], xyt[:, 1], theta, tol=position_tolerance,
                                                   q1=Q0[:, 0])
     why = why.astype(object)
-    sols = _into_limits(chain, sols, Q0[:, None, :])
+    sols = into_limits(chain, sols, Q0[:, None, :])
     same = np.all(np.abs(sols[:, 0] - sols[:, 1]) <= SAME_SOLUTION, axis=1)
     sols[same, 1] = np.nan
     flat = sols.reshape(N * MAX_SOLUTIONS, chain.n)

@@ -30,7 +30,12 @@ class IKResult:
         history: residual norm ‖e‖ after each iteration of the attempt that produced q (L,) or (N, L);
             history[0] is the error at the start of that attempt (for plots such as Fig. 9.2).
         message: "converged", or why not ("out of reach: ...", "no solution within tolerance ...").
-        solutions: closed forms only: every solution, (K, n) for one target, (N, 2, n) NaN-padded for N.
+        solutions: "closed_form" and "analytic" only (else None): every solution, (K, n) for one target,
+            (N, K_max, n) NaN-padded for N (solutions first; K_max = 2 for planar arms, 4 for the
+            Pincher, 8 for the 6R families). Solutions outside the joint limits are kept.
+        n_solutions: how many solutions (int, or (N,)); None for iterative methods.
+        solutions_within_limits: (K,) or (N, K_max) bool, which solutions lie within the limits (False
+            on padding); None for iterative methods.
         path: with ``record_path=True`` (numpy backend), q after each iteration of the final attempt.
     """
 
@@ -47,6 +52,8 @@ class IKResult:
     message: str | np.ndarray
     solutions: np.ndarray | None = None
     path: np.ndarray | None = field(default=None, repr=False)
+    n_solutions: int | np.ndarray | None = None
+    solutions_within_limits: np.ndarray | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready dict (lists and floats; NaN becomes None) with the CLI's keys and a few more."""
@@ -54,6 +61,9 @@ class IKResult:
             "success": _plain(self.success),
             "q": _plain(self.q),
             "solutions": _plain(self.solutions) if self.solutions is not None else None,
+            "n_solutions": _plain(self.n_solutions) if self.n_solutions is not None else None,
+            "solutions_within_limits": (_plain(self.solutions_within_limits)
+                                        if self.solutions_within_limits is not None else None),
             "position_error": _plain(self.position_error),
             "rotation_error": _plain(self.rotation_error),
             "iterations": _plain(self.iterations),

@@ -24,7 +24,7 @@ import numpy as np
 from urdfkin.errors import InvalidInputError
 
 ITERATIVE_METHODS = ("lm", "dls", "pinv", "newton", "transpose", "regularised")
-METHODS = ITERATIVE_METHODS + ("closed_form",)
+METHODS = ITERATIVE_METHODS + ("closed_form", "analytic")
 
 POSITION_TOLERANCE = 1e-6  # m
 ROTATION_TOLERANCE = 1e-6  # rad

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from urdfkin.errors import InvalidInputError
-from urdfkin.ik import closed_form, compiled, iterative
+from urdfkin.ik import analytic_solve, closed_form, compiled, iterative
 from urdfkin.ik.reach import out_of_reach
 from urdfkin.ik.result import IKResult
 from urdfkin.ik.settings import (
@@ -54,6 +54,7 @@ def solve(
     record_path: bool = False,
     keep_history: bool = True,
     chunk_size: int = CHUNK_SIZE,
+    fixed: dict | None = None,
 ) -> IKResult:
     """Joint values q with T_base_tip(q) = target, within the joint limits.
 
@@ -68,7 +69,10 @@ def solve(
             the default rotation_tolerance. Give an exactly orthonormal R when that matters.
         kind: "pose" (default), "position" or "planar" (see urdfkin.ik.targets).
         method: one of METHODS (urdfkin.ik.settings explains each): "lm" (default), "dls", "pinv",
-            "newton", "transpose", "regularised", or "closed_form" (planar 2R / 3R chains, every solution).
+            "newton", "transpose", "regularised", "closed_form" (planar 2R / 3R chains, every solution), or
+            "analytic": every solution from the Paden–Kahan subproblems on the chain's axes (6R arms with a
+            spherical wrist or three parallel axes such as UR, the Pincher's 4R, planar 2R / 3R; a 7R arm
+            with ``fixed``), see urdfkin.ik.analytic_solve; an arm of another family is an InvalidInputError.
         q0: first guess (n,) or (N, n); default the middle of the limits (0 where unbounded). Clipped into
             the limits before the first step.
         position_tolerance, rotation_tolerance: success needs ‖p_d − p‖ ≤ 1e-6 m and angle ≤ 1e-6 rad by default
@@ -90,10 +94,12 @@ def solve(
         record_path: keep q after every iteration (result.path; numpy backend).
         keep_history: keep the per-iteration errors (result.history); False saves (N, L) floats.
         chunk_size: targets solved at once (fewer for long attempts: HISTORY_BUDGET); bounds memory.
+        fixed: "analytic" only: {joint_name: value} joints held at a value (a 7R arm becomes a 6R one).
 
     Returns:
         :class:`IKResult`; ``success`` is True only within both tolerances and the joint limits.
         Never raises for an unreachable target: it returns success=False with the reason in ``message``.
+        "closed_form" and "analytic" also fill ``solutions``, ``n_solutions`` and ``solutions_within_limits``.
 
     Raises:
         InvalidInputError (a ValueError): NaN/inf, a rotation that is not orthonormal, wrong shapes,
@@ -107,8 +113,16 @@ def solve(
     T_d, single = check_targets(chain, target, kind)
     N = len(T_d)
     Q0 = check_q0(chain, q0, N)
+    if fixed is not None and method != "analytic":
+        raise InvalidInputError(f"fixed: only method 'analytic' holds joints fixed, not {method!r}")
     if method == "closed_form":
         out = closed_form.solve_chain(chain, kind, T_d, Q0, position_tolerance, rotation_tolerance)
+        return _assemble(chain, kind, method, out, single, np.zeros(N, dtype=bool), None)
+    if method == "analytic":
+        _check_tolerances(position_tolerance, rotation_tolerance)
+        use = "compiled" if backend == "compiled" or (backend == "auto" and analytic_solve.compiled_available()) \
+            else "numpy"
+        out = analytic_solve.solve_chain(chain, kind, T_d, Q0, position_tolerance, rotation_tolerance, fixed, use)
         return _assemble(chain, kind, method, out, single, np.zeros(N, dtype=bool), None)
     s = Settings.for_method(
         method,
@@ -166,6 +180,10 @@ def solve(
     return _assemble(chain, kind, s.method, out, single, unreachable, reason)
 
 
+def _check_tolerances(position_tolerance, rotation_tolerance) -> None:
+    Settings(method="lm", position_tolerance=position_tolerance, rotation_tolerance=rotation_tolerance).validate()
+
+
 def _empty(chain, kind, T_d, Q0, unreachable) -> dict:
     """Results before solving: q0 projected, no iterations; the errors at q0 for out-of-reach targets."""
     q = iterative.project(chain, Q0)
@@ -183,16 +201,11 @@ def _empty(chain, kind, T_d, Q0, unreachable) -> dict:
     }
 
 
-def _assemble(chain, kind, method, out, single, unreachable, reach) -> IKResult:
-    q = out["q"]
-    within = chain.within_limits(q)
-    success = out["converged"] & within & ~unreachable
-    rot = np.where(kind == "position", np.nan, out["rotation_error"]).astype(float)
+def _messages(kind, out, success, unreachable, reach) -> list:
+    """The iterative methods' message per target: converged, out of reach, or the best errors."""
     messages = []
-    for i in range(len(q)):
-        if "reason" in out:
-            messages.append(str(out["reason"][i]))
-        elif success[i]:
+    for i in range(len(success)):
+        if success[i]:
             messages.append("converged")
         elif unreachable[i]:
             dist, radius = reach[0][i], reach[1]
@@ -208,21 +221,38 @@ def _assemble(chain, kind, method, out, single, unreachable, reach) -> IKResult:
                 f"({int(out['iterations'][i])} iterations); best position error {out['position_error'][i]:.3g} m"
                 + ("" if kind == "position" else f", rotation error {out['rotation_error'][i]:.3g} rad")
             )
+    return messages
+
+
+def _assemble(chain, kind, method, out, single, unreachable, reach) -> IKResult:
+    q = out["q"]
+    within = chain.within_limits(q)
+    success = out["converged"] & within & ~unreachable
+    rot = np.where(kind == "position", np.nan, out["rotation_error"]).astype(float)
+    messages = out["reason"].astype(str) if "reason" in out else np.array(_messages(kind, out, success, unreachable, reach))
     hist = out["history"]
     path = out.get("path")
     sols = out.get("solutions")
+    count = within_sols = None
+    if sols is not None:
+        valid = np.all(np.isfinite(sols), axis=-1)
+        count = np.sum(valid, axis=1)
+        within_sols = valid & np.all((sols >= chain.lower) & (sols <= chain.upper), axis=-1)
     if single:
         h = hist[0]
         k = int(np.sum(np.isfinite(h)))
         return IKResult(
             q=q[0], success=bool(success[0]), position_error=float(out["position_error"][0]),
             rotation_error=float(rot[0]), iterations=int(out["iterations"][0]), attempts=int(out["attempts"][0]),
-            within_limits=bool(within[0]), method=method, kind=kind, history=h[:k], message=messages[0],
-            solutions=None if sols is None else sols[0][np.all(np.isfinite(sols[0]), axis=1)],
+            within_limits=bool(within[0]), method=method, kind=kind, history=h[:k], message=str(messages[0]),
+            solutions=None if sols is None else sols[0][valid[0]],
+            n_solutions=None if sols is None else int(count[0]),
+            solutions_within_limits=None if sols is None else within_sols[0][valid[0]],
             path=None if path is None else path[0][:k],
         )
     return IKResult(
         q=q, success=success, position_error=out["position_error"], rotation_error=rot,
         iterations=out["iterations"], attempts=out["attempts"], within_limits=within, method=method, kind=kind,
-        history=hist, message=np.array(messages), solutions=sols, path=path,
+        history=hist, message=messages, solutions=sols, path=path, n_solutions=count,
+        solutions_within_limits=within_sols,
     )

@@ -16,8 +16,8 @@ wrapped into [−π, π). Each returns a small named tuple:
   tangent case, or the least-squares answer when none is exact);
 - ``exact`` (...) bool: the answer's residual is at most ``tol`` × the problem's length scale (else the
   column holds the least-squares answer);
-- ``free`` (...) bool: the equation does not depend on the angle (a point on its axis, two parallel
-  axes): infinitely many solutions when ``exact``; the angle returned is 0 (SP2: the second angle).
+- ``free`` (...) bool: the equation does not depend on the angle (a point on its axis): infinitely many
+  solutions when ``exact``; the angle returned is 0. SP2 has ``free1`` and ``free2``, one per angle.
 
 Two roots closer than a relative TANGENT_TOLERANCE of the double-root condition are returned as one
 (count 1, exact): at such a root rounding alone would split it into a pair ~1e-8 rad apart.
@@ -54,7 +54,8 @@ class Subproblem2(NamedTuple):
     theta2: np.ndarray
     count: np.ndarray
     exact: np.ndarray
-    free: np.ndarray
+    free1: np.ndarray
+    free2: np.ndarray
 
 
 class Subproblem(NamedTuple):
@@ -161,13 +162,14 @@ def sp2(p1, p2, k1, k2, tol: float = EXACT_TOLERANCE) -> Subproblem2:
     """SP2: θ1, θ2 with R(k1, θ1) p1 = R(k2, θ2) p2 (MLS §3.2.2, subproblem 2).
 
     Args: p1, p2 (..., 3) points relative to the axes' common point; k1, k2 (..., 3) unit axes.
-    Returns ``Subproblem2(theta1 (..., 2), theta2 (..., 2), count, exact, free)``; column j of both
+    Returns ``Subproblem2(theta1 (..., 2), theta2 (..., 2), count, exact, free1, free2)``; column j of both
     angles belongs to the same solution. The common image x of the unit directions u1 = p1/‖p1‖,
     u2 = p2/‖p2‖ satisfies k1ᵀx = k1ᵀu1, k2ᵀx = k2ᵀu2, ‖x‖ = 1: x = α k1 + β k2 ± γ (k1 × k2) with
     γ² = (1 − ‖α k1 + β k2‖²) / ‖k1 × k2‖², two solutions for γ² > 0, one at γ² = 0. When γ² < 0 (the
     circles miss) the least-squares answer takes γ = 0: the points of both circles nearest the plane of
-    k1 and k2; when ‖p1‖ ≠ ‖p2‖ no answer is exact and the directions are matched. ``free``: k1 ∥ k2
-    (then θ2 = 0 and θ1 solves SP1 for R(k1, θ1) p1 = p2), or p1 on k1 / p2 on k2 (that angle is 0).
+    k1 and k2; when ‖p1‖ ≠ ‖p2‖ no answer is exact and the directions are matched. ``free1``: p1 lies
+    on k1 (θ1 = 0 is returned; any θ1 pairs with the θ2 found); ``free2`` likewise; both when k1 ∥ k2:
+    then only θ1 − (k1·k2) θ2 is fixed, θ2 = 0 and θ1 solves SP1 for R(k1, θ1) p1 = p2.
     """
     p1, p2, k1, k2 = (np.asarray(x, dtype=float) for x in (p1, p2, k1, k2))
     n1, n2 = _norm(p1), _norm(p2)
@@ -197,5 +199,4 @@ def sp2(p1, p2, k1, k2, tol: float = EXACT_TOLERANCE) -> Subproblem2:
     t2 = np.stack([t2[..., 0], np.where(two, t2[..., 1], np.nan)], axis=-1)
     residual = _norm(rotate(k1, t1[..., 0], p1) - rotate(k2, t2[..., 0], p2))
     exact = residual <= tol * _scale(n1, n2)
-    free = parallel | s1.free[..., 0] | s2.free[..., 0]
-    return Subproblem2(t1, t2, np.where(two, 2, 1), exact, free)
+    return Subproblem2(t1, t2, np.where(two, 2, 1), exact, parallel | s1.free[..., 0], parallel | s2.free[..., 0])

@@ -57,6 +57,13 @@ def embed(kind: str, values) -> np.ndarray:
     return se3.from_rotation_translation(R, np.concatenate([v[..., :2], np.zeros(v.shape[:-1] + (1,))], axis=-1))
 
 
+def _det3(R) -> np.ndarray:
+    """det of 3×3 matrices (N, 3, 3) by cofactors (np.linalg.det pays a LAPACK call per matrix)."""
+    return (R[:, 0, 0] * (R[:, 1, 1] * R[:, 2, 2] - R[:, 1, 2] * R[:, 2, 1])
+            - R[:, 0, 1] * (R[:, 1, 0] * R[:, 2, 2] - R[:, 1, 2] * R[:, 2, 0])
+            + R[:, 0, 2] * (R[:, 1, 0] * R[:, 2, 1] - R[:, 1, 1] * R[:, 2, 0]))
+
+
 def check_kind(kind) -> str:
     if kind not in KINDS:
         raise InvalidInputError(f"kind: must be one of {', '.join(KINDS)}, got {kind!r}")
@@ -89,7 +96,7 @@ def check_targets(chain, target, kind: str) -> tuple[np.ndarray, bool]:
     if kind == "pose":
         R = batch[:, :3, :3]
         dev = np.max(np.abs(R @ np.swapaxes(R, 1, 2) - np.eye(3)), axis=(1, 2))
-        bad = (dev > RIGID_TOLERANCE) | (np.abs(np.linalg.det(R) - 1.0) > RIGID_TOLERANCE)
+        bad = (dev > RIGID_TOLERANCE) | (np.abs(_det3(R) - 1.0) > RIGID_TOLERANCE)
         if np.any(bad):
             i = int(np.flatnonzero(bad)[0])
             raise InvalidInputError(

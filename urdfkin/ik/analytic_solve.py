@@ -1,0 +1,286 @@
+"""``urdfkin.ik.solve(method="analytic")``: every solution from the decomposition, checked by FK.
+
+1. :func:`urdfkin.ik.decompose.decompose` picks the family from the chain's axes (``fixed`` joints held).
+2. Branches (N, K_max, n), NaN where a subproblem has fewer roots: numpy (:mod:`urdfkin.ik.analytic`, the
+   reference) or compiled (:mod:`urdfkin.kernels.analytic_ik`); planar 2R/3R arms take both elbows of
+   :func:`urdfkin.ik.closed_form.planar_solutions`. Each angle is wrapped, then shifted by multiples of
+   2π into the limits where that brings it inside (nearest q0, :func:`urdfkin.ik.closed_form.into_limits`).
+3. Their poses by ``Chain.fk`` (the numpy backend: ``fk_reference``), errors against the target: a branch
+   within the solve's position and rotation tolerances is a solution, else a least-squares answer.
+   Duplicates (SAME_SOLUTION, modulo 2π) are dropped; solutions come first, in branch order, NaN-padded.
+4. q: the solution within the limits nearest q0, else the first solution, else (no exact solution: out
+   of reach) the least-squares answer with the smallest error √(pe² + (L·re)²), L the robot's scale.
+
+A branch that misses the target by less than the tolerances counts as a solution: at the edge of the
+workspace (a stretched elbow) the least-squares answer of a subproblem can be within 1e-6 m of a target
+that has no exact solution there. Pass tighter tolerances to count only exact ones.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from urdfkin.errors import InvalidInputError
+from urdfkin.ik import analytic, closed_form
+from urdfkin.ik.decompose import decompose
+from urdfkin.ik.settings import CHUNK_SIZE
+from urdfkin.ik.subproblems import FREE_TOLERANCE, TANGENT_TOLERANCE, wrap
+from urdfkin.ik.targets import planar_pose
+from urdfkin.lie import se3, so3
+
+SAME_SOLUTION = 1e-9
+"""Two solutions whose joint values all differ by less than this (rad, modulo 2π) are one."""
+
+FEW_TARGETS = 16
+"""Up to this many targets are solved in one compiled call that computes the poses itself (the kernel's
+own FK): Chain.fk from Python costs more than the rest of a one-target solve."""
+
+SINGULAR_MESSAGE = ("singular target: infinitely many solutions (a joint angle is free, as at a wrist or "
+                    "shoulder singularity); a representative set is returned, the free angle taken from q0")
+
+
+def compiled_available() -> bool:
+    """Whether backend "auto" runs the compiled kernel (numba importable)."""
+    from urdfkin.ik.compiled import _numba_found
+
+    return _numba_found()
+
+
+def check_kind(dec, chain, kind: str) -> None:
+    """InvalidInputError unless the family takes ``kind`` targets (planar arms as closed_form, + "pose")."""
+    if dec.family == "planar":
+        allowed = ("position", "planar", "pose") if chain.n == 2 else ("planar", "pose")
+    else:
+        allowed = ("pose",)
+    if kind not in allowed:
+        raise InvalidInputError(
+            f"method 'analytic': {chain.name} ({dec.description}) takes {' or '.join(allowed)} targets, not "
+            f"{kind!r}" + (" (a position alone leaves infinitely many solutions)" if kind == "position" else "")
+        )
+
+
+def branches(chain, dec, kind: str, T_d, Q0, position_tolerance: float):
+    """Every branch (N, K_max, n) in the chain's joint order, wrapped into the limits, and free (N, K_max)."""
+    N = len(T_d)
+    if dec.family == "planar":
+        arm = closed_form.planar_arm(chain)
+        xyt = planar_pose(T_d)
+        theta = None if kind == "position" else xyt[:, 2]
+        Q, _, _, free = closed_form.planar_solutions(arm, xyt[:, 0], xyt[:, 1], theta, tol=position_tolerance,
+                                                     q1=Q0[:, 0])
+        free = np.broadcast_to(free[:, None], Q.shape[:2])
+    else:
+        G = T_d @ se3.inverse(dec.home)
+        q_free = Q0[:, dec.solved]
+        if dec.reverse:
+            G, q_free = se3.inverse(G), -q_free[:, ::-1]
+        theta, free = analytic.SOLVERS[dec.family](dec, G, q_free)
+        if dec.reverse:
+            theta = -theta[..., ::-1]
+        Q = np.empty((N, dec.max_solutions, chain.n))
+        Q[..., dec.solved] = theta
+        for i, v in dec.fixed:
+            Q[..., i] = np.where(np.isfinite(theta[..., 0]), v, np.nan)
+    Q = np.where(np.isfinite(Q), closed_form.into_limits(chain, wrap(Q), Q0[:, None, :]), np.nan)
+    return Q, free
+
+
+def rotation_angle(Ra, Rb):
+    """Angle [rad] of Raᵀ Rb (..., 3, 3) → (...): atan2(sin, cos), accurate near 0 and π."""
+    M = np.swapaxes(Ra, -1, -2) @ Rb
+    return np.arctan2(np.linalg.norm(so3.vee(M), axis=-1), 0.5 * (np.trace(M, axis1=-2, axis2=-1) - 1.0))
+
+
+def pose_errors(kind: str, T_d, T):
+    """Position error [m] and rotation error [rad] of poses T (N, K, 4, 4) against T_d (N, 4, 4)."""
+    Td = T_d[:, None]
+    if kind == "planar":
+        d = planar_pose(Td) - planar_pose(T)
+        return np.linalg.norm(d[..., :2], axis=-1), np.abs(wrap(d[..., 2]))
+    pe = np.linalg.norm(Td[..., :3, 3] - T[..., :3, 3], axis=-1)
+    re = np.zeros(pe.shape) if kind == "position" else rotation_angle(T[..., :3, :3], Td[..., :3, :3])
+    return pe, re
+
+
+def select(chain, kind, T_d, Q, free, T, Q0, position_tolerance, rotation_tolerance, scale):
+    """Stage C (numpy): (solutions (N, K, n), inside (N, K), q (N, n), count, pe, re of q, any inside,
+    singular); see the module docstring."""
+    N, K, _ = Q.shape
+    pe, re = pose_errors(kind, T_d, T)
+    finite = np.all(np.isfinite(Q), axis=-1)
+    pe, re = np.where(finite, pe, np.inf), np.where(finite, re, np.inf)
+    exact = (pe <= position_tolerance) & (re <= rotation_tolerance)
+    diff = np.max(np.abs(wrap(Q[:, :, None, :] - Q[:, None, :, :])), axis=-1)  # (N, K, K)
+    earlier = np.tril(np.ones((K, K), dtype=bool), -1)  # [r, j]: j < r
+    keep = exact & ~np.any(earlier & exact[:, None, :] & (diff <= SAME_SOLUTION), axis=2)
+    order = np.argsort(~keep, axis=1, kind="stable")
+    keep = np.take_along_axis(keep, order, axis=1)
+    rows = np.arange(N)[:, None]
+    Q, pe, re, free = Q[rows, order], pe[rows, order], re[rows, order], free[rows, order]
+    inside = keep & np.all((Q >= chain.lower) & (Q <= chain.upper), axis=-1)
+    count = np.sum(keep, axis=1)
+    dist = np.where(inside, np.sum((Q - Q0[:, None, :]) ** 2, axis=-1), np.inf)
+    ls = np.where(np.isfinite(pe), np.hypot(pe, scale * re), np.inf)
+    pick = np.where(np.any(inside, axis=1), np.argmin(dist, axis=1), np.where(count > 0, 0, np.argmin(ls, axis=1)))
+    r = np.arange(N)
+    q = Q[r, pick]
+    none = ~np.all(np.isfinite(q), axis=1)
+    q[none] = Q0[none]
+    sols = np.where(keep[..., None], Q, np.nan)
+    pq, rq = np.where(none, np.nan, pe[r, pick]), np.where(none, np.nan, re[r, pick])
+    return sols, inside, q, count, pq, rq, np.any(inside, axis=1), np.any(keep & free, axis=1)
+
+
+def messages(dec, kind, count, any_inside, singular, pe, re) -> np.ndarray:
+    """One message per target (N,) object array: "analytic (family): K solutions[, none within the joint
+    limits][; singular ...]" or "out of reach: ..." with the least-squares answer's errors."""
+    K = dec.max_solutions
+    if "messages" not in dec.cache:
+        table = np.empty((K + 1, 2, 2), dtype=object)
+        for c in range(K + 1):
+            for a in range(2):
+                for s in range(2):
+                    table[c, a, s] = (f"analytic ({dec.description}): {c} solution{'s' if c != 1 else ''}"
+                                      + ("" if a else ", none within the joint limits")
+                                      + (f"; {SINGULAR_MESSAGE}" if s else ""))
+        dec.cache["messages"] = table
+    out = dec.cache["messages"][np.minimum(count, K), any_inside.astype(int), singular.astype(int)]
+    for i in np.flatnonzero(count == 0):
+        out[i] = (f"out of reach: no exact solution (analytic, {dec.description}); q is the least-squares answer: "
+                  f"position error {pe[i]:.3g} m" + ("" if kind == "position" else f", rotation error {re[i]:.3g} rad"))
+    return out
+
+
+def _kernel_args(chain, dec):
+    """The plain arrays of urdfkin.kernels.analytic_ik for this decomposition (made once, kept on it)."""
+    if "args" not in dec.cache:
+        from urdfkin.kernels import analytic_ik as kern
+
+        fixed_index = np.array([i for i, _ in dec.fixed], dtype=np.int64)
+        fixed_value = np.array([v for _, v in dec.fixed], dtype=float)
+        dec.cache["args"] = (
+            kern.FAMILY_CODES[dec.family], kern.CASE_CODES.get(dec.position, 0), bool(dec.reverse),
+            kern.pack(dec, FREE_TOLERANCE, TANGENT_TOLERANCE), se3.inverse(dec.home),
+            np.ascontiguousarray(dec.solved, dtype=np.int64), fixed_index, fixed_value,
+            np.ascontiguousarray(chain.lower, dtype=float), np.ascontiguousarray(chain.upper, dtype=float),
+        )
+    return dec.cache["args"]
+
+
+def _solve_compiled(chain, dec, T_d, Q0, ptol, rtol, scale):
+    """Stages 2–4 with the kernels (pose targets; chunks of CHUNK_SIZE targets bound the memory)."""
+    from urdfkin.kernels import analytic_ik as kern
+
+    args = _kernel_args(chain, dec)
+    N, K, n = len(T_d), dec.max_solutions, chain.n
+    sols, inside = np.empty((N, K, n)), np.empty((N, K), dtype=bool)
+    q, info = np.empty((N, n)), np.empty((N, 5))
+    T_d, Q0 = np.ascontiguousarray(T_d, dtype=float), np.ascontiguousarray(Q0, dtype=float)
+    if N <= FEW_TARGETS:
+        kern.solve_few(args, chain.screw_axes, chain.home, T_d, Q0, ptol, rtol, SAME_SOLUTION, scale, sols, inside,
+                       q, info)
+    else:
+        for s in range(0, N, CHUNK_SIZE):
+            e = min(N, s + CHUNK_SIZE)
+            Q, free = np.empty((e - s, K, n)), np.empty((e - s, K), dtype=bool)
+            kern.branches_batch(args, T_d[s:e], Q0[s:e], Q, free)
+            T = chain.fk(np.where(np.isnan(Q), 0.0, Q))  # Chain.fk refuses NaN: those rows are skipped
+            kern.select_batch(Q, free, T, T_d[s:e], Q0[s:e], args[8], args[9], ptol, rtol, SAME_SOLUTION, scale,
+                              sols[s:e], inside[s:e], q[s:e], info[s:e])
+    count = info[:, 0].astype(int)
+    return sols, inside, q, count, info[:, 1], info[:, 2], info[:, 3] > 0, info[:, 4] > 0
+
+
+def solve_chain(chain, kind: str, T_d, Q0, position_tolerance: float, rotation_tolerance: float, fixed=None,
+                backend: str = "numpy") -> dict:
+    """urdfkin.ik.solve(method="analytic") for targets T_d (N, 4, 4): the dict urdfkin.ik.solve assembles,
+    with ``solutions`` (N, K_max, n) NaN-padded, ``n_solutions``, ``solutions_within_limits``, ``reason``.
+    backend "compiled" runs the kernels (pose targets of the 6R and 4R families; planar arms stay numpy)."""
+    dec = decompose(chain, fixed)
+    check_kind(dec, chain, kind)
+    N = len(T_d)
+    scale = dec.scale
+    if backend == "compiled" and dec.family != "planar":
+        sols, inside, q, count, pe, re, any_inside, singular = _solve_compiled(
+            chain, dec, T_d, Q0, position_tolerance, rotation_tolerance, scale)
+    else:
+        with np.errstate(invalid="ignore"):
+            Q, free = branches(chain, dec, kind, T_d, Q0, position_tolerance)
+        flat = Q.reshape(-1, chain.n)
+        Qfk = np.where(np.isnan(flat), 0.0, flat)
+        T = (chain.fk_reference(Qfk) if backend == "numpy" else chain.fk(Qfk)).reshape(Q.shape[:2] + (4, 4))
+        sols, inside, q, count, pe, re, any_inside, singular = select(
+            chain, kind, T_d, Q, free, T, Q0, position_tolerance, rotation_tolerance, scale)
+    return {
+        "q": q,
+        "position_error": pe,
+        "rotation_error": re,
+        "iterations": np.zeros(N, dtype=int),
+        "attempts": np.ones(N, dtype=int),
+        "converged": count > 0,
+        "history": np.zeros((N, 0)),
+        "solutions": sols,
+        "reason": messages(dec, kind, count, any_inside, singular, pe, re),
+    }
+
+
+class AnalyticIK:
+    """A prepared analytic solver for one chain: the decomposition and the kernel's arrays are made once,
+    so one target at a time costs little (:meth:`solutions`).
+
+        solver = AnalyticIK(chain)            # fixed={name: value}, tolerances, backend as in solve
+        Q = solver.solutions(T_d)             # (K, n): every solution of the pose T_d, checked by FK
+        r = solver.solve(T_d, q0=q0)          # the IKResult of urdfkin.ik.solve(..., method="analytic")
+
+    :meth:`solutions` checks only that T_d is a finite (4, 4) array (a matrix that is not a rigid
+    transform simply has no solution); :meth:`solve` validates like urdfkin.ik.solve.
+    """
+
+    def __init__(self, chain, fixed=None, position_tolerance: float | None = None,
+                 rotation_tolerance: float | None = None, backend: str = "auto"):
+        from urdfkin.ik.settings import POSITION_TOLERANCE, ROTATION_TOLERANCE
+
+        self.chain, self.fixed = chain, fixed
+        self.position_tolerance = POSITION_TOLERANCE if position_tolerance is None else float(position_tolerance)
+        self.rotation_tolerance = ROTATION_TOLERANCE if rotation_tolerance is None else float(rotation_tolerance)
+        if backend not in ("auto", "numpy", "compiled"):
+            raise InvalidInputError(f"backend: must be one of auto, numpy, compiled, got {backend!r}")
+        self.dec = decompose(chain, fixed)
+        if self.dec.family == "planar":
+            raise InvalidInputError("AnalyticIK: planar arms take planar targets: use urdfkin.ik.solve(method='analytic')")
+        self.backend = "compiled" if backend == "compiled" or (backend == "auto" and compiled_available()) else "numpy"
+        from urdfkin.ik.targets import check_q0
+
+        self._q0 = check_q0(chain, None, 1)
+        if self.backend == "compiled":
+            from urdfkin.kernels import analytic_ik as kern
+
+            self._kern, self._args = kern, _kernel_args(chain, self.dec)
+            K = self.dec.max_solutions
+            self._out = (np.empty((1, K, chain.n)), np.empty((1, K), dtype=bool), np.empty((1, chain.n)),
+                         np.empty((1, 5)))
+            self._packed = kern.pack_few(self._args, chain.screw_axes, chain.home, self.position_tolerance,
+                                         self.rotation_tolerance, SAME_SOLUTION, self.dec.scale)
+
+    def solutions(self, T_d, q0=None) -> np.ndarray:
+        """Every solution (K, n) of one pose T_d (4, 4), solutions first in branch order (q0 (n,) only
+        decides the 2π shifts into the limits and the free angle of a singular target)."""
+        T = np.asarray(T_d, dtype=float)
+        if T.shape != (4, 4) or not np.isfinite(T).all():
+            raise InvalidInputError(f"T_d: expected one finite (4, 4) pose, got shape {T.shape}")
+        q0 = self._q0 if q0 is None else self.chain.check_q(q0).reshape(1, self.chain.n)
+        if self.backend != "compiled":
+            out = solve_chain(self.chain, "pose", T[None], q0, self.position_tolerance, self.rotation_tolerance,
+                              self.fixed, "numpy")
+            sols = out["solutions"][0]
+            return sols[np.all(np.isfinite(sols), axis=1)]
+        sols, inside, q, info = self._out
+        self._kern.solve_packed(*self._packed, np.ascontiguousarray(T)[None], q0, sols, inside, q, info)
+        return sols[0, : int(info[0, 0])].copy()
+
+    def solve(self, T_d, q0=None):
+        """urdfkin.ik.solve(chain, T_d, method="analytic", ...) with this solver's settings."""
+        from urdfkin.ik.solve import solve
+
+        return solve(self.chain, T_d, method="analytic", q0=q0, fixed=self.fixed, backend=self.backend,
+                     position_tolerance=self.position_tolerance, rotation_tolerance=self.rotation_tolerance)

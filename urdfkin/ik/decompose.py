@@ -1,0 +1,244 @@
+"""Which analytic decomposition (urdfkin.ik.analytic) solves a chain, read from its axis geometry.
+
+:func:`decompose` returns a :class:`Decomposition`: the family, the position case, whether the inverse
+chain is solved, and the axes and points in solving order. It uses :func:`urdfkin.geometry.describe`
+(relations of consecutive axes, spherical wrists, parallel runs) on the chain, or on the chain with the
+joints of ``fixed`` held at their values (a 7R arm with one joint fixed is a 6R arm):
+
+    T(q) = e1 ⋯ e_j(v) ⋯ en M = e1 ⋯ e_{j−1} · e^{Ad_C ξ_{j+1} θ_{j+1}} ⋯ e^{Ad_C ξ_n θ_n} · C M,  C = e^{ξ_j v}
+
+Families (indices from 1, as in words):
+    "spherical_wrist"   6R, axes 4, 5, 6 through one point, and among axes 1–3: 2 ∥ 3, 1 ∥ 2, 1 ∩ 2 or 2 ∩ 3
+                        (Puma, KUKA KR, ABB IRB, Fanuc; a spherical shoulder 1, 2, 3 the same way reversed)
+    "three_parallel"    6R, axes 2, 3, 4 parallel and axes 5 ∩ 6 (UR3/5/10/e; reversed: 3, 4, 5 and 1 ∩ 2)
+    "pincher"           4R, axes 2, 3, 4 parallel, axis 1 not (the tutorial's Pincher: position and pitch)
+    "planar"            planar 2R / 3R arms (urdfkin.ik.closed_form)
+Anything else raises InvalidInputError naming the geometry's family and suggesting the iterative methods.
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from urdfkin.chain import Chain
+from urdfkin.errors import InvalidInputError
+from urdfkin.geometry import describe, robot_scale
+from urdfkin.lie import se3
+
+MAX_SOLUTIONS = {"spherical_wrist": 8, "three_parallel": 8, "pincher": 4, "planar": 2}
+FAMILY_WORDS = {
+    "spherical_wrist": "spherical wrist",
+    "three_parallel": "three parallel axes and two intersecting",
+    "pincher": "4R: a turntable and three parallel axes (position and tool pitch)",
+    "planar": "planar 2R/3R closed form",
+}
+POSITION_WORDS = {"23_parallel": "axes 2 ∥ 3", "12_parallel": "axes 1 ∥ 2", "12_intersect": "axes 1 ∩ 2",
+                  "23_intersect": "axes 2 ∩ 3"}
+
+
+@dataclass(frozen=True)
+class Decomposition:
+    """How urdfkin.ik.analytic solves a chain. Arrays in the base frame at θ = 0, in solving order.
+
+    family: a key of MAX_SOLUTIONS; position: the spherical wrist's position case (urdfkin.ik.analytic),
+    else ""; reverse: the inverse chain is solved (axes, points reversed; angles −θ in reverse order);
+    axes, points: (k, 3) unit directions and a point of each solved joint's axis; centre: (3,) the wrist
+    centre (spherical_wrist), the 5 ∩ 6 point (three_parallel) or the tool point (pincher); meet: (3,) the
+    1 ∩ 2 or 2 ∩ 3 point of those position cases (else zeros); home: (4, 4) M of the solved chain (the
+    reduced one when joints are fixed), in the chain's order; solved: (k,) indices of the chain's variables
+    that are solved, in the chain's order; fixed: ((index, value), ...) the others; max_solutions: K_max;
+    description: words for messages and ``urdfkin info``; scale: robot_scale (m) of the chain; cache:
+    what the solver keeps between calls (the compiled path's packed arrays, the message table).
+    """
+
+    family: str
+    position: str
+    reverse: bool
+    axes: np.ndarray
+    points: np.ndarray
+    centre: np.ndarray
+    meet: np.ndarray
+    home: np.ndarray
+    solved: np.ndarray
+    fixed: tuple
+    max_solutions: int
+    description: str
+    scale: float = 1.0
+    cache: dict = field(default_factory=dict, compare=False, repr=False)
+
+
+def reduced_chain(chain, fixed: dict | None) -> tuple[Chain, np.ndarray, tuple]:
+    """The chain with the joints named in ``fixed`` ({name: value}, radians) held: (chain, solved indices,
+    ((index, value), ...)). Raises InvalidInputError for unknown names or values that are not finite."""
+    if not fixed:
+        return chain, np.arange(chain.n), ()
+    if not isinstance(fixed, dict):
+        raise InvalidInputError(f"fixed: expected a dict {{joint_name: value}}, got {type(fixed).__name__}")
+    held = {}
+    for name, value in fixed.items():
+        if name not in chain.joint_names:
+            raise InvalidInputError(f"fixed: {chain.name} has no joint {name!r} (joints: {', '.join(chain.joint_names)})")
+        try:
+            v = float(value)
+        except (TypeError, ValueError):
+            raise InvalidInputError(f"fixed: the value of {name!r} must be a number, got {value!r}") from None
+        if not math.isfinite(v):
+            raise InvalidInputError(f"fixed: the value of {name!r} must be finite, got {value!r}")
+        held[chain.joint_names.index(name)] = v
+    _check_plain(chain)
+    C = np.eye(4)
+    axes, keep = [], []
+    for i, xi in enumerate(chain.screw_axes):
+        if i in held:
+            C = C @ se3.exp(xi * held[i])
+        else:
+            axes.append(se3.adjoint(C) @ xi)
+            keep.append(i)
+    keep = np.array(keep, dtype=int)
+    sub = Chain(np.array(axes), C @ chain.home, joint_names=[chain.joint_names[i] for i in keep],
+                lower=chain.lower[keep], upper=chain.upper[keep], name=chain.name, base=chain.base, tip=chain.tip)
+    return sub, keep, tuple(sorted(held.items()))
+
+
+def _check_plain(chain) -> None:
+    c = chain.coupling
+    if chain.m != chain.n or not np.array_equal(c.variable_index, np.arange(chain.n)) or np.any(c.multiplier != 1) \
+            or np.any(c.offset != 0):
+        raise InvalidInputError(f"method 'analytic': {chain.name} has mimic joints; use an iterative method (e.g. 'lm')")
+
+
+def _unknown(chain, family: str, why: str = "") -> InvalidInputError:
+    hint = " (a 7R arm: fix one joint with fixed={name: value})" if chain.n == 7 else ""
+    return InvalidInputError(
+        f"method 'analytic': no known decomposition for {chain.name} ({family}){': ' + why if why else ''}{hint}; "
+        f"use an iterative method (method='lm', 'dls', ...)"
+    )
+
+
+def _position_case(pairs) -> tuple[str, np.ndarray]:
+    """The position case of axes 1–3 from their two pair relations, and the meeting point (or zeros)."""
+    r12, r23 = pairs[0].relation, pairs[1].relation
+    if r23 == "parallel" and r12 not in ("parallel", "coincident"):
+        return "23_parallel", np.zeros(3)
+    if r12 == "parallel" and r23 not in ("parallel", "coincident"):
+        return "12_parallel", np.zeros(3)
+    if r12 == "intersecting":
+        return "12_intersect", pairs[0].point
+    if r23 == "intersecting":
+        return "23_intersect", pairs[1].point
+    return "", np.zeros(3)
+
+
+def _wrist_centre(geo):
+    """The point where axes 4 and 5 meet if axis 6 passes through it too, else None. Not
+    geometry.spherical_wrists, which also asks axes 4 and 6 not to be parallel: Puma's DH table has them
+    coincident at θ = 0 (a wrist singularity at home), still a spherical wrist."""
+    p45, p56 = geo.pairs[3], geo.pairs[4]
+    if p45.relation != "intersecting" or p56.relation != "intersecting":
+        return None
+    return np.asarray(p45.point, dtype=float) if geo.lines[5].distance_to(p45.point) <= geo.tolerances["intersect_m"] \
+        else None
+
+
+def _match_6r(geo, lines):
+    """(family, position, centre, meet) for a 6R geometry solved in the given order, or None."""
+    pairs = geo.pairs
+    centre = _wrist_centre(geo)
+    if centre is not None:
+        position, meet = _position_case(pairs)
+        if position:
+            return "spherical_wrist", position, centre, meet
+    if (1, 2, 3) in geo.parallel_runs and pairs[4].relation == "intersecting":
+        return "three_parallel", "", np.asarray(pairs[4].point, dtype=float), np.zeros(3)
+    return None
+
+
+def _reversed_geometry(chain):
+    """describe() of the chain with its joints in reverse order (the axes are the same lines)."""
+    flipped = Chain(chain.screw_axes[::-1].copy(), np.eye(4), name=chain.name)
+    return describe(flipped)
+
+
+def _detect(chain, solved, held, names) -> Decomposition:
+    geo = describe(chain)
+    if set(chain.joint_types) - {"R"}:
+        raise _unknown(chain, geo.family, "analytic IK here is for revolute joints only")
+    lines = geo.lines
+    found, reverse = None, False
+    if chain.n == 6:
+        found = _match_6r(geo, lines)
+        if found is None:
+            rgeo = _reversed_geometry(chain)
+            found = _match_6r(rgeo, rgeo.lines)
+            reverse = found is not None
+            lines = rgeo.lines if reverse else lines
+    elif chain.n == 4 and (1, 2, 3) in geo.parallel_runs:
+        found = ("pincher", "", np.asarray(chain.home[:3, 3], dtype=float), np.zeros(3))
+    elif chain.n in (2, 3):
+        from urdfkin.ik.closed_form import planar_arm
+
+        try:
+            planar_arm(chain)
+            found = ("planar", "", np.zeros(3), np.zeros(3))
+        except InvalidInputError:
+            found = None
+    if found is None:
+        raise _unknown(chain, geo.family)
+    family, position, centre, meet = found
+    words = FAMILY_WORDS[family] + (f", {POSITION_WORDS[position]}" if position else "")
+    if reverse:
+        words += " (solved as the inverse chain)"
+    if held:
+        words += "; " + ", ".join(f"{names[i]} fixed at {v:g}" for i, v in held)
+    return Decomposition(
+        family=family, position=position, reverse=reverse,
+        axes=np.array([line.direction for line in lines]), points=np.array([line.point for line in lines]),
+        centre=centre, meet=np.asarray(meet, dtype=float), home=np.array(chain.home), solved=solved, fixed=held,
+        max_solutions=MAX_SOLUTIONS[family], description=words, scale=robot_scale(chain),
+    )
+
+
+_CACHE: "weakref.WeakKeyDictionary[Chain, dict]" = weakref.WeakKeyDictionary()
+
+
+def decompose(chain, fixed: dict | None = None) -> Decomposition:
+    """The :class:`Decomposition` that solves ``chain`` (with the joints of ``fixed`` held), or
+    InvalidInputError naming its family and suggesting the iterative methods. Cached per chain (and its
+    screw axes and home arrays) and ``fixed``."""
+    key = tuple(sorted((str(k), float(v)) for k, v in fixed.items())) if isinstance(fixed, dict) and fixed else ()
+    entry = _CACHE.get(chain)
+    if entry is not None and entry["axes"] is chain.screw_axes and entry["home"] is chain.home and key in entry["by"]:
+        return entry["by"][key]
+    if chain.n == 7 and not fixed:
+        raise _unknown(chain, describe(chain).family, "a 7R arm has infinitely many solutions per pose")
+    _check_plain(chain)
+    sub, solved, held = reduced_chain(chain, fixed)
+    dec = _detect(sub, solved, held, chain.joint_names)
+    if entry is None or entry["axes"] is not chain.screw_axes or entry["home"] is not chain.home:
+        entry = {"axes": chain.screw_axes, "home": chain.home, "by": {}}
+        _CACHE[chain] = entry
+    entry["by"][key] = dec
+    return dec
+
+
+def analytic_support(chain) -> str:
+    """One line for ``urdfkin info``: whether method="analytic" solves the chain, and how."""
+    try:
+        return "yes: " + decompose(chain).description
+    except InvalidInputError:
+        pass
+    if chain.n == 7:
+        names = []
+        for name in chain.joint_names:
+            try:
+                decompose(chain, {name: 0.0})
+                names.append(name)
+            except InvalidInputError:
+                pass
+        if names:
+            return f"with one joint fixed (fixed={{name: value}}); at 0: {', '.join(names)}"
+    return "no (use an iterative method)"
