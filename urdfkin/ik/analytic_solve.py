@@ -144,7 +144,11 @@ def messages(dec, kind, count, any_inside, singular, pe, re) -> np.ndarray:
                                       + ("" if a else ", none within the joint limits")
                                       + (f"; {SINGULAR_MESSAGE}" if s else ""))
         dec.cache["messages"] = table
-    out = dec.cache["messages"][np.minimum(count, K), any_inside.astype(int), singular.astype(int)]
+    table = dec.cache["messages"]
+    if len(count) == 1:  # one target: no fancy indexing
+        out = np.array([table[min(int(count[0]), K), int(any_inside[0]), int(singular[0])]], dtype=object)
+    else:
+        out = table[np.minimum(count, K), any_inside.astype(int), singular.astype(int)]
     for i in np.flatnonzero(count == 0):
         out[i] = (f"out of reach: no exact solution (analytic, {dec.description}); q is the least-squares answer: "
                   f"position error {pe[i]:.3g} m" + ("" if kind == "position" else f", rotation error {re[i]:.3g} rad"))

@@ -181,7 +181,11 @@ def solve(
 
 
 def _check_tolerances(position_tolerance, rotation_tolerance) -> None:
-    Settings(method="lm", position_tolerance=position_tolerance, rotation_tolerance=rotation_tolerance).validate()
+    """InvalidInputError unless both tolerances are positive finite numbers (as Settings.validate says)."""
+    for name, v in (("position_tolerance", position_tolerance), ("rotation_tolerance", rotation_tolerance)):
+        if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)) \
+                or not 0 < v < float("inf"):
+            raise InvalidInputError(f"{name}: must be a positive finite number, got {v!r}")
 
 
 def _empty(chain, kind, T_d, Q0, unreachable) -> dict:

@@ -1,0 +1,187 @@
+"""Analytic IK benchmark: urdfkin's method="analytic" and EAIK (when ``eaik`` is importable) on the same
+chain, the same targets and the same thread count, in one run.
+
+    from urdfkin.ik.bench_analytic import bench_analytic, format_analytic
+    print(format_analytic(bench_analytic(chain)))
+
+EAIK's robot is built from urdfkin's axes (:func:`eaik_robot`): H = the axis directions, P = the offsets
+between the points of consecutive axes (the base origin to axis 1, ..., the last axis to the tool), and
+the target rotation is taken relative to the home rotation (EAIK's tool frame is aligned with the base at
+θ = 0). Targets are the FK of configurations drawn within the limits (the ``fixed`` joints held).
+Measured: batched throughput (targets/s, median of ``repeats``), the single-target median latency
+(urdfkin: :class:`urdfkin.ik.AnalyticIK` and :func:`urdfkin.ik.solve`; EAIK: ``IK``), the mean number
+of solutions, and on how many targets the two solution sets agree (:func:`same_solutions`).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from urdfkin.lie.screws import axis_point
+
+MATCH_TOLERANCE = 1e-7
+"""Two solutions agree when every joint differs by at most this (rad, modulo 2π)."""
+
+
+def eaik_available() -> bool:
+    try:
+        import eaik.IK_HP  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def eaik_robot(chain, fixed: dict | None = None):
+    """EAIK's HPRobot for ``chain`` (revolute joints, no mimic): H (n, 3) axis directions, P (n + 1, 3)
+    offsets between points of consecutive axes, ``fixed`` {name: value} as EAIK's fixed_axes."""
+    from eaik.IK_HP import HPRobot
+
+    S = chain.screw_axes
+    points = axis_point(S)
+    P = np.vstack([points[0], np.diff(points, axis=0), chain.home[:3, 3] - points[-1]])
+    held = [(chain.joint_names.index(k), float(v)) for k, v in (fixed or {}).items()]
+    return HPRobot(np.array(S[:, :3]), P, held)
+
+
+def eaik_poses(chain, T):
+    """The targets T (N, 4, 4) as EAIK's poses: the rotation relative to the home rotation."""
+    E = np.array(T, dtype=float)
+    E[:, :3, :3] = E[:, :3, :3] @ chain.home[:3, :3].T
+    return E
+
+
+def eaik_exact(solution, n: int) -> np.ndarray:
+    """The exact (not least-squares) solutions (K, n) of one EAIK IKSolution."""
+    if not solution.num_solutions():
+        return np.zeros((0, n))
+    return np.asarray(solution.Q)[~np.asarray(solution.is_LS, dtype=bool)]
+
+
+def same_solutions(a, b, tol: float = MATCH_TOLERANCE) -> bool:
+    """Whether every row of a (K, n) has a row of b within ``tol`` (max over joints, modulo 2π) and back."""
+    a, b = np.asarray(a), np.asarray(b)
+    if len(a) == 0 or len(b) == 0:
+        return len(a) == len(b)
+    d = np.max(np.abs((a[:, None, :] - b[None, :, :] + np.pi) % (2 * np.pi) - np.pi), axis=-1)
+    return bool(np.all(d.min(axis=1) <= tol) and np.all(d.min(axis=0) <= tol))
+
+
+def threads() -> int:
+    """The thread count both sides use: numba's (NUMBA_NUM_THREADS, default the cores)."""
+    try:
+        import numba
+
+        return int(numba.config.NUMBA_NUM_THREADS)
+    except ImportError:
+        import os
+
+        return os.cpu_count() or 1
+
+
+def _median(fn, calls: int) -> float:
+    times = []
+    for i in range(calls):
+        t = time.perf_counter()
+        fn(i)
+        times.append(time.perf_counter() - t)
+    return float(np.median(times))
+
+
+def bench_analytic(chain, *, n_targets: int = 10000, n_single: int = 1000, n_check: int = 1000, seed: int = 0,
+                   fixed: dict | None = None, repeats: int = 5, tolerance: float = 1e-9) -> dict:
+    """Measure urdfkin's analytic solver and EAIK (if importable) on the same reachable pose targets.
+
+    Returns a dict: robot, tip, joints, fixed, family, threads, urdfkin {batched_targets_per_s,
+    batched_us_per_target, single_us (AnalyticIK.solutions), solve_single_us (ik.solve), mean_solutions,
+    success_rate, first_call_s}, eaik (None when not importable) {batched_targets_per_s,
+    batched_us_per_target, single_us, mean_solutions, family}, agreement {targets, same} (EAIK present).
+    ``tolerance`` (m and rad) decides which urdfkin branches are solutions (EAIK flags its own).
+    """
+    from urdfkin.ik.analytic_solve import AnalyticIK
+    from urdfkin.ik.decompose import decompose
+    from urdfkin.ik.solve import solve
+
+    dec = decompose(chain, fixed)
+    Q = chain.sample(n_targets, np.random.default_rng(seed))
+    for name, v in (fixed or {}).items():
+        Q[:, chain.joint_names.index(name)] = v
+    T = chain.fk(Q)
+    kw = {"method": "analytic", "fixed": fixed, "position_tolerance": tolerance, "rotation_tolerance": tolerance}
+    t = time.perf_counter()
+    solve(chain, T[:300], **kw)  # compile or load the kernels
+    first = time.perf_counter() - t
+    runs = []
+    for _ in range(max(1, int(repeats))):
+        t = time.perf_counter()
+        r = solve(chain, T, **kw)
+        runs.append(time.perf_counter() - t)
+    batch_s = float(np.median(runs))
+    fast = AnalyticIK(chain, fixed=fixed, position_tolerance=tolerance, rotation_tolerance=tolerance)
+    m = min(n_single, n_targets)
+    ours = {
+        "targets": n_targets,
+        "batched_targets_per_s": n_targets / batch_s,
+        "batched_us_per_target": batch_s / n_targets * 1e6,
+        "single_us": _median(lambda i: fast.solutions(T[i % m]), m) * 1e6,
+        "solve_single_us": _median(lambda i: solve(chain, T[i % m], **kw), min(m, 200)) * 1e6,
+        "mean_solutions": float(np.mean(r.n_solutions)),
+        "success_rate": float(np.mean(r.success)),
+        "first_call_s": first,
+        "backend": fast.backend,
+    }
+    out = {"robot": chain.name, "tip": chain.tip, "joints": chain.n, "fixed": dict(fixed or {}),
+           "family": dec.description, "threads": threads(), "urdfkin": ours, "eaik": None, "agreement": None}
+    if not eaik_available():
+        return out
+    bot = eaik_robot(chain, fixed)
+    E = eaik_poses(chain, T)
+    bot.IK_batched(E[:10], out["threads"])
+    eruns, res = [], None
+    for _ in range(max(1, int(repeats))):
+        t = time.perf_counter()
+        res = bot.IK_batched(E, out["threads"])
+        eruns.append(time.perf_counter() - t)
+    e_s = float(np.median(eruns))
+    exact = [eaik_exact(s, chain.n) for s in res]
+    out["eaik"] = {
+        "batched_targets_per_s": n_targets / e_s,
+        "batched_us_per_target": e_s / n_targets * 1e6,
+        "single_us": _median(lambda i: bot.IK(E[i % m]), m) * 1e6,
+        "mean_solutions": float(np.mean([len(x) for x in exact])),
+        "family": bot.getKinematicFamily(),
+    }
+    k = min(n_check, n_targets)
+    same = sum(same_solutions(r.solutions[i][:r.n_solutions[i]], exact[i]) for i in range(k))
+    out["agreement"] = {"targets": k, "same": int(same)}
+    return out
+
+
+def format_analytic(b: dict) -> str:
+    """The dict of :func:`bench_analytic` as a side-by-side table."""
+    u, e = b["urdfkin"], b["eaik"]
+    fixed = f", fixed {b['fixed']}" if b["fixed"] else ""
+
+    def cell(x, fmt):
+        return "-" if x is None else format(x, fmt)
+
+    rows = [
+        f"Analytic IK: {b['robot']} ({b['joints']} joints, tip {b['tip']}{fixed}): {b['family']}; "
+        f"{u['targets']} reachable pose targets, {b['threads']} threads",
+        f"{'':34}{'urdfkin':>14}{'EAIK':>14}",
+        f"{'batched, targets/s':34}{u['batched_targets_per_s']:>14.0f}{cell(e and e['batched_targets_per_s'], '>14.0f'):>14}",
+        f"{'batched, µs per target':34}{u['batched_us_per_target']:>14.2f}{cell(e and e['batched_us_per_target'], '>14.2f'):>14}",
+        f"{'single target, median µs':34}{u['single_us']:>14.1f}{cell(e and e['single_us'], '>14.1f'):>14}",
+        f"{'  (urdfkin.ik.solve, one target)':34}{u['solve_single_us']:>14.1f}",
+        f"{'mean solutions per target':34}{u['mean_solutions']:>14.2f}{cell(e and e['mean_solutions'], '>14.2f'):>14}",
+        f"{'success within limits':34}{u['success_rate'] * 100:>13.2f}%",
+        f"first call in this process {u['first_call_s']:.3f} s (numba compile or cache load); backend {u['backend']}",
+    ]
+    if b["agreement"]:
+        a = b["agreement"]
+        rows.append(f"same solution sets as EAIK (within {MATCH_TOLERANCE:g} rad) on {a['same']} of {a['targets']} targets"
+                    f"; EAIK's family: {e['family']}")
+    else:
+        rows.append("EAIK: not installed (pip install eaik) — urdfkin only")
+    return "\n".join(rows)
