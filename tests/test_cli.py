@@ -201,3 +201,10 @@ def test_empty_trajectory_and_huge_samples_are_one_line_errors(capsys, tmp_path)
 def test_debug_is_accepted_after_the_command(capsys):
     code, out, _ = run(capsys, "fk", "pincher", "0", "0", "0", "0", "--debug")
     assert code == 0 and "tip pose" in out
+
+
+def test_info_says_whether_an_analytic_solver_exists(capsys):
+    assert run_json(capsys, "info", "ur5", "--tip", "tool0")["analytic_ik"].startswith("yes: three parallel axes")
+    assert run_json(capsys, "info", "scara")["analytic_ik"].startswith("no")
+    code, out, _ = run(capsys, "info", "panda", "--tip", "panda_hand")
+    assert code == 0 and "analytic IK: with one joint fixed" in out and "panda_joint7" in out

@@ -80,3 +80,34 @@ def test_through_the_urdfkin_command(capsys):
     ur5_pose = robot("ur5").pin_fk(np.full(6, 0.4)).reshape(-1)
     assert main(["ik", "ur5", "--tip", "tool0", "--pose", *map(str, ur5_pose), "--q0", *(["20"] * 6), "--deg"]) == 0
     assert "success (lm)" in capsys.readouterr().out
+
+
+def test_analytic_method_lists_every_solution():
+    r = robot("ur5")
+    T = r.pin_fk(np.array([0.3, -1.1, 1.2, -0.7, 1.3, 0.4]))
+    code, payload = cli_solve(r.chain, pose=T.reshape(-1).tolist(), method="analytic", all_solutions=True)
+    assert code == 0 and payload["method"] == "analytic" and payload["n_solutions"] == 8
+    assert len(payload["solutions"]) == 8 and payload["solutions_within_limits"] == [True] * 8
+    for q in payload["solutions"]:  # Pinocchio's FK of every solution is the target
+        np.testing.assert_allclose(r.pin_fk(np.array(q)), T, atol=1e-9)
+    text = format_text(payload)
+    assert "8 solutions" in text and text.count("solution ") >= 8
+    json.dumps(payload, allow_nan=False)
+    code, payload = cli_solve(r.chain, pose=T.reshape(-1).tolist(), method="analytic")
+    assert code == 0 and payload["solutions"] is None
+
+
+def test_analytic_fixed_joint_and_its_errors():
+    from urdfkin.cli.ik import parse_fixed
+    from urdfkin.cli.args import UsageError
+
+    panda = robot("panda").chain
+    T = panda.fk(np.array([0.2, -0.3, 0.1, -2.0, 0.3, 1.6, 0.5]))
+    fixed = parse_fixed(panda, ["panda_joint7=0.5"])
+    code, payload = cli_solve(panda, pose=T.reshape(-1).tolist(), method="analytic", fixed=fixed, all_solutions=True)
+    assert code == 0 and all(abs(q[6] - 0.5) < 1e-15 for q in payload["solutions"])
+    assert parse_fixed(panda, ["panda_joint7=90"], degrees=True) == {"panda_joint7": np.pi / 2}
+    with pytest.raises(UsageError, match="expected NAME=VALUE"):
+        parse_fixed(panda, ["panda_joint7"])
+    with pytest.raises(InvalidInputError, match="fixed=\\{name: value\\}"):
+        cli_solve(panda, pose=T.reshape(-1).tolist(), method="analytic")

@@ -282,3 +282,23 @@ def test_unknown_family_and_bad_input_errors():
         ik.solve(ur5, np.eye(4), method="lm", fixed={"shoulder_pan_joint": 0.0})
     with pytest.raises(InvalidInputError, match="position_tolerance"):
         ik.solve(ur5, np.eye(4), method="analytic", position_tolerance=-1.0)
+
+
+def test_approximate_axes_are_refined_by_newton_steps():
+    """xarm7's URDF writes rpy 1.5708: its axes meet only to ~2e-6 of its size, so the subproblems' answers
+    miss by ~1e-6 m; Newton steps bring them to rounding."""
+    from urdfkin.ik.decompose import decompose
+
+    chain = urdfkin.load("xarm7")
+    fixed = {"joint7": 0.5}
+    dec = decompose(chain, fixed)
+    assert dec.approximate and "Newton" in dec.description
+    Q = chain.sample(300, np.random.default_rng(4))
+    Q[:, 6] = 0.5
+    T = chain.fk(Q)
+    r = ik.solve(chain, T, method="analytic", fixed=fixed, position_tolerance=TOL, rotation_tolerance=TOL)
+    valid = np.isfinite(r.solutions[..., 0])
+    pe, re = pose_errors(chain, r.solutions[valid], T[np.nonzero(valid)[0]])
+    assert pe.max() <= TOL and re.max() <= TOL
+    gap = np.where(valid, np.max(np.abs(wrapped(r.solutions - Q[:, None, :])), axis=-1), np.inf)
+    assert np.mean(gap.min(axis=1) <= 1e-7) >= 0.98  # the source, but near singular poses

@@ -12,9 +12,10 @@ def _finite_or_none(values) -> list:
     return [float(v) if np.isfinite(v) else None for v in np.asarray(values, dtype=float)]
 
 
-def chain_info(chain, family: str | None = None) -> dict:
+def chain_info(chain, family: str | None = None, analytic: str | None = None) -> dict:
     """The ``info --json`` document: keys robot, base, tip, joint_names, joint_types, family (the kinematic
-    family, :func:`urdfkin.geometry.describe`), screw_axes (rows (ω, v), base frame, q = 0), axis_points,
+    family, :func:`urdfkin.geometry.describe`), analytic_ik (whether method "analytic" solves it,
+    :func:`urdfkin.ik.decompose.analytic_support`), screw_axes (rows (ω, v), base frame, q = 0), axis_points,
     pitches, home, lower, upper (null = unbounded)."""
     S = chain.screw_axes
     return {
@@ -24,6 +25,7 @@ def chain_info(chain, family: str | None = None) -> dict:
         "joint_names": list(chain.joint_names),
         "joint_types": chain.joint_types,
         "family": family,
+        "analytic_ik": analytic,
         "screw_axes": S.tolist(),
         "axis_points": [None if np.any(np.isnan(p)) else p.tolist() for p in screws.axis_point(S)],
         "pitches": _finite_or_none(screws.pitch(S)),
@@ -43,10 +45,12 @@ def _matrix(M) -> str:
     return "\n".join("  " + " ".join(_fmt(v) for v in row) for row in np.asarray(M))
 
 
-def info_text(chain, family: str | None = None) -> str:
+def info_text(chain, family: str | None = None, analytic: str | None = None) -> str:
     lines = [f"robot: {chain.name}", f"chain: {chain.base} -> {chain.tip}, {chain.n} joint{'' if chain.n == 1 else 's'}, {chain.joint_types or '(none)'}"]
     if family is not None:
         lines.append(f"family: {family}")
+    if analytic is not None:
+        lines.append(f"analytic IK: {analytic}")
     lines.append("")
     lines.append(f"{'joint':<24} {'type':<4} {'lower':>9} {'upper':>9}")
     for name, kind, lo, hi in zip(chain.joint_names, chain.joint_types, chain.lower, chain.upper):

@@ -32,8 +32,12 @@ def register(sub) -> None:
     target.add_argument("--position", nargs=3, metavar=("X", "Y", "Z"))
     target.add_argument("--planar", nargs=3, metavar=("X", "Y", "THETA"))
     p.add_argument("--q0", nargs="+", help="initial guess")
-    p.add_argument("--method", default=None, help="solver name (default: closed form where one exists, else lm)")
-    p.add_argument("--all", action="store_true", help="all solutions (closed forms)")
+    p.add_argument("--method", default=None,
+                   help="solver name: lm, dls, pinv, newton, transpose, regularised, closed_form, analytic "
+                        "(default: closed form where one exists, else lm)")
+    p.add_argument("--all", action="store_true", help="all solutions (closed_form, analytic)")
+    p.add_argument("--fixed", nargs="+", metavar="NAME=VALUE", default=None,
+                   help="analytic: hold joints at values (a 7R arm with one joint fixed), radians (degrees with --deg)")
     p.add_argument("--seed", type=seed, default=0, help="seed of the random restarts (default 0)")
     p.add_argument("--deg", action="store_true", help="angles (q0, planar THETA, printed q) in degrees")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
@@ -64,18 +68,33 @@ def _has_closed_form(chain, kind: str) -> bool:
 CLI_BACKEND = "numpy"
 
 
+def parse_fixed(chain, items, degrees: bool = False) -> dict | None:
+    """``--fixed NAME=VALUE ...`` → {name: radians}; UsageError naming a malformed item."""
+    if not items:
+        return None
+    out = {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        if not sep or not name:
+            raise UsageError(f"--fixed: expected NAME=VALUE, got {item!r}")
+        value = finite_numbers([text], f"--fixed {name}", 1)[0]
+        out[name] = float(np.radians(value)) if degrees else float(value)
+    return out
+
+
 def cli_solve(chain, *, pose=None, position=None, planar=None, q0=None, method: str | None = None,
               all_solutions: bool = False, degrees: bool = False, seed: int = 0,
-              backend: str = CLI_BACKEND) -> tuple[int, dict]:
+              backend: str = CLI_BACKEND, fixed: dict | None = None) -> tuple[int, dict]:
     """Solve one target given as CLI numbers; returns (exit code, JSON-ready payload).
 
     Exactly one of ``pose`` (16 numbers, row-major T_base_tip), ``position`` (x y z, meters) or ``planar``
     (x y θ). With ``degrees`` the planar θ, q0 and every output angle (q, solutions, rotation_error)
     are in degrees (prismatic joints stay in meters). ``method`` None means "closed_form" where one
     exists (planar 2R / 3R arms), else "lm". ``seed`` seeds the restarts; ``backend`` as in solve
-    (default numpy: see CLI_BACKEND). Payload keys: success, q, solutions
-    (every solution with ``all_solutions``, else None), position_error, rotation_error, iterations,
-    method, plus kind, message, joint_names, angle_unit.
+    (default numpy: see CLI_BACKEND); ``fixed`` {name: radians} for method "analytic". Payload keys:
+    success, q, solutions (every solution with ``all_solutions``, else None), n_solutions and
+    solutions_within_limits (closed_form, analytic), position_error, rotation_error, iterations, method,
+    plus kind, message, joint_names, angle_unit.
     """
     given = [(k, v) for k, v in (("pose", pose), ("position", position), ("planar", planar)) if v is not None]
     if len(given) != 1:
@@ -96,6 +115,8 @@ def cli_solve(chain, *, pose=None, position=None, planar=None, q0=None, method: 
     if method is None:
         method = "closed_form" if _has_closed_form(chain, kind) else "lm"
     extra = {} if method == "closed_form" else {"seed": seed, "backend": backend}
+    if fixed is not None:
+        extra["fixed"] = fixed
     r = solve(chain, target, kind=kind, method=method, q0=q0_rad, **extra)
     payload = r.to_dict()
     payload["q"] = [float(v) for v in to_unit(r.q)]
@@ -103,7 +124,7 @@ def cli_solve(chain, *, pose=None, position=None, planar=None, q0=None, method: 
         sols = r.solutions if r.solutions is not None else (np.asarray(r.q)[None] if r.success else np.zeros((0, chain.n)))
         payload["solutions"] = [[float(v) for v in to_unit(s)] for s in sols]
     else:
-        payload["solutions"] = None
+        payload["solutions"] = payload["solutions_within_limits"] = None
     if degrees and payload["rotation_error"] is not None:
         payload["rotation_error"] = float(np.degrees(payload["rotation_error"]))
     payload["joint_names"] = list(chain.joint_names)
@@ -117,8 +138,10 @@ def format_text(payload: dict) -> str:
     lines = [f"{'success' if payload['success'] else 'no solution'} ({payload['method']}): {payload['message']}"]
     names = payload.get("joint_names") or [f"q{i + 1}" for i in range(len(payload["q"]))]
     lines.append("q = " + ", ".join(f"{n}={v:.9g}" for n, v in zip(names, payload["q"])) + f" [{unit}]")
+    inside = payload.get("solutions_within_limits") or []
     for i, s in enumerate(payload.get("solutions") or []):
-        lines.append(f"solution {i + 1}: " + ", ".join(f"{v:.9g}" for v in s))
+        note = "" if i >= len(inside) or inside[i] else "  (outside the joint limits)"
+        lines.append(f"solution {i + 1}: " + ", ".join(f"{v:.9g}" for v in s) + note)
     pe, re = payload["position_error"], payload["rotation_error"]
     lines.append(
         ("position error n/a" if pe is None else f"position error {pe:.3g} m")
@@ -129,7 +152,7 @@ def format_text(payload: dict) -> str:
 
 
 def cmd_ik(args) -> int:
-    """Solve the target given by --pose | --position | --planar (with --q0, --method, --all, --seed, --deg)."""
+    """Solve the target given by --pose | --position | --planar (with --q0, --method, --all, --fixed, --seed, --deg)."""
     chain = load_chain(args)
     pose = finite_numbers(args.pose, "--pose") if args.pose is not None else None
     position = finite_numbers(args.position, "--position") if args.position is not None else None
@@ -137,7 +160,8 @@ def cmd_ik(args) -> int:
     q0 = None
     if args.q0 is not None:
         q0 = joint_values(chain, args.q0, False, what="--q0")  # cli_solve converts degrees itself
+    fixed = parse_fixed(chain, args.fixed, args.deg)
     code, payload = cli_solve(chain, pose=pose, position=position, planar=planar, q0=q0, method=args.method,
-                              all_solutions=args.all, degrees=args.deg, seed=args.seed)
+                              all_solutions=args.all, degrees=args.deg, seed=args.seed, fixed=fixed)
     print_json(payload) if args.json else print(format_text(payload))
     return code

@@ -47,9 +47,11 @@ def cmd_info(args) -> int:
         return EXIT_OK
     from urdfkin.geometry import describe
 
+    from urdfkin.ik.decompose import analytic_support
+
     chain = load_chain(args)
-    family = describe(chain).family
-    print_json(fmt.chain_info(chain, family)) if args.json else print(fmt.info_text(chain, family))
+    family, analytic = describe(chain).family, analytic_support(chain)
+    print_json(fmt.chain_info(chain, family, analytic)) if args.json else print(fmt.info_text(chain, family, analytic))
     return EXIT_OK
 
 

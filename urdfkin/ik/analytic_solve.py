@@ -11,6 +11,10 @@
 4. q: the solution within the limits nearest q0, else the first solution, else (no exact solution: out
    of reach) the least-squares answer with the smallest error √(pe² + (L·re)²), L the robot's scale.
 
+When the axes meet (or are parallel) only approximately — geometry.describe allows 1e-5, an rpy of 1.5708
+misses π/2 by 4e-6 rad — the subproblems' answers miss the target by about that much: the branches near
+it are then refined by a few Newton steps (:func:`refine`, numpy) before the FK check.
+
 A branch that misses the target by less than the tolerances counts as a solution: at the edge of the
 workspace (a stretched elbow) the least-squares answer of a subproblem can be within 1e-6 m of a target
 that has no exact solution there. Pass tighter tolerances to count only exact ones.
@@ -21,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from urdfkin.errors import InvalidInputError
-from urdfkin.ik import analytic, closed_form
+from urdfkin.ik import analytic, closed_form, iterative
 from urdfkin.ik.decompose import decompose
 from urdfkin.ik.settings import CHUNK_SIZE
 from urdfkin.ik.subproblems import FREE_TOLERANCE, TANGENT_TOLERANCE, wrap
@@ -30,6 +34,12 @@ from urdfkin.lie import se3, so3
 
 SAME_SOLUTION = 1e-9
 """Two solutions whose joint values all differ by less than this (rad, modulo 2π) are one."""
+
+REFINE_STEPS = 4
+"""Newton steps on the branches of an approximate decomposition: from ~1e-6 (an rpy of 1.5708) the error
+falls quadratically to rounding in two or three."""
+REFINE_RADIUS = 1e-3
+"""Branches within this of their target (relative to the robot's scale, and rad) are refined."""
 
 FEW_TARGETS = 16
 """Up to this many targets are solved in one compiled call that computes the poses itself (the kernel's
@@ -83,6 +93,32 @@ def branches(chain, dec, kind: str, T_d, Q0, position_tolerance: float):
             Q[..., i] = np.where(np.isfinite(theta[..., 0]), v, np.nan)
     Q = np.where(np.isfinite(Q), closed_form.into_limits(chain, wrap(Q), Q0[:, None, :]), np.nan)
     return Q, free
+
+
+def _poses(chain, Q, backend: str):
+    """Poses (N, K, 4, 4) of the branches Q (N, K, n) (NaN rows give the pose at 0, never used)."""
+    flat = Q.reshape(-1, chain.n)
+    Qfk = np.where(np.isnan(flat), 0.0, flat)
+    return (chain.fk_reference(Qfk) if backend == "numpy" else chain.fk(Qfk)).reshape(Q.shape[:2] + (4, 4))
+
+
+def refine(chain, dec, T_d, Q, T, Q0, backend: str):
+    """Newton steps δq = J⁺ e (e = log(T⁻¹ T_d), J the body Jacobian of the solved joints) on the branches
+    within REFINE_RADIUS of their target, for decompositions whose axes meet only approximately (the
+    subproblems' answers then miss by about that much). Returns Q, T with those branches replaced."""
+    pe, re = pose_errors("pose", T_d, T)
+    rows = np.nonzero(np.all(np.isfinite(Q), axis=-1) & (pe <= REFINE_RADIUS * dec.scale) & (re <= REFINE_RADIUS))
+    if not rows[0].size:
+        return Q, T
+    q, Td = Q[rows], T_d[rows[0]]
+    cols = dec.solved
+    for _ in range(REFINE_STEPS):
+        e, J, _, _ = iterative.evaluate(chain, "pose", Td, q)
+        q[:, cols] += np.einsum("mke,me->mk", np.linalg.pinv(J[:, :, cols]), e)
+    Q, T = Q.copy(), T.copy()
+    Q[rows] = closed_form.into_limits(chain, wrap(q), Q0[rows[0]])
+    T[rows] = _poses(chain, Q[rows][:, None], backend)[:, 0]
+    return Q, T
 
 
 def rotation_angle(Ra, Rb):
@@ -204,15 +240,15 @@ def solve_chain(chain, kind: str, T_d, Q0, position_tolerance: float, rotation_t
     check_kind(dec, chain, kind)
     N = len(T_d)
     scale = dec.scale
-    if backend == "compiled" and dec.family != "planar":
+    if backend == "compiled" and dec.family != "planar" and not dec.approximate:
         sols, inside, q, count, pe, re, any_inside, singular = _solve_compiled(
             chain, dec, T_d, Q0, position_tolerance, rotation_tolerance, scale)
     else:
         with np.errstate(invalid="ignore"):
             Q, free = branches(chain, dec, kind, T_d, Q0, position_tolerance)
-        flat = Q.reshape(-1, chain.n)
-        Qfk = np.where(np.isnan(flat), 0.0, flat)
-        T = (chain.fk_reference(Qfk) if backend == "numpy" else chain.fk(Qfk)).reshape(Q.shape[:2] + (4, 4))
+        T = _poses(chain, Q, backend)
+        if dec.approximate:
+            Q, T = refine(chain, dec, T_d, Q, T, Q0, backend)
         sols, inside, q, count, pe, re, any_inside, singular = select(
             chain, kind, T_d, Q, free, T, Q0, position_tolerance, rotation_tolerance, scale)
     return {

@@ -19,6 +19,7 @@ Anything else raises InvalidInputError naming the geometry's family and suggesti
 from __future__ import annotations
 
 import math
+import re
 import weakref
 from dataclasses import dataclass, field
 
@@ -30,15 +31,48 @@ from urdfkin.geometry import describe, robot_scale
 from urdfkin.lie import se3
 
 MAX_SOLUTIONS = {"spherical_wrist": 8, "three_parallel": 8, "pincher": 4, "planar": 2}
+# Words for each family and position case, with the axes numbered in solving order ({0} is axis 1).
 FAMILY_WORDS = {
-    "spherical_wrist": "spherical wrist",
-    "three_parallel": "three parallel axes and two intersecting",
-    "pincher": "4R: a turntable and three parallel axes (position and tool pitch)",
+    "spherical_wrist": "spherical wrist (axes {3}, {4}, {5} through one point)",
+    "three_parallel": "three parallel axes ({1}, {2}, {3}) and axes {4} ∩ {5}",
+    "pincher": "4R: axis {0}, then three parallel axes ({1}, {2}, {3}): position and tool pitch",
     "planar": "planar 2R/3R closed form",
 }
-POSITION_WORDS = {"23_parallel": "axes 2 ∥ 3", "12_parallel": "axes 1 ∥ 2", "12_intersect": "axes 1 ∩ 2",
-                  "23_intersect": "axes 2 ∩ 3"}
+POSITION_WORDS = {"23_parallel": "axes {1} ∥ {2}", "12_parallel": "axes {0} ∥ {1}", "12_intersect": "axes {0} ∩ {1}",
+                  "23_intersect": "axes {1} ∩ {2}"}
 
+
+def _words(family: str, position: str, reverse: bool, solved) -> str:
+    """The decomposition in words, axes numbered as the chain's joints (from 1)."""
+    numbers = [str(i + 1) for i in (solved[::-1] if reverse else solved)]
+    text = FAMILY_WORDS[family].format(*numbers)
+    if position:
+        text += ", " + POSITION_WORDS[position].format(*numbers)
+    if reverse:
+        text = text.replace("spherical wrist", "spherical shoulder") + " (solved as the inverse chain)"
+    return _ascending(text)
+
+
+def _ascending(text: str) -> str:
+    """Axis lists and pairs written in ascending order ("axes 6, 5, 4" → "axes 4, 5, 6", "5 ∩ 4" → "4 ∩ 5")."""
+
+    def sort_list(m):
+        items = sorted(m.group(0).split(", "), key=int)
+        return ", ".join(items)
+
+    text = re.sub(r"\d+(?:, \d+)+", sort_list, text)
+    return re.sub(r"(\d+) ([∥∩]) (\d+)", lambda m: f"{min(m.group(1), m.group(3), key=int)} {m.group(2)} "
+                  f"{max(m.group(1), m.group(3), key=int)}", text)
+
+
+EXACT_GEOMETRY = 1e-10
+"""Assumed intersections (relative to the robot's scale) and parallels (rad) closer than this are exact:
+the subproblems' answers then miss by ≲ 1e-10 × the scale, far inside the 1e-6 default tolerance.
+Exact URDF and DH angles leave 1e-16–1e-12 (kinova's chain: 1.8e-12); an rpy of 1.5708 leaves ~4e-6."""
+
+GENERIC_VALUES = (0.7, -1.3)
+"""Values at which analytic_support tries fixing each joint of a 7R arm (a joint that decomposes only at
+special values, e.g. the Panda's joint 5 at 0, is not offered)."""
 
 @dataclass(frozen=True)
 class Decomposition:
@@ -51,7 +85,9 @@ class Decomposition:
     1 ∩ 2 or 2 ∩ 3 point of those position cases (else zeros); home: (4, 4) M of the solved chain (the
     reduced one when joints are fixed), in the chain's order; solved: (k,) indices of the chain's variables
     that are solved, in the chain's order; fixed: ((index, value), ...) the others; max_solutions: K_max;
-    description: words for messages and ``urdfkin info``; scale: robot_scale (m) of the chain; cache:
+    description: words for messages and ``urdfkin info``; scale: robot_scale (m) of the chain;
+    approximate: the axes meet or are parallel only within geometry's tolerances, not exactly (the
+    branches are then refined by Newton steps, urdfkin.ik.analytic_solve); cache:
     what the solver keeps between calls (the compiled path's packed arrays, the message table).
     """
 
@@ -68,6 +104,7 @@ class Decomposition:
     max_solutions: int
     description: str
     scale: float = 1.0
+    approximate: bool = False
     cache: dict = field(default_factory=dict, compare=False, repr=False)
 
 
@@ -189,17 +226,42 @@ def _detect(chain, solved, held, names) -> Decomposition:
     if found is None:
         raise _unknown(chain, geo.family)
     family, position, centre, meet = found
-    words = FAMILY_WORDS[family] + (f", {POSITION_WORDS[position]}" if position else "")
-    if reverse:
-        words += " (solved as the inverse chain)"
+    scale = robot_scale(chain)
+    words = _words(family, position, reverse, solved)
+    miss = 0.0 if family == "planar" else _inexactness(family, position, lines, centre, meet, scale)
+    if miss > EXACT_GEOMETRY:
+        words += f"; the axes meet only to {miss:.2g} (relative): branches refined by Newton steps"
     if held:
         words += "; " + ", ".join(f"{names[i]} fixed at {v:g}" for i, v in held)
     return Decomposition(
         family=family, position=position, reverse=reverse,
         axes=np.array([line.direction for line in lines]), points=np.array([line.point for line in lines]),
         centre=centre, meet=np.asarray(meet, dtype=float), home=np.array(chain.home), solved=solved, fixed=held,
-        max_solutions=MAX_SOLUTIONS[family], description=words, scale=robot_scale(chain),
+        max_solutions=MAX_SOLUTIONS[family], description=words, scale=scale, approximate=miss > EXACT_GEOMETRY,
     )
+
+
+def _inexactness(family, position, lines, centre, meet, scale) -> float:
+    """How far the geometry the family assumes is from the axes' (solving order): the largest distance of
+    an assumed common point from its axes (relative to ``scale``) and angle (rad) between axes assumed
+    parallel. geometry.describe calls axes parallel or intersecting within 1e-5; the subproblems are exact
+    only when they are exactly so."""
+    def angle(i, j):
+        c = abs(float(lines[i].direction @ lines[j].direction))
+        return float(np.arccos(min(1.0, c)))
+
+    def dist(point, *axes):
+        return max(lines[i].distance_to(point) for i in axes) / scale
+
+    if family == "spherical_wrist":
+        miss = [dist(centre, 3, 4, 5)]
+        miss.append({"23_parallel": lambda: angle(1, 2), "12_parallel": lambda: angle(0, 1),
+                     "12_intersect": lambda: dist(meet, 0, 1), "23_intersect": lambda: dist(meet, 1, 2)}[position]())
+    elif family == "three_parallel":
+        miss = [angle(1, 2), angle(1, 3), dist(centre, 4, 5)]
+    else:  # pincher
+        miss = [angle(1, 2), angle(1, 3)]
+    return max(miss)
 
 
 _CACHE: "weakref.WeakKeyDictionary[Chain, dict]" = weakref.WeakKeyDictionary()
@@ -233,12 +295,13 @@ def analytic_support(chain) -> str:
         pass
     if chain.n == 7:
         names = []
-        for name in chain.joint_names:
+        for name in chain.joint_names:  # at generic values: some joints only decompose at special ones
             try:
-                decompose(chain, {name: 0.0})
+                for v in GENERIC_VALUES:
+                    decompose(chain, {name: v})
                 names.append(name)
             except InvalidInputError:
                 pass
         if names:
-            return f"with one joint fixed (fixed={{name: value}}); at 0: {', '.join(names)}"
+            return f"with one joint fixed (fixed={{name: value}}), one of: {', '.join(names)}"
     return "no (use an iterative method)"
