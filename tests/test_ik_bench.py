@@ -36,3 +36,19 @@ def test_bench_report_side_by_side():
     assert 0.0 <= b["clik"]["success_rate"] <= b["clik"]["converged_rate"] <= 1.0
     text = bench.format_bench(b)
     assert "Pinocchio CLIK" in text and "success within limits" in text and "throughput" in text
+
+
+def test_bench_has_the_analytic_solver_beside_eaik():
+    from urdfkin.ik.bench_analytic import eaik_available
+
+    b = bench.bench_ik(robot("ur5").chain, n_targets=30, n_single=3, n_clik=3)
+    a = b["analytic"]
+    assert a["urdfkin"]["targets"] == 300 and a["urdfkin"]["success_rate"] == 1.0
+    assert 6.0 <= a["urdfkin"]["mean_solutions"] <= 8.0 and a["urdfkin"]["single_us"] > 0
+    if eaik_available():
+        assert a["agreement"] == {"targets": 30, "same": 30} and a["eaik"]["batched_targets_per_s"] > 0
+    text = bench.format_bench(b)
+    assert "Analytic IK: ur5" in text and "EAIK" in text
+    b = bench.bench_ik(urdfkin.load("scara"), n_targets=10, n_single=2, n_clik=2)
+    assert "no known decomposition" in b["analytic"]["unavailable"]
+    assert "analytic IK: not available" in bench.format_bench(b)

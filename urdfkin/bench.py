@@ -18,7 +18,9 @@ over :data:`REPEATS` repeats. Row keys:
 The Pinocchio side: ``framesForwardKinematics`` + ``oMf[tip].homogeneous`` copied into an output
 array; ``computeFrameJacobian(..., WORLD | LOCAL)`` likewise. Its model is the URDF's reduced to the
 chain's joints (others locked), so both compute the same joints; for chains with mimic joints it is the
-full model. IK rows come from :func:`urdfkin.ik.bench.bench_ik` (its Pinocchio side is a CLIK loop).
+full model. IK rows come from :func:`urdfkin.ik.bench.bench_ik` (its Pinocchio side is a CLIK loop); the
+"ik analytic" rows (method "analytic", where the chain has a decomposition) compare with EAIK instead,
+whose figures (same targets, same thread count) are in the note.
 """
 
 from __future__ import annotations
@@ -46,6 +48,8 @@ GOALS = {
     ("fk", "chunked"): "bounded memory",
     ("ik", "batched"): ">= 20000 targets/s",
     ("ik", "single"): "median <= 0.5 ms",
+    ("ik analytic", "batched"): ">= 2x EAIK, >= 200000 targets/s",
+    ("ik analytic", "single"): "median <= 20 µs",
 }
 
 
@@ -371,6 +375,32 @@ def _ik_rows(chain, side) -> list[dict]:
     return [
         _row("ik", "single", 1, si["median_ms"] / 1e3, clik_s, None, note=note),
         _row("ik", "batched", bt["targets"], bt["seconds"], clik_s * bt["targets"], peak, note=note + "; one run"),
+    ] + _analytic_rows(b.get("analytic"))
+
+
+def _analytic_rows(a) -> list[dict]:
+    """Rows of method "analytic" from bench_ik's "analytic" entry; EAIK's figures (same targets, same
+    threads) in the note, since the Pinocchio columns do not apply."""
+    if not a or "unavailable" in a:
+        why = a["unavailable"] if a else "not measured"
+        return [_row("ik analytic", mode, None, None, None, None, note=f"not available ({why})")
+                for mode in ("single", "batched")]
+    u, e = a["urdfkin"], a["eaik"]
+    fixed = f"; fixed {a['fixed']}" if a["fixed"] else ""
+    if e is None:
+        eaik = "EAIK not installed"
+    elif e.get("refused"):
+        eaik = f"EAIK knows no decomposition ({e['family']})"
+    else:
+        agree = a["agreement"]
+        eaik = (f"EAIK {e['batched_targets_per_s']:.3g} targets/s batched ({a['threads']} threads), single "
+                f"{e['single_us']:.3g} µs; same solution sets on {agree['same']}/{agree['targets']} targets")
+    note = f"{a['family']}{fixed}; {u['mean_solutions']:.2f} solutions per target; {eaik}"
+    batch_s = u["targets"] / u["batched_targets_per_s"]
+    return [
+        _row("ik analytic", "single", 1, u["single_us"] * 1e-6, None, None,
+             note=note + f"; urdfkin.ik.solve on one target {u['solve_single_us']:.3g} µs"),
+        _row("ik analytic", "batched", u["targets"], batch_s, None, None, note=note),
     ]
 
 

@@ -134,6 +134,9 @@ def bench_text(result: dict) -> str:
     widths = [max(len(row[i]) for row in rows) for i in range(len(head))]
     lines = ["  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip() for row in rows]
     lines.append("ratio = Pinocchio's time / urdfkin's time, measured in this run (above 1: urdfkin is faster)")
+    for r in result.get("rows", []):
+        if str(r.get("what", "")).startswith("ik analytic") and r.get("note"):
+            lines.append(f"{r['what']} {r['mode']}: {r['note']}")
     machine = result.get("machine", {})
     if machine:
         lines.append("machine: " + ", ".join(f"{k} {v}" for k, v in machine.items()))

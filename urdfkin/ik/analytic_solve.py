@@ -219,12 +219,16 @@ def _solve_compiled(chain, dec, T_d, Q0, ptol, rtol, scale):
     if N <= FEW_TARGETS:
         kern.solve_few(args, chain.screw_axes, chain.home, T_d, Q0, ptol, rtol, SAME_SOLUTION, scale, sols, inside,
                        q, info)
-    else:
+    else:  # work arrays for one chunk, reused by the next
+        M = min(N, CHUNK_SIZE)
+        Qw, freew, Qz, Tw = np.empty((M, K, n)), np.empty((M, K), dtype=bool), np.empty((M, K, n)), np.empty((M, K, 4, 4))
         for s in range(0, N, CHUNK_SIZE):
             e = min(N, s + CHUNK_SIZE)
-            Q, free = np.empty((e - s, K, n)), np.empty((e - s, K), dtype=bool)
+            Q, free, T = Qw[: e - s], freew[: e - s], Tw[: e - s]
             kern.branches_batch(args, T_d[s:e], Q0[s:e], Q, free)
-            T = chain.fk(np.where(np.isnan(Q), 0.0, Q))  # Chain.fk refuses NaN: those rows are skipped
+            np.copyto(Qz[: e - s], Q)
+            Qz[: e - s][np.isnan(Q)] = 0.0  # Chain.fk refuses NaN: those rows are skipped in select
+            chain.fk(Qz[: e - s], out=T)
             kern.select_batch(Q, free, T, T_d[s:e], Q0[s:e], args[8], args[9], ptol, rtol, SAME_SOLUTION, scale,
                               sols[s:e], inside[s:e], q[s:e], info[s:e])
     count = info[:, 0].astype(int)
@@ -260,6 +264,8 @@ def solve_chain(chain, kind: str, T_d, Q0, position_tolerance: float, rotation_t
         "converged": count > 0,
         "history": np.zeros((N, 0)),
         "solutions": sols,
+        "n_solutions": count,
+        "solutions_within_limits": inside,
         "reason": messages(dec, kind, count, any_inside, singular, pe, re),
     }
 

@@ -8,6 +8,8 @@ Targets are the FK of configurations drawn uniformly within the limits (every ta
 latency; the first call's time in this process (numba compile or cache load); the same targets'
 success and time for Pinocchio's documented CLIK loop (examples/inverse-kinematics.py: log6 error,
 Jlog6, damped pseudo-inverse, DT = 0.1, from the neutral configuration, no limits, no restarts).
+Where the chain has an analytic decomposition, method "analytic" is measured too, beside EAIK when it is
+installed (:mod:`urdfkin.ik.bench_analytic`).
 ``compile_times()`` measures the numba compile with and without the on-disk cache in fresh processes.
 """
 
@@ -98,7 +100,9 @@ def bench_ik(chain, *, n_targets: int = 1000, n_single: int = 200, n_clik: int =
     Returns a dict: robot, joints, goals, first_call_s, batched {targets, seconds, targets_per_s,
     best_targets_per_s, success_rate, mean_iterations, mean_attempts}, single {targets, median_ms, p90_ms,
     success_rate},
-    clik {targets, success_rate, converged_rate, median_ms, targets_per_s, mean_iterations}.
+    clik {targets, success_rate, converged_rate, median_ms, targets_per_s, mean_iterations},
+    analytic: urdfkin.ik.bench_analytic.bench_analytic on the same sizes (method "analytic" beside EAIK;
+    a 7R arm with one joint held, bench_fixed), or {"unavailable": why} for chains without a decomposition.
     """
     Q = chain.sample(n_targets, np.random.default_rng(seed))
     T = chain.fk(Q)
@@ -141,7 +145,21 @@ def bench_ik(chain, *, n_targets: int = 1000, n_single: int = 200, n_clik: int =
         },
     }
     out["clik"] = _bench_clik(chain, T[: min(n_clik, n_targets)], pin_model, pin_frame, tolerance)
+    out["analytic"] = _bench_analytic(chain, n_targets, n_single, seed)
     return out
+
+
+def _bench_analytic(chain, n_targets: int, n_single: int, seed: int):
+    """urdfkin.ik.bench_analytic.bench_analytic (method "analytic" beside EAIK), or {"unavailable": why}."""
+    from urdfkin.errors import InvalidInputError
+    from urdfkin.ik.bench_analytic import bench_analytic, bench_fixed
+
+    try:
+        fixed = bench_fixed(chain)
+    except InvalidInputError as err:
+        return {"unavailable": str(err)}
+    return bench_analytic(chain, n_targets=10 * n_targets, n_single=n_single, n_check=min(1000, n_targets), seed=seed,
+                          fixed=fixed)
 
 
 def _bench_clik(chain, T, model, frame_id, tolerance) -> dict:
@@ -227,4 +245,9 @@ def format_bench(b: dict) -> str:
         f"{'mean iterations (attempts)':32}{bt['mean_iterations']:>8.1f} ({bt['mean_attempts']:.2f}){ck['mean_iterations']:>16.1f}",
         f"first call in this process {b['first_call_s']:.3f} s (numba compile or cache load)",
     ]
+    a = b.get("analytic")
+    if a is not None:
+        from urdfkin.ik.bench_analytic import format_analytic
+
+        rows += ["", f"analytic IK: not available ({a['unavailable']})" if "unavailable" in a else format_analytic(a)]
     return "\n".join(rows)

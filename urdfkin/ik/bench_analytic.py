@@ -80,6 +80,30 @@ def threads() -> int:
         return os.cpu_count() or 1
 
 
+def bench_fixed(chain) -> dict | None:
+    """The ``fixed`` joints the benchmark holds: none when the chain decomposes as it is; for a 7R arm the
+    last joint that decomposes at generic values (urdfkin.ik.decompose.GENERIC_VALUES), held at the first
+    of them. InvalidInputError (from decompose) when there is no decomposition."""
+    from urdfkin.errors import InvalidInputError
+    from urdfkin.ik.decompose import GENERIC_VALUES, decompose
+
+    try:
+        decompose(chain)
+        return None
+    except InvalidInputError:
+        if chain.n != 7:
+            raise
+    for name in reversed(chain.joint_names):
+        try:
+            for v in GENERIC_VALUES:
+                decompose(chain, {name: v})
+            return {name: GENERIC_VALUES[0]}
+        except InvalidInputError:
+            continue
+    decompose(chain)  # raises with the family in the message
+    return None
+
+
 def _median(fn, calls: int) -> float:
     times = []
     for i in range(calls):
@@ -95,8 +119,9 @@ def bench_analytic(chain, *, n_targets: int = 10000, n_single: int = 1000, n_che
 
     Returns a dict: robot, tip, joints, fixed, family, threads, urdfkin {batched_targets_per_s,
     batched_us_per_target, single_us (AnalyticIK.solutions), solve_single_us (ik.solve), mean_solutions,
-    success_rate, first_call_s}, eaik (None when not importable) {batched_targets_per_s,
-    batched_us_per_target, single_us, mean_solutions, family}, agreement {targets, same} (EAIK present).
+    success_rate, first_call_s}, eaik (None when not importable; {refused: True, family} when EAIK knows
+    no decomposition) {batched_targets_per_s, batched_us_per_target, single_us, mean_solutions, family},
+    agreement {targets, same} (when EAIK solved them too).
     ``tolerance`` (m and rad) decides which urdfkin branches are solutions (EAIK flags its own).
     """
     from urdfkin.ik.analytic_solve import AnalyticIK
@@ -136,6 +161,9 @@ def bench_analytic(chain, *, n_targets: int = 10000, n_single: int = 1000, n_che
     if not eaik_available():
         return out
     bot = eaik_robot(chain, fixed)
+    if not bot.hasKnownDecomposition():  # its IK would abort the process (a C++ exception)
+        out["eaik"] = {"refused": True, "family": bot.getKinematicFamily()}
+        return out
     E = eaik_poses(chain, T)
     bot.IK_batched(E[:10], out["threads"])
     eruns, res = [], None
@@ -160,7 +188,8 @@ def bench_analytic(chain, *, n_targets: int = 10000, n_single: int = 1000, n_che
 
 def format_analytic(b: dict) -> str:
     """The dict of :func:`bench_analytic` as a side-by-side table."""
-    u, e = b["urdfkin"], b["eaik"]
+    u = b["urdfkin"]
+    e = b["eaik"] if b["eaik"] and not b["eaik"].get("refused") else None
     fixed = f", fixed {b['fixed']}" if b["fixed"] else ""
 
     def cell(x, fmt):
@@ -182,6 +211,8 @@ def format_analytic(b: dict) -> str:
         a = b["agreement"]
         rows.append(f"same solution sets as EAIK (within {MATCH_TOLERANCE:g} rad) on {a['same']} of {a['targets']} targets"
                     f"; EAIK's family: {e['family']}")
+    elif b["eaik"] is not None:
+        rows.append(f"EAIK knows no decomposition for this chain ({b['eaik']['family']}): urdfkin only")
     else:
-        rows.append("EAIK: not installed (pip install eaik) — urdfkin only")
+        rows.append("EAIK: not installed (pip install eaik): urdfkin only")
     return "\n".join(rows)

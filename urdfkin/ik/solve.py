@@ -238,7 +238,10 @@ def _assemble(chain, kind, method, out, single, unreachable, reach) -> IKResult:
     path = out.get("path")
     sols = out.get("solutions")
     count = within_sols = None
-    if sols is not None:
+    if sols is not None and "n_solutions" in out:  # solutions first: the first n_solutions rows are valid
+        count, within_sols = out["n_solutions"], out["solutions_within_limits"]
+        valid = np.arange(sols.shape[1]) < count[:, None]
+    elif sols is not None:
         valid = np.all(np.isfinite(sols), axis=-1)
         count = np.sum(valid, axis=1)
         within_sols = valid & np.all((sols >= chain.lower) & (sols <= chain.upper), axis=-1)

@@ -473,8 +473,7 @@ def _branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_v
         for j in range(k):
             v = -th[r, k - 1 - j] if reverse else th[r, j]
             i = solved[j]
-            if valid:  # into the limits by multiples of 2π, nearest q0 (closed_form.into_limits)
-                v = _wrap(v)
+            if valid:  # into the limits by multiples of 2π, nearest q0 (closed_form.into_limits of the wrapped v)
                 m = _round_half_even((q0[i] - v) / TWO_PI)
                 best = v + TWO_PI * m
                 if not (best >= lower[i] and best <= upper[i]):
@@ -521,34 +520,47 @@ def branches_batch(args, Td, Q0, Q, free) -> None:
 
 # ------------------------------------------------------------------ stage C: errors, duplicates, order, q
 @njit(cache=True)
+def _errors(T, Td):
+    """Position error [m] and rotation error [rad] (the angle of R(q)ᵀ R_d by atan2) of one pose T."""
+    dx, dy, dz = Td[0, 3] - T[0, 3], Td[1, 3] - T[1, 3], Td[2, 3] - T[2, 3]
+    tr = 0.0
+    for i in range(3):
+        for j in range(3):
+            tr += T[j, i] * Td[j, i]
+    m01 = m10 = m02 = m20 = m12 = m21 = 0.0
+    for j in range(3):  # M = R(q)ᵀ R_d
+        m01 += T[j, 0] * Td[j, 1]
+        m10 += T[j, 1] * Td[j, 0]
+        m02 += T[j, 0] * Td[j, 2]
+        m20 += T[j, 2] * Td[j, 0]
+        m12 += T[j, 1] * Td[j, 2]
+        m21 += T[j, 2] * Td[j, 1]
+    s = 0.5 * math.sqrt((m21 - m12) ** 2 + (m02 - m20) ** 2 + (m10 - m01) ** 2)
+    return math.sqrt(dx * dx + dy * dy + dz * dz), math.atan2(s, 0.5 * (tr - 1.0))
+
+
+@njit(cache=True)
 def _select_one(Q, free, T, Td, q0, lower, upper, ptol, rtol, same, scale, sols, inside, pe, re, exact, order, qout):
     """Solutions first (sols (K, n), NaN-padded), inside (K,), the chosen q (n,); pe, re, exact, order (K,)
-    are work arrays. Returns (count, position error and rotation error of q, any inside, singular)."""
+    are work arrays. Returns (count, position error and rotation error of q, any inside, singular).
+
+    A row is exact when ‖Δp‖² ≤ ptol² and ‖R(q) − R_d‖²_F = 8 sin²(θ/2) ≤ 8 sin²(rtol/2) (no square root
+    or arc tangent per row); the errors themselves are computed for q, and for every row when none is exact."""
     K, n = Q.shape[0], Q.shape[1]
+    p2, f2 = ptol * ptol, 8.0 * math.sin(0.5 * min(rtol, math.pi)) ** 2
+    count = 0
     for r in range(K):
         exact[r] = False
         if Q[r, 0] != Q[r, 0]:
-            pe[r], re[r] = math.inf, math.inf
             continue
         dx, dy, dz = Td[0, 3] - T[r, 0, 3], Td[1, 3] - T[r, 1, 3], Td[2, 3] - T[r, 2, 3]
-        pe[r] = math.sqrt(dx * dx + dy * dy + dz * dz)
-        # M = R(q)ᵀ R_d: angle = atan2(‖vee(M − Mᵀ)‖ / 2, (tr M − 1) / 2)
-        tr = 0.0
+        if dx * dx + dy * dy + dz * dz > p2:
+            continue
+        f = 0.0
         for i in range(3):
             for j in range(3):
-                tr += T[r, j, i] * Td[j, i]
-        m01 = m10 = m02 = m20 = m12 = m21 = 0.0
-        for j in range(3):
-            m01 += T[r, j, 0] * Td[j, 1]
-            m10 += T[r, j, 1] * Td[j, 0]
-            m02 += T[r, j, 0] * Td[j, 2]
-            m20 += T[r, j, 2] * Td[j, 0]
-            m12 += T[r, j, 1] * Td[j, 2]
-            m21 += T[r, j, 2] * Td[j, 1]
-        s = 0.5 * math.sqrt((m21 - m12) ** 2 + (m02 - m20) ** 2 + (m10 - m01) ** 2)
-        re[r] = math.atan2(s, 0.5 * (tr - 1.0))
-        exact[r] = pe[r] <= ptol and re[r] <= rtol
-    count = 0
+                f += (T[r, i, j] - Td[i, j]) ** 2
+        exact[r] = f <= f2
     for r in range(K):  # solutions, without duplicates, in branch order
         if not exact[r]:
             continue
@@ -589,8 +601,9 @@ def _select_one(Q, free, T, Td, q0, lower, upper, ptol, rtol, same, scale, sols,
     if best < 0:  # least squares: the smallest √(pe² + (L re)²)
         ls = math.inf
         for r in range(K):
-            if pe[r] < math.inf:
-                e = math.hypot(pe[r], scale * re[r])
+            if Q[r, 0] == Q[r, 0]:
+                e1, e2 = _errors(T[r], Td)
+                e = math.hypot(e1, scale * e2)
                 if e < ls:
                     best, ls = r, e
     if best < 0:
@@ -599,7 +612,8 @@ def _select_one(Q, free, T, Td, q0, lower, upper, ptol, rtol, same, scale, sols,
         return count, NAN, NAN, any_inside, singular
     for c in range(n):
         qout[c] = Q[best, c]
-    return count, pe[best], re[best], any_inside, singular
+    e1, e2 = _errors(T[best], Td)
+    return count, e1, e2, any_inside, singular
 
 
 @njit(cache=True, parallel=True)
