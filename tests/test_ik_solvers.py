@@ -202,7 +202,7 @@ def test_single_and_batch_shapes():
 
 
 def test_methods_listed_and_settings_named():
-    assert set(ik.METHODS) == {"lm", "dls", "pinv", "newton", "transpose", "regularised", "closed_form"}
+    assert set(ik.METHODS) == {"lm", "dls", "pinv", "newton", "transpose", "regularised", "closed_form", "analytic"}
     from urdfkin.ik.settings import Settings
 
     s = Settings.for_method("dls", damping=0.2)

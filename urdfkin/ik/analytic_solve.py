@@ -32,6 +32,8 @@ from urdfkin.ik.subproblems import FREE_TOLERANCE, TANGENT_TOLERANCE, wrap
 from urdfkin.ik.targets import planar_pose
 from urdfkin.lie import se3, so3
 
+_F64 = np.dtype(np.float64)
+
 SAME_SOLUTION = 1e-9
 """Two solutions whose joint values all differ by less than this (rad, modulo 2π) are one."""
 
@@ -311,18 +313,26 @@ class AnalyticIK:
     def solutions(self, T_d, q0=None) -> np.ndarray:
         """Every solution (K, n) of one pose T_d (4, 4), solutions first in branch order (q0 (n,) only
         decides the 2π shifts into the limits and the free angle of a singular target)."""
-        T = np.asarray(T_d, dtype=float)
-        if T.shape != (4, 4) or not np.isfinite(T).all():
-            raise InvalidInputError(f"T_d: expected one finite (4, 4) pose, got shape {T.shape}")
+        if type(T_d) is np.ndarray and T_d.dtype is _F64 and T_d.shape == (4, 4) and T_d.flags.c_contiguous:
+            T = T_d  # the hot path: nothing to convert
+        else:
+            T = np.ascontiguousarray(T_d, dtype=float)
+            if T.shape != (4, 4):
+                raise InvalidInputError(f"T_d: expected one (4, 4) pose, got shape {T.shape}")
         q0 = self._q0 if q0 is None else self.chain.check_q(q0).reshape(1, self.chain.n)
         if self.backend != "compiled":
+            if not np.isfinite(T).all():
+                raise InvalidInputError("T_d: contains NaN or inf")
             out = solve_chain(self.chain, "pose", T[None], q0, self.position_tolerance, self.rotation_tolerance,
                               self.fixed, "numpy")
             sols = out["solutions"][0]
             return sols[np.all(np.isfinite(sols), axis=1)]
         sols, inside, q, info = self._out
-        self._kern.solve_packed(*self._packed, np.ascontiguousarray(T)[None], q0, sols, inside, q, info)
-        return sols[0, : int(info[0, 0])].copy()
+        self._kern.solve_packed(*self._packed, T.reshape(1, 4, 4), q0, sols, inside, q, info)
+        count = int(info[0, 0])
+        if count < 0:
+            raise InvalidInputError("T_d: contains NaN or inf")
+        return sols[0, :count].copy()
 
     def solve(self, T_d, q0=None):
         """urdfkin.ik.solve(chain, T_d, method="analytic", ...) with this solver's settings."""

@@ -687,7 +687,8 @@ def _fk_row(S, home, q, T):
 @njit(cache=True)
 def _solve_few(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, S, home, Td, Q0,
                ptol, rtol, same, scale, sols, inside, q, info):
-    """Stages A–C for a few targets in one call, with :func:`_fk_row` for the poses."""
+    """Stages A–C for a few targets in one call, with :func:`_fk_row` for the poses; a target with a
+    non-finite entry gets info[i, 0] = −1 and nothing else."""
     N, K, n = sols.shape[0], sols.shape[1], sols.shape[2]
     k = solved.shape[0]
     G, qf, th = np.empty((4, 4)), np.empty(k), np.empty((K, k))
@@ -695,6 +696,13 @@ def _solve_few(family, case, reverse, geo, Minv, solved, fixed_index, fixed_valu
     pe, re = np.empty(K), np.empty(K)
     exact, order = np.empty(K, dtype=np.bool_), np.empty(K, dtype=np.int64)
     for i in range(N):
+        finite = True
+        for a in range(4):
+            for b in range(4):
+                finite = finite and math.isfinite(Td[i, a, b])
+        if not finite:  # the caller raises
+            info[i, 0] = -1.0
+            continue
         _branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td[i], Q0[i],
                       G, qf, th, Q, free)
         for r in range(K):
