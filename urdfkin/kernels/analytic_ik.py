@@ -214,23 +214,62 @@ def _sp2(p1, p2, k1, k2, free_tol, tangent_tol):
 
 @njit(cache=True)
 def _planar_2r(ka, oa, kb, ob, x, y, qa, qb, free_tol, tangent_tol):
-    """urdfkin.ik.analytic.planar_2r for one x, y: (θa, θb, free) for elbow 0 then elbow 1 (angles)."""
-    oa2 = _add(oa, _mul(ka, _dot(_sub(x, oa), ka)))
-    y2 = _sub(y, _mul(ka, _dot(_sub(y, x), ka)))
-    xo = _sub(x, ob)
-    tb0, tb1, fb = _sp3(xo, _sub(oa2, ob), kb, _norm(_sub(y2, oa2)), free_tol, tangent_tol)
-    if fb:
-        tb0, tb1 = _angle(qb), NO_ANGLE
-    ya = _sub(y2, oa2)
-    ta0, fa0 = _sp1(_sub(_add(ob, _rot(kb, tb0, xo)), oa2), ya, ka, free_tol)
-    if fa0:
-        ta0 = _angle(qa)
-    if tb1[0] != tb1[0]:
-        return ta0, tb0, fa0 or fb, NO_ANGLE, NO_ANGLE, False
-    ta1, fa1 = _sp1(_sub(_add(ob, _rot(kb, tb1, xo)), oa2), ya, ka, free_tol)
-    if fa1:
-        ta1 = _angle(qa)
-    return ta0, tb0, fa0 or fb, ta1, tb1, fa1 or fb
+    """urdfkin.ik.analytic.planar_2r for one x, y: (θa, θb, free) for elbow 0 then elbow 1 (angles).
+
+    The same SP3 and SP1, written in the plane perpendicular to the axes (coordinates on e1, e2 with
+    e1 × e2 = ka, origin on axis a): b = ob, u = x − ob, t = y; joint b turns u by φ = (ka·kb) θb, and
+    ‖b + R(φ) u‖ = ‖t‖ is cos φ (b·u) + sin φ (b2 u1 − b1 u2) = (‖t‖² − ‖b‖² − ‖u‖²) / 2; then θa turns
+    z = b + R(φ) u onto t."""
+    e1 = _cross(ka, (1.0, 0.0, 0.0) if abs(ka[0]) < 0.9 else (0.0, 1.0, 0.0))
+    e1 = _mul(e1, 1.0 / _norm(e1))
+    e2 = _cross(ka, e1)
+    rb, rx, ry = _sub(ob, oa), _sub(x, oa), _sub(y, oa)
+    b1, b2 = _dot(rb, e1), _dot(rb, e2)
+    u1, u2 = _dot(rx, e1) - b1, _dot(rx, e2) - b2
+    t1, t2 = _dot(ry, e1), _dot(ry, e2)
+    sb = 1.0 if _dot(ka, kb) > 0 else -1.0
+    P, Q = b1 * u1 + b2 * u2, b2 * u1 - b1 * u2
+    bb, uu, tt_ = b1 * b1 + b2 * b2, u1 * u1 + u2 * u2, t1 * t1 + t2 * t2
+    c = 0.5 * (tt_ - bb - uu)
+    r2 = P * P + Q * Q
+    if r2 <= free_tol * free_tol * max(bb * uu, c * c, TINY):  # u on axis b: θb is free
+        phis = ((qb * sb, math.cos(qb * sb), math.sin(qb * sb)), NO_ANGLE)
+        fb = True
+    else:
+        r = math.sqrt(r2)
+        ratio = min(1.0, max(-1.0, c / r))
+        cp, sp = P / r, Q / r
+        sh = math.sqrt(max(0.0, 1.0 - ratio * ratio))
+        # roots φ0 ± h; SP3 in 3D (about kb, from ob towards oa) lists φ0 − (ka·kb) h first
+        sh = sh * sb
+        ca, sa = cp * ratio + sp * sh, sp * ratio - cp * sh  # φ0 − sb h
+        first = (math.atan2(sa, ca), ca, sa)
+        if 1.0 - ratio * ratio > tangent_tol and abs(c) < r:
+            cb, sb_ = cp * ratio - sp * sh, sp * ratio + cp * sh  # φ0 + sb h
+            phis = (first, (math.atan2(sb_, cb), cb, sb_))
+        else:
+            phis = (first, NO_ANGLE)
+        fb = False
+    a0, f0 = _planar_elbow(phis[0], b1, b2, u1, u2, t1, t2, tt_, qa, free_tol)
+    if phis[1][0] != phis[1][0]:
+        return a0, (sb * phis[0][0], phis[0][1], sb * phis[0][2]), f0 or fb, NO_ANGLE, NO_ANGLE, False
+    a1, f1 = _planar_elbow(phis[1], b1, b2, u1, u2, t1, t2, tt_, qa, free_tol)
+    return (a0, (sb * phis[0][0], phis[0][1], sb * phis[0][2]), f0 or fb,
+            a1, (sb * phis[1][0], phis[1][1], sb * phis[1][2]), f1 or fb)
+
+
+@njit(cache=True)
+def _planar_elbow(ph, b1, b2, u1, u2, t1, t2, tt_, qa, free_tol):
+    """θa turning z = b + R(φ) u onto t (in the plane), and whether z is on axis a (θa = qa then)."""
+    z1 = b1 + ph[1] * u1 - ph[2] * u2
+    z2 = b2 + ph[2] * u1 + ph[1] * u2
+    zz = z1 * z1 + z2 * z2
+    xs, xc = z1 * t2 - z2 * t1, z1 * t1 + z2 * t2
+    if zz <= free_tol * free_tol * max(zz, tt_, TINY):
+        return _angle(qa), True
+    if xs == 0.0 and xc == 0.0:
+        return (0.0, 1.0, 0.0), False
+    return _from_cs(xc, xs), False
 
 
 # ------------------------------------------------------------------ families (urdfkin.ik.analytic)
