@@ -103,11 +103,11 @@ def test_analytic_fixed_joint_and_its_errors():
 
     panda = robot("panda").chain
     T = panda.fk(np.array([0.2, -0.3, 0.1, -2.0, 0.3, 1.6, 0.5]))
-    fixed = parse_fixed(panda, ["panda_joint7=0.5"])
+    fixed = parse_fixed(["panda_joint7=0.5"])
     code, payload = cli_solve(panda, pose=T.reshape(-1).tolist(), method="analytic", fixed=fixed, all_solutions=True)
     assert code == 0 and all(abs(q[6] - 0.5) < 1e-15 for q in payload["solutions"])
-    assert parse_fixed(panda, ["panda_joint7=90"], degrees=True) == {"panda_joint7": np.pi / 2}
+    assert parse_fixed(["panda_joint7=90"], degrees=True) == {"panda_joint7": np.pi / 2}
     with pytest.raises(UsageError, match="expected NAME=VALUE"):
-        parse_fixed(panda, ["panda_joint7"])
+        parse_fixed(["panda_joint7"])
     with pytest.raises(InvalidInputError, match="fixed=\\{name: value\\}"):
         cli_solve(panda, pose=T.reshape(-1).tolist(), method="analytic")

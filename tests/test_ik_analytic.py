@@ -302,3 +302,15 @@ def test_approximate_axes_are_refined_by_newton_steps():
     assert pe.max() <= TOL and re.max() <= TOL
     gap = np.where(valid, np.max(np.abs(wrapped(r.solutions - Q[:, None, :])), axis=-1), np.inf)
     assert np.mean(gap.min(axis=1) <= 1e-7) >= 0.98  # the source, but near singular poses
+
+
+def test_analytic_ik_object_checks_its_input():
+    solver = ik.AnalyticIK(arm("ur5"))
+    with pytest.raises(InvalidInputError, match="NaN or inf"):
+        solver.solutions(np.full((4, 4), np.nan))
+    with pytest.raises(InvalidInputError, match=r"\(4, 4\)"):
+        solver.solutions(np.eye(3))
+    xarm = ik.AnalyticIK(urdfkin.load("xarm7"), fixed={"joint7": 0.5})  # approximate axes: refined in numpy
+    q = np.array([0.3, -0.4, 0.2, 0.9, -0.3, 1.0, 0.5])
+    S = xarm.solutions(xarm.chain.fk(q))
+    assert np.min(np.max(np.abs(wrapped(S - q)), axis=1)) < 1e-7

@@ -68,7 +68,7 @@ def _has_closed_form(chain, kind: str) -> bool:
 CLI_BACKEND = "numpy"
 
 
-def parse_fixed(chain, items, degrees: bool = False) -> dict | None:
+def parse_fixed(items, degrees: bool = False) -> dict | None:
     """``--fixed NAME=VALUE ...`` → {name: radians}; UsageError naming a malformed item."""
     if not items:
         return None
@@ -160,7 +160,7 @@ def cmd_ik(args) -> int:
     q0 = None
     if args.q0 is not None:
         q0 = joint_values(chain, args.q0, False, what="--q0")  # cli_solve converts degrees itself
-    fixed = parse_fixed(chain, args.fixed, args.deg)
+    fixed = parse_fixed(args.fixed, args.deg)
     code, payload = cli_solve(chain, pose=pose, position=position, planar=planar, q0=q0, method=args.method,
                               all_solutions=args.all, degrees=args.deg, seed=args.seed, fixed=fixed)
     print_json(payload) if args.json else print(format_text(payload))

@@ -10,10 +10,17 @@ compiled (numba) for "lm", "dls", "regularised" and "transpose". `urdfkin ik` (u
 solve; urdfkin.ik.bench.bench_ik measures against Pinocchio's CLIK.
 """
 
-from urdfkin.ik.analytic_solve import AnalyticIK
 from urdfkin.ik.result import IKResult
 from urdfkin.ik.settings import METHODS
 from urdfkin.ik.solve import solve
 from urdfkin.ik.targets import KINDS
 
 __all__ = ["solve", "IKResult", "METHODS", "KINDS", "AnalyticIK"]
+
+
+def __getattr__(name):
+    if name == "AnalyticIK":  # loaded on first use, with the subproblems and decompositions
+        from urdfkin.ik.analytic_solve import AnalyticIK
+
+        return AnalyticIK
+    raise AttributeError(f"module 'urdfkin.ik' has no attribute {name!r}")

@@ -297,10 +297,11 @@ class AnalyticIK:
         if self.dec.family == "planar":
             raise InvalidInputError("AnalyticIK: planar arms take planar targets: use urdfkin.ik.solve(method='analytic')")
         self.backend = "compiled" if backend == "compiled" or (backend == "auto" and compiled_available()) else "numpy"
+        self._fused = self.backend == "compiled" and not self.dec.approximate  # refinement runs in numpy
         from urdfkin.ik.targets import check_q0
 
         self._q0 = check_q0(chain, None, 1)
-        if self.backend == "compiled":
+        if self._fused:
             from urdfkin.kernels import analytic_ik as kern
 
             self._kern, self._args = kern, _kernel_args(chain, self.dec)
@@ -320,11 +321,11 @@ class AnalyticIK:
             if T.shape != (4, 4):
                 raise InvalidInputError(f"T_d: expected one (4, 4) pose, got shape {T.shape}")
         q0 = self._q0 if q0 is None else self.chain.check_q(q0).reshape(1, self.chain.n)
-        if self.backend != "compiled":
+        if not self._fused:
             if not np.isfinite(T).all():
                 raise InvalidInputError("T_d: contains NaN or inf")
             out = solve_chain(self.chain, "pose", T[None], q0, self.position_tolerance, self.rotation_tolerance,
-                              self.fixed, "numpy")
+                              self.fixed, self.backend)
             sols = out["solutions"][0]
             return sols[np.all(np.isfinite(sols), axis=1)]
         sols, inside, q, info = self._out

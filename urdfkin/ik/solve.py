@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from urdfkin.errors import InvalidInputError
-from urdfkin.ik import analytic_solve, closed_form, compiled, iterative
+from urdfkin.ik import closed_form, compiled, iterative
 from urdfkin.ik.reach import out_of_reach
 from urdfkin.ik.result import IKResult
 from urdfkin.ik.settings import (
@@ -119,6 +119,8 @@ def solve(
         out = closed_form.solve_chain(chain, kind, T_d, Q0, position_tolerance, rotation_tolerance)
         return _assemble(chain, kind, method, out, single, np.zeros(N, dtype=bool), None)
     if method == "analytic":
+        from urdfkin.ik import analytic_solve  # the subproblems and decompositions load on first use
+
         _check_tolerances(position_tolerance, rotation_tolerance)
         use = "compiled" if backend == "compiled" or (backend == "auto" and analytic_solve.compiled_available()) \
             else "numpy"
