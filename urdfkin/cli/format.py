@@ -38,9 +38,10 @@ def _finite_or_none(values) -> list:
     return [float(v) if np.isfinite(v) else None for v in np.asarray(values, dtype=float)]
 
 
-def chain_info(chain, family: str | None = None) -> dict:
+def chain_info(chain, family: str | None = None, analytic: str | None = None) -> dict:
     """The ``info --json`` document: keys robot, base, tip, joint_names, joint_types, family (the kinematic
-    family, :func:`urdfkin.geometry.describe`), screw_axes (rows (ω, v), base frame, q = 0), axis_points,
+    family, :func:`urdfkin.geometry.describe`), analytic_ik (whether method "analytic" solves it,
+    :func:`urdfkin.ik.decompose.analytic_support`), screw_axes (rows (ω, v), base frame, q = 0), axis_points,
     pitches, home, lower, upper (null = unbounded)."""
     S = chain.screw_axes
     return {
@@ -50,6 +51,7 @@ def chain_info(chain, family: str | None = None) -> dict:
         "joint_names": list(chain.joint_names),
         "joint_types": chain.joint_types,
         "family": family,
+        "analytic_ik": analytic,
         "screw_axes": S.tolist(),
         "axis_points": [None if np.any(np.isnan(p)) else p.tolist() for p in screws.axis_point(S)],
         "pitches": _finite_or_none(screws.pitch(S)),
@@ -70,10 +72,12 @@ def _matrix(M) -> str:
     return "\n".join("  " + " ".join(_fmt(v) for v in row) for row in np.asarray(M))
 
 
-def info_text(chain, family: str | None = None) -> str:
+def info_text(chain, family: str | None = None, analytic: str | None = None) -> str:
     lines = [f"robot: {chain.name}", f"chain: {chain.base} -> {chain.tip}, {counted(chain.n, 'joint')}, {chain.joint_types or '(none)'}"]
     if family is not None:
         lines.append(f"family: {family}")
+    if analytic is not None:
+        lines.append(f"analytic IK: {analytic}")
     lines.append("")
     lines.append(f"{'joint':<24} {'type':<4} {'lower':>9} {'upper':>9}  unit")
     for name, kind, lo, hi in zip(chain.joint_names, chain.joint_types, chain.lower, chain.upper):
@@ -171,6 +175,9 @@ def bench_text(result: dict) -> str:
     widths = [max(len(row[i]) for row in rows) for i in range(len(head))]
     lines = ["  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip() for row in rows]
     lines.append("ratio = Pinocchio's time / urdfkin's time, measured in this run (above 1: urdfkin is faster)")
+    for r in result.get("rows", []):
+        if str(r.get("what", "")).startswith("ik analytic") and r.get("note"):
+            lines.append(f"{r['what']} {r['mode']}: {r['note']}")
     machine = result.get("machine", {})
     if machine:
         lines.append("machine: " + ", ".join(f"{k} {v}" for k, v in machine.items()))

@@ -39,7 +39,9 @@ def register(sub) -> None:
     p.add_argument("--q0", nargs="+", help="initial guess, one value per joint variable (rad or m; degrees with --deg)")
     p.add_argument("--method", default=None, choices=METHODS, metavar="METHOD",
                    help=f"solver: {', '.join(METHODS)} (default: closed_form where one exists, else lm)")
-    p.add_argument("--all", action="store_true", help="list every solution (closed forms)")
+    p.add_argument("--all", action="store_true", help="list every solution (closed_form, analytic)")
+    p.add_argument("--fixed", nargs="+", metavar="NAME=VALUE", default=None,
+                   help="analytic: hold joints at values (a 7R arm with one joint fixed), radians (degrees with --deg)")
     p.add_argument("--seed", type=seed, default=0, help="seed of the random restarts (default 0)")
     p.add_argument("--deg", action="store_true", help=DEG_HELP)
     p.add_argument("--json", action="store_true", help=JSON_HELP)
@@ -70,9 +72,23 @@ def _has_closed_form(chain, kind: str) -> bool:
 CLI_BACKEND = "numpy"
 
 
+def parse_fixed(items, degrees: bool = False) -> dict | None:
+    """``--fixed NAME=VALUE ...`` → {name: radians}; UsageError naming a malformed item."""
+    if not items:
+        return None
+    out = {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        if not sep or not name:
+            raise UsageError(f"--fixed: expected NAME=VALUE, got {item!r}")
+        value = finite_numbers([text], f"--fixed {name}", 1)[0]
+        out[name] = float(np.radians(value)) if degrees else float(value)
+    return out
+
+
 def cli_solve(chain, *, pose=None, position=None, planar=None, q0=None, method: str | None = None,
               all_solutions: bool = False, degrees: bool = False, seed: int = 0,
-              backend: str = CLI_BACKEND) -> tuple[int, dict]:
+              backend: str = CLI_BACKEND, fixed: dict | None = None) -> tuple[int, dict]:
     """Solve one target given as CLI numbers; returns (exit code, JSON-ready payload).
 
     Exactly one of ``pose`` (16 numbers, row-major T_base_tip), ``position`` (x y z, meters) or ``planar``
@@ -80,9 +96,10 @@ def cli_solve(chain, *, pose=None, position=None, planar=None, q0=None, method: 
     is in SI units whatever ``degrees`` says (q and solutions in rad / m per joint, errors in m and rad;
     :func:`format_text` shows degrees). ``method`` None means "closed_form" where one
     exists (planar 2R / 3R arms), else "lm". ``seed`` seeds the restarts; ``backend`` as in solve
-    (default numpy: see CLI_BACKEND). Payload keys: success, q, solutions
-    (every solution with ``all_solutions``, else None), position_error, rotation_error, iterations,
-    method, plus kind, message, joint_names, joint_types, units.
+    (default numpy: see CLI_BACKEND); ``fixed`` {name: radians} for method "analytic". Payload keys:
+    success, q, solutions (every solution with ``all_solutions``, else None), n_solutions and
+    solutions_within_limits (closed_form, analytic), position_error, rotation_error, iterations, method,
+    plus kind, message, joint_names, joint_types, units.
     """
     given = [(k, v) for k, v in (("pose", pose), ("position", position), ("planar", planar)) if v is not None]
     if len(given) != 1:
@@ -100,6 +117,8 @@ def cli_solve(chain, *, pose=None, position=None, planar=None, q0=None, method: 
     if method is None:
         method = "closed_form" if _has_closed_form(chain, kind) else "lm"
     extra = {} if method == "closed_form" else {"seed": seed, "backend": backend}
+    if fixed is not None:
+        extra["fixed"] = fixed
     r = solve(chain, target, kind=kind, method=method, q0=q0_rad, **extra)
     payload = r.to_dict()
     payload["q"] = [float(v) for v in r.q]
@@ -107,7 +126,7 @@ def cli_solve(chain, *, pose=None, position=None, planar=None, q0=None, method: 
         sols = r.solutions if r.solutions is not None else (np.asarray(r.q)[None] if r.success else np.zeros((0, chain.n)))
         payload["solutions"] = [[float(v) for v in s] for s in sols]
     else:
-        payload["solutions"] = None
+        payload["solutions"] = payload["solutions_within_limits"] = None
     payload["joint_names"] = list(chain.joint_names)
     payload["joint_types"] = chain.joint_types
     payload["units"] = fmt.units(chain, position_error="m", rotation_error="rad")
@@ -127,8 +146,10 @@ def format_text(payload: dict, degrees: bool = False) -> str:
     names = payload.get("joint_names") or [f"q{i + 1}" for i in range(len(payload["q"]))]
     kinds = payload.get("joint_types") or "R" * len(payload["q"])
     lines.append("q = " + ", ".join(f"{n}={_joint_text(v, k, degrees)}" for n, v, k in zip(names, payload["q"], kinds)))
+    inside = payload.get("solutions_within_limits") or []
     for i, s in enumerate(payload.get("solutions") or []):
-        lines.append(f"solution {i + 1}: " + ", ".join(_joint_text(v, k, degrees) for v, k in zip(s, kinds)))
+        note = "" if i >= len(inside) or inside[i] else "  (outside the joint limits)"
+        lines.append(f"solution {i + 1}: " + ", ".join(_joint_text(v, k, degrees) for v, k in zip(s, kinds)) + note)
     pe, re = payload["position_error"], payload["rotation_error"]
     if re is not None and degrees:
         re_text = f"{np.degrees(re):.3g} deg"
@@ -143,7 +164,7 @@ def format_text(payload: dict, degrees: bool = False) -> str:
 
 
 def cmd_ik(args) -> int:
-    """Solve the target given by --pose | --position | --planar (with --q0, --method, --all, --seed, --deg)."""
+    """Solve the target given by --pose | --position | --planar (with --q0, --method, --all, --fixed, --seed, --deg)."""
     chain = load_chain(args)
     pose = finite_numbers(args.pose, "--pose") if args.pose is not None else None
     position = finite_numbers(args.position, "--position") if args.position is not None else None
@@ -151,7 +172,8 @@ def cmd_ik(args) -> int:
     q0 = None
     if args.q0 is not None:
         q0 = joint_values(chain, args.q0, False, what="--q0")  # cli_solve converts degrees itself
+    fixed = parse_fixed(args.fixed, args.deg)
     code, payload = cli_solve(chain, pose=pose, position=position, planar=planar, q0=q0, method=args.method,
-                              all_solutions=args.all, degrees=args.deg, seed=args.seed)
+                              all_solutions=args.all, degrees=args.deg, seed=args.seed, fixed=fixed)
     print_json(payload) if args.json else print(format_text(payload, degrees=args.deg))
     return code
