@@ -16,7 +16,7 @@ import urdfkin
 assert "pinocchio" not in sys.modules and "numba" not in sys.modules, "import urdfkin must stay cheap"
 assert callable(urdfkin.ik.solve) and callable(urdfkin.control.joint_path) and callable(urdfkin.viz.export_html)
 names = dir(urdfkin)
-for name in ("ik", "control", "viz", "lie", "kernels", "model", "load", "validate", "from_dh", "Chain"):
+for name in ("ik", "control", "viz", "workspace", "lie", "kernels", "model", "load", "validate", "from_dh", "to_dh", "Chain"):
     assert name in names, name
 print("ok")
 """

@@ -9,7 +9,7 @@
 Heavy modules (Pinocchio, yourdfpy) are imported on first use, so ``import urdfkin`` stays cheap.
 """
 
-from importlib import import_module
+from urdfkin.lazy import lazy_getattr
 
 from urdfkin.chain import Chain, Coupling
 from urdfkin.errors import UrdfkinError
@@ -33,21 +33,13 @@ _LAZY = {
 }
 
 # subpackages and modules reachable as attributes after a bare ``import urdfkin`` (urdfkin.ik.solve ...)
-_SUBMODULES = ("ik", "control", "viz", "lie", "kernels", "model", "dh", "dh_extract", "dh_table", "geometry", "links",
+_SUBMODULES = ("ik", "control", "viz", "workspace", "lie", "kernels", "model", "dh", "dh_extract", "dh_table", "geometry", "links",
                "planar", "constants")
 
 __all__ = ["Chain", "Coupling", "UrdfkinError", "__version__", *_LAZY, *_SUBMODULES]
 
 
-def __getattr__(name):
-    if name in _LAZY:
-        value = getattr(import_module(f".{_LAZY[name]}", __name__), name)
-    elif name in _SUBMODULES:
-        value = import_module(f".{name}", __name__)
-    else:
-        raise AttributeError(f"module 'urdfkin' has no attribute {name!r}")
-    globals()[name] = value
-    return value
+__getattr__ = lazy_getattr(__name__, _LAZY, _SUBMODULES)
 
 
 def __dir__():

@@ -20,7 +20,7 @@ Modules (imported on first use, so ``import urdfkin.viz`` is cheap):
 - :mod:`~urdfkin.viz.figures`, ``figures_planar``, ``figures_3d``, ``plot2d``: matplotlib figures.
 """
 
-from importlib import import_module
+from urdfkin.lazy import lazy_getattr
 
 _LAZY = {
     "export_html": "html_export",
@@ -37,9 +37,4 @@ _LAZY = {
 __all__ = list(_LAZY)
 
 
-def __getattr__(name):
-    if name in _LAZY:
-        value = getattr(import_module(f".{_LAZY[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'urdfkin.viz' has no attribute {name!r}")
+__getattr__ = lazy_getattr(__name__, _LAZY)

@@ -21,7 +21,7 @@ Modules (each imported on first use; only :mod:`.dask_driver` imports dask, and 
   (Meshcat point cloud), :mod:`.progress` (the progress bar).
 """
 
-from importlib import import_module
+from urdfkin.lazy import lazy_getattr
 
 _LAZY = {
     "workspace_map": "run",
@@ -39,9 +39,4 @@ _LAZY = {
 __all__ = list(_LAZY)
 
 
-def __getattr__(name):
-    if name in _LAZY:
-        value = getattr(import_module(f".{_LAZY[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'urdfkin.workspace' has no attribute {name!r}")
+__getattr__ = lazy_getattr(__name__, _LAZY)
