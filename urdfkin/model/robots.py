@@ -68,7 +68,7 @@ class RobotSource:
     xacro_args: tuple[tuple[str, str], ...] = ()
 
 
-SOURCE_TREE_ARMS = Path(__file__).resolve().parent.parent / "urdf"
+SOURCE_TREE_ARMS = Path(__file__).resolve().parents[2] / "urdf"  # urdfkin/model/robots.py → the checkout
 """Where the tutorial arms are in a source checkout, where ``urdfkin.arms`` is not importable."""
 
 
