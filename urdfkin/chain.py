@@ -39,16 +39,18 @@ UNBOUNDED_SAMPLE_RANGE = np.pi
 
 _F64 = np.dtype(np.float64)
 _NO_TIPS = np.empty((0, 4, 4))  # "no tip poses wanted" for the kernels
-_kernels = {}  # "fk": urdfkin.kernels.fk once imported (an import cache: never changes a result)
+_K = None  # urdfkin.kernels.fk once imported (an import cache: it never changes a result)
+_FRAME_CODES = {"space": 0, "body": 1, "world_aligned": 2}  # urdfkin.kernels.packing.FRAME_CODES (tested equal)
 
 
 def _fk_kernels():
     """urdfkin.kernels.fk, imported on the first compiled call (numba costs ~0.3 s to import)."""
-    if "fk" not in _kernels:
+    global _K
+    if _K is None:
         from urdfkin.kernels import fk
 
-        _kernels["fk"] = fk
-    return _kernels["fk"]
+        _K = fk
+    return _K
 
 
 @dataclass(frozen=True)
@@ -213,11 +215,12 @@ class Chain:
         reference builds its result and copies it in); see also :meth:`fk_chunks`.
         backend: None (the chain's), "auto", "numpy" or "compiled" (see :meth:`backend_for`).
         """
-        if out is None and self._is_one_configuration(q) and (
-                self._backend_single if backend is None else self.backend_for(1, backend)) == backends.COMPILED:
-            T = np.empty((1, 4, 4))  # one configuration, compiled: nothing else to pay for (~1 µs of kernel)
-            if _fk_kernels().fk_batch(self.packed, q.reshape(1, self.n), T, self._no_links) == 0:
-                return T[0]
+        if (out is None and type(q) is np.ndarray and q.dtype is _F64 and q.shape == self._q_shape
+                and q.flags.c_contiguous and (self._backend_single if backend is None
+                                              else self.backend_for(1, backend)) == backends.COMPILED):
+            T = np.empty((4, 4))  # one configuration, compiled: straight to the kernel (~1 µs of work)
+            if (_K or _fk_kernels()).fk_one(self._packed if self._packed is not None else self.packed, q, T) == 0:
+                return T
         return self._compute("fk", q, out, backend)
 
     def link_poses(self, q, out=None, *, backend: str | None = None) -> np.ndarray:
@@ -296,14 +299,16 @@ class Chain:
                 (Pinocchio LOCAL_WORLD_ALIGNED); for planar arms rows (v_x, v_y, ω_z) give J(q) of §7.
         out, backend: as in :meth:`fk`.
         """
-        if frame not in JACOBIAN_FRAMES:
+        code = _FRAME_CODES.get(frame) if isinstance(frame, str) else None
+        if code is None:
             raise InvalidInputError(f"frame: must be one of {', '.join(JACOBIAN_FRAMES)}, got {frame!r}")
-        if out is None and self._is_one_configuration(q) and (
-                self._backend_single if backend is None else self.backend_for(1, backend)) == backends.COMPILED:
-            K = _fk_kernels()  # one configuration, compiled: as in fk
-            J = np.empty((1, 6, self.n))
-            if K.jacobian_batch(self.packed, q.reshape(1, self.n), K.FRAME_CODES[frame], J, _NO_TIPS) == 0:
-                return J[0]
+        if (out is None and type(q) is np.ndarray and q.dtype is _F64 and q.shape == self._q_shape
+                and q.flags.c_contiguous and (self._backend_single if backend is None
+                                              else self.backend_for(1, backend)) == backends.COMPILED):
+            J = np.empty((6, self.n))  # one configuration, compiled: as in fk
+            if (_K or _fk_kernels()).jacobian_one(self._packed if self._packed is not None else self.packed,
+                                                   q, code, J) == 0:
+                return J
         return self._compute("jacobian", q, out, backend, frame)
 
     def jacobian_reference(self, q, frame: str = "space") -> np.ndarray:

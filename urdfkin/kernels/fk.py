@@ -355,3 +355,19 @@ def _jacobian_driver(coef, Q, frame, J, T):
 
 fk_batch, fk_batch_parallel = serial_and_parallel(_fk_driver)
 jacobian_batch, jacobian_batch_parallel = serial_and_parallel(_jacobian_driver)
+
+
+# ---------------------------------------------------------------------------------------------- one configuration
+@njit(cache=True)
+def fk_one(coef, q, T):
+    """T (4, 4) ← T_base_tip(q) for one configuration q (n,): the block path on a block of one, without
+    the caller reshaping anything. Returns 1 if an angle is not finite, else 0."""
+    m = coef.shape[0] - 1
+    return _fk_block(coef, q.reshape((1, q.shape[0])), 0, 1, T.reshape((1, 4, 4)), np.empty((0, m, 4, 4)))
+
+
+@njit(cache=True)
+def jacobian_one(coef, q, frame, J):
+    """J (6, n) ← the Jacobian in ``frame`` (FRAME_CODES) at one configuration q (n,), as :func:`fk_one`."""
+    n = q.shape[0]
+    return _jacobian_block(coef, q.reshape((1, n)), 0, 1, frame, J.reshape((1, 6, n)), np.empty((0, 4, 4)))
