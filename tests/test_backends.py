@@ -87,10 +87,3 @@ def test_compiled_without_numba_is_a_clear_error(monkeypatch):
     with pytest.raises(ImportError, match="numba"):
         chain.fk(np.zeros(4), backend="compiled")
 
-
-def test_the_chains_frame_codes_are_the_kernels():
-    from urdfkin import chain as chain_module
-    from urdfkin.kernels.packing import FRAME_CODES
-
-    assert chain_module._FRAME_CODES == FRAME_CODES
-    assert tuple(FRAME_CODES) == chain_module.JACOBIAN_FRAMES

@@ -27,6 +27,7 @@ import numpy as np
 from urdfkin import backends
 from urdfkin.constants import AUTO_COMPILE_BATCH, CHUNK_SIZE, UNIT_TOLERANCE, ZERO_ROTATION
 from urdfkin.errors import InvalidInputError
+from urdfkin.kernels.packing import FRAME_CODES  # plain numpy: importing it loads no numba
 from urdfkin.lie import se3, so3
 from urdfkin.lie._arrays import as_float_array
 from urdfkin.wording import counted
@@ -40,7 +41,6 @@ UNBOUNDED_SAMPLE_RANGE = np.pi
 _F64 = np.dtype(np.float64)
 _NO_TIPS = np.empty((0, 4, 4))  # "no tip poses wanted" for the kernels
 _K = None  # urdfkin.kernels.fk once imported (an import cache: it never changes a result)
-_FRAME_CODES = {"space": 0, "body": 1, "world_aligned": 2}  # urdfkin.kernels.packing.FRAME_CODES (tested equal)
 
 
 def _fk_kernels():
@@ -215,9 +215,7 @@ class Chain:
         reference builds its result and copies it in); see also :meth:`fk_chunks`.
         backend: None (the chain's), "auto", "numpy" or "compiled" (see :meth:`backend_for`).
         """
-        if (out is None and type(q) is np.ndarray and q.dtype is _F64 and q.shape == self._q_shape
-                and q.flags.c_contiguous and (self._backend_single if backend is None
-                                              else self.backend_for(1, backend)) == backends.COMPILED):
+        if out is None and self._one_compiled(q, backend):
             T = np.empty((4, 4))  # one configuration, compiled: straight to the kernel (~1 µs of work)
             if (_K or _fk_kernels()).fk_one(self._packed if self._packed is not None else self.packed, q, T) == 0:
                 return T
@@ -299,12 +297,10 @@ class Chain:
                 (Pinocchio LOCAL_WORLD_ALIGNED); for planar arms rows (v_x, v_y, ω_z) give J(q) of §7.
         out, backend: as in :meth:`fk`.
         """
-        code = _FRAME_CODES.get(frame) if isinstance(frame, str) else None
+        code = FRAME_CODES.get(frame) if isinstance(frame, str) else None
         if code is None:
             raise InvalidInputError(f"frame: must be one of {', '.join(JACOBIAN_FRAMES)}, got {frame!r}")
-        if (out is None and type(q) is np.ndarray and q.dtype is _F64 and q.shape == self._q_shape
-                and q.flags.c_contiguous and (self._backend_single if backend is None
-                                              else self.backend_for(1, backend)) == backends.COMPILED):
+        if out is None and self._one_compiled(q, backend):
             J = np.empty((6, self.n))  # one configuration, compiled: as in fk
             if (_K or _fk_kernels()).jacobian_one(self._packed if self._packed is not None else self.packed,
                                                    q, code, J) == 0:
@@ -350,6 +346,11 @@ class Chain:
         return (se3.adjoint(se3.inverse(self.home)) @ self.screw_axes.T).T
 
     # ------------------------------------------------------------------ dispatch to numpy or kernels
+    def _one_compiled(self, q, backend) -> bool:
+        """q is one configuration the kernels read as it is, and this call runs compiled."""
+        return self._is_one_configuration(q) and (
+            self._backend_single if backend is None else self.backend_for(1, backend)) == backends.COMPILED
+
     def _is_one_configuration(self, q) -> bool:
         """q is one configuration the kernels can read as it is: a C-contiguous float64 (n,) array."""
         return type(q) is np.ndarray and q.dtype is _F64 and q.shape == self._q_shape and q.flags.c_contiguous
@@ -395,7 +396,7 @@ class Chain:
             parallel = Qc.shape[0] >= K.PARALLEL_MIN
             if what == "jacobian":
                 run = K.jacobian_batch_parallel if parallel else K.jacobian_batch
-                bad = run(coef, Qc, K.FRAME_CODES[frame], oc, _NO_TIPS)
+                bad = run(coef, Qc, FRAME_CODES[frame], oc, _NO_TIPS)
             else:
                 run = K.fk_batch_parallel if parallel else K.fk_batch
                 bad = run(coef, Qc, oc, no_links) if what == "fk" else run(coef, Qc, _NO_TIPS, oc)

@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from urdfkin.cli.args import EXIT_OK, UsageError, add_robot, load_chain, seed
+from urdfkin.cli.args import EXIT_OK, UsageError, add_robot, int_between, load_chain, seed
+from urdfkin.workspace.dask_driver import MAX_LOCAL_WORKERS  # imports no dask
 
 MAX_SAMPLES = 10 ** 13
 """--samples above this would run for days even on a cluster: a typo, most likely."""
@@ -37,16 +38,6 @@ def positive_length(text: str) -> float:
     return value
 
 
-def workers(text: str) -> int:
-    from urdfkin.workspace.dask_driver import MAX_LOCAL_WORKERS
-
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if not 1 <= value <= MAX_LOCAL_WORKERS:
-        raise argparse.ArgumentTypeError(f"must be from 1 to {MAX_LOCAL_WORKERS}, got {value}")
-    return value
 
 
 def register(sub) -> None:
@@ -57,7 +48,7 @@ def register(sub) -> None:
     p.add_argument("--voxel", type=positive_length, required=True, help="voxel edge length (m)")
     p.add_argument("--out", required=True, help="output directory (workspace.npz, workspace.md, PNGs, workspace.html)")
     group = p.add_mutually_exclusive_group()
-    group.add_argument("--workers", type=workers, help="run on a local Dask cluster of this many worker processes")
+    group.add_argument("--workers", type=int_between(1, MAX_LOCAL_WORKERS), help="run on a local Dask cluster of this many worker processes")
     group.add_argument("--scheduler", help="run on the Dask scheduler at this address (e.g. tcp://host:8786)")
     p.add_argument("--resume", action="store_true", help="continue from the completed chunks saved in --out")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
