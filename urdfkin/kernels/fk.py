@@ -88,14 +88,16 @@ def theta_minus_sin(x, s):
 
 
 # ---------------------------------------------------------------------------------------------- blocks
-@njit(cache=True, fastmath=FASTMATH)
+# The block functions index the 2-D work arrays element by element (W[r, b]), never by row views
+# (W[r]): a view costs a reference-count update, and on a block of one configuration (fk_one,
+# jacobian_one, the IK loop) those updates were most of the time.
+@njit(cache=True, fastmath=FASTMATH, inline="always")
 def _init_block(W, cnt):
     """P ← I for the cnt configurations of the block."""
     for r in range(12):
         one = 1.0 if r == 0 or r == 5 or r == 10 else 0.0
-        row = W[r]
         for b in range(cnt):
-            row[b] = one
+            W[r, b] = one
 
 
 @njit(cache=True, fastmath=FASTMATH)
@@ -116,7 +118,7 @@ def _sin_versine(x):
     return s, (vy if quad == 0.0 else 1.0 - c)
 
 
-@njit(cache=True, fastmath=FASTMATH)
+@njit(cache=True, fastmath=FASTMATH, inline="always")
 def _load_angles(coef, i, Q, st, cnt, W):
     """θ, α, β of factor i for configurations st … st + cnt − 1 of Q (N, n) into W's rows.
 
@@ -124,105 +126,90 @@ def _load_angles(coef, i, Q, st, cnt, W):
     not finite."""
     k = int(coef[i, COL_INDEX])
     mu, off = coef[i, COL_MULT], coef[i, COL_OFFSET]
-    X, A, V = W[ROW_THETA], W[ROW_ALPHA], W[ROW_BETA]
+    prismatic = coef[i, COL_KIND] == KIND_PRISMATIC
     big = False
     for b in range(cnt):
         x = mu * Q[st + b, k] + off
-        X[b] = x
+        W[ROW_THETA, b] = x
         big |= not (abs(x) <= FAST_SINCOS_LIMIT)  # also true for NaN and ±inf
-    if coef[i, COL_KIND] == KIND_PRISMATIC:
+    if prismatic:
         for b in range(cnt):
-            A[b] = X[b]
-            V[b] = 0.0
+            W[ROW_ALPHA, b] = W[ROW_THETA, b]
+            W[ROW_BETA, b] = 0.0
     else:
         for b in range(cnt):
-            A[b], V[b] = _sin_versine(X[b])
+            W[ROW_ALPHA, b], W[ROW_BETA, b] = _sin_versine(W[ROW_THETA, b])
     if big:
         for b in range(cnt):
-            x = X[b]
+            x = W[ROW_THETA, b]
             if not math.isfinite(x):
                 return False
-            if abs(x) > FAST_SINCOS_LIMIT and coef[i, COL_KIND] != KIND_PRISMATIC:
-                A[b] = math.sin(x)
-                V[b] = 1.0 - math.cos(x)
+            if abs(x) > FAST_SINCOS_LIMIT and not prismatic:
+                W[ROW_ALPHA, b] = math.sin(x)
+                W[ROW_BETA, b] = 1.0 - math.cos(x)
     return True
 
 
-@njit(cache=True, fastmath=FASTMATH)
+@njit(cache=True, fastmath=FASTMATH, inline="always")
 def _multiply_factor(coef, i, W, cnt):
     """P ← P · exp(ξ^_i θ_i) = P + P[:, :3] D with D = α ξ^ + β (ξ^)² + γ K (rows 0..2), per configuration."""
-    c = coef[i]
-    a00, a01, a02, a03 = c[COL_HAT + 0], c[COL_HAT + 1], c[COL_HAT + 2], c[COL_HAT + 3]
-    a10, a11, a12, a13 = c[COL_HAT + 4], c[COL_HAT + 5], c[COL_HAT + 6], c[COL_HAT + 7]
-    a20, a21, a22, a23 = c[COL_HAT + 8], c[COL_HAT + 9], c[COL_HAT + 10], c[COL_HAT + 11]
-    b00, b01, b02, b03 = c[COL_HAT2 + 0], c[COL_HAT2 + 1], c[COL_HAT2 + 2], c[COL_HAT2 + 3]
-    b10, b11, b12, b13 = c[COL_HAT2 + 4], c[COL_HAT2 + 5], c[COL_HAT2 + 6], c[COL_HAT2 + 7]
-    b20, b21, b22, b23 = c[COL_HAT2 + 8], c[COL_HAT2 + 9], c[COL_HAT2 + 10], c[COL_HAT2 + 11]
-    k0, k1, k2 = c[COL_PITCH], c[COL_PITCH + 1], c[COL_PITCH + 2]
-    p00, p01, p02, p03 = W[0], W[1], W[2], W[3]
-    p10, p11, p12, p13 = W[4], W[5], W[6], W[7]
-    p20, p21, p22, p23 = W[8], W[9], W[10], W[11]
-    X, A, V = W[ROW_THETA], W[ROW_ALPHA], W[ROW_BETA]
-    if c[COL_KIND] == KIND_HELICAL:  # the pitch term γ K only moves the translation: t += γ R_P K (R_P before the update)
+    h, h2, kp = COL_HAT, COL_HAT2, COL_PITCH
+    a00, a01, a02, a03 = coef[i, h + 0], coef[i, h + 1], coef[i, h + 2], coef[i, h + 3]
+    a10, a11, a12, a13 = coef[i, h + 4], coef[i, h + 5], coef[i, h + 6], coef[i, h + 7]
+    a20, a21, a22, a23 = coef[i, h + 8], coef[i, h + 9], coef[i, h + 10], coef[i, h + 11]
+    b00, b01, b02, b03 = coef[i, h2 + 0], coef[i, h2 + 1], coef[i, h2 + 2], coef[i, h2 + 3]
+    b10, b11, b12, b13 = coef[i, h2 + 4], coef[i, h2 + 5], coef[i, h2 + 6], coef[i, h2 + 7]
+    b20, b21, b22, b23 = coef[i, h2 + 8], coef[i, h2 + 9], coef[i, h2 + 10], coef[i, h2 + 11]
+    if coef[i, COL_KIND] == KIND_HELICAL:  # the pitch term γ K only moves the translation: t += γ R_P K (R_P before the update)
+        k0, k1, k2 = coef[i, kp], coef[i, kp + 1], coef[i, kp + 2]
         for b in range(cnt):
-            g = theta_minus_sin(X[b], A[b])
-            p03[b] += g * (p00[b] * k0 + p01[b] * k1 + p02[b] * k2)
-            p13[b] += g * (p10[b] * k0 + p11[b] * k1 + p12[b] * k2)
-            p23[b] += g * (p20[b] * k0 + p21[b] * k1 + p22[b] * k2)
+            g = theta_minus_sin(W[ROW_THETA, b], W[ROW_ALPHA, b])
+            for r in range(3):
+                W[4 * r + 3, b] += g * (W[4 * r, b] * k0 + W[4 * r + 1, b] * k1 + W[4 * r + 2, b] * k2)
     for b in range(cnt):
-        a, v = A[b], V[b]
+        a, v = W[ROW_ALPHA, b], W[ROW_BETA, b]
         d00, d01, d02 = a * a00 + v * b00, a * a01 + v * b01, a * a02 + v * b02
         d10, d11, d12 = a * a10 + v * b10, a * a11 + v * b11, a * a12 + v * b12
         d20, d21, d22 = a * a20 + v * b20, a * a21 + v * b21, a * a22 + v * b22
         d03, d13, d23 = a * a03 + v * b03, a * a13 + v * b13, a * a23 + v * b23
-        x0, x1, x2 = p00[b], p01[b], p02[b]
-        p00[b] = x0 + x0 * d00 + x1 * d10 + x2 * d20
-        p01[b] = x1 + x0 * d01 + x1 * d11 + x2 * d21
-        p02[b] = x2 + x0 * d02 + x1 * d12 + x2 * d22
-        p03[b] = p03[b] + x0 * d03 + x1 * d13 + x2 * d23
-        x0, x1, x2 = p10[b], p11[b], p12[b]
-        p10[b] = x0 + x0 * d00 + x1 * d10 + x2 * d20
-        p11[b] = x1 + x0 * d01 + x1 * d11 + x2 * d21
-        p12[b] = x2 + x0 * d02 + x1 * d12 + x2 * d22
-        p13[b] = p13[b] + x0 * d03 + x1 * d13 + x2 * d23
-        x0, x1, x2 = p20[b], p21[b], p22[b]
-        p20[b] = x0 + x0 * d00 + x1 * d10 + x2 * d20
-        p21[b] = x1 + x0 * d01 + x1 * d11 + x2 * d21
-        p22[b] = x2 + x0 * d02 + x1 * d12 + x2 * d22
-        p23[b] = p23[b] + x0 * d03 + x1 * d13 + x2 * d23
+        for r in range(3):
+            x0, x1, x2 = W[4 * r, b], W[4 * r + 1, b], W[4 * r + 2, b]
+            W[4 * r, b] = x0 + x0 * d00 + x1 * d10 + x2 * d20
+            W[4 * r + 1, b] = x1 + x0 * d01 + x1 * d11 + x2 * d21
+            W[4 * r + 2, b] = x2 + x0 * d02 + x1 * d12 + x2 * d22
+            W[4 * r + 3, b] = W[4 * r + 3, b] + x0 * d03 + x1 * d13 + x2 * d23
 
 
-@njit(cache=True, fastmath=FASTMATH)
-def _store_pose(W, c, col, out, cnt):
-    """out[b] (4, 4) ← P_b · M for the block, M = the 3×4 rows stored at c[col:col + 12]."""
-    m00, m01, m02, m03 = c[col + 0], c[col + 1], c[col + 2], c[col + 3]
-    m10, m11, m12, m13 = c[col + 4], c[col + 5], c[col + 6], c[col + 7]
-    m20, m21, m22, m23 = c[col + 8], c[col + 9], c[col + 10], c[col + 11]
+@njit(cache=True, fastmath=FASTMATH, inline="always")
+def _store_pose(W, coef, row, col, out, st, cnt):
+    """out[st + b] (4, 4) ← P_b · M for the block, M = the 3×4 rows stored at coef[row, col:col + 12]."""
+    m00, m01, m02, m03 = coef[row, col + 0], coef[row, col + 1], coef[row, col + 2], coef[row, col + 3]
+    m10, m11, m12, m13 = coef[row, col + 4], coef[row, col + 5], coef[row, col + 6], coef[row, col + 7]
+    m20, m21, m22, m23 = coef[row, col + 8], coef[row, col + 9], coef[row, col + 10], coef[row, col + 11]
     for b in range(cnt):
-        T = out[b]
+        o = st + b
         for r in range(3):
             x0, x1, x2, x3 = W[4 * r, b], W[4 * r + 1, b], W[4 * r + 2, b], W[4 * r + 3, b]
-            T[r, 0] = x0 * m00 + x1 * m10 + x2 * m20
-            T[r, 1] = x0 * m01 + x1 * m11 + x2 * m21
-            T[r, 2] = x0 * m02 + x1 * m12 + x2 * m22
-            T[r, 3] = x0 * m03 + x1 * m13 + x2 * m23 + x3
-        T[3, 0] = 0.0
-        T[3, 1] = 0.0
-        T[3, 2] = 0.0
-        T[3, 3] = 1.0
+            out[o, r, 0] = x0 * m00 + x1 * m10 + x2 * m20
+            out[o, r, 1] = x0 * m01 + x1 * m11 + x2 * m21
+            out[o, r, 2] = x0 * m02 + x1 * m12 + x2 * m22
+            out[o, r, 3] = x0 * m03 + x1 * m13 + x2 * m23 + x3
+        out[o, 3, 0] = 0.0
+        out[o, 3, 1] = 0.0
+        out[o, 3, 2] = 0.0
+        out[o, 3, 3] = 1.0
 
 
-@njit(cache=True, fastmath=FASTMATH)
+@njit(cache=True, fastmath=FASTMATH, inline="always")
 def _add_space_column(coef, i, W, Jb, cnt):
     """Jb[:, k] += g · Ad_P ξ_i = g (R ω, t × Rω + R v) with P = (R, t) the product before factor i,
     k = variable of factor i, g its multiplier (chain rule of the coupling). Jb is (6 n, block), row r·n + k."""
-    c = coef[i]
     n = Jb.shape[0] // 6
-    k = int(c[COL_INDEX])
-    g = c[COL_MULT]
-    w0, w1, w2 = c[COL_TWIST], c[COL_TWIST + 1], c[COL_TWIST + 2]
-    v0, v1, v2 = c[COL_TWIST + 3], c[COL_TWIST + 4], c[COL_TWIST + 5]
-    j0, j1, j2, j3, j4, j5 = Jb[k], Jb[n + k], Jb[2 * n + k], Jb[3 * n + k], Jb[4 * n + k], Jb[5 * n + k]
+    k = int(coef[i, COL_INDEX])
+    g = coef[i, COL_MULT]
+    tw = COL_TWIST
+    w0, w1, w2 = coef[i, tw], coef[i, tw + 1], coef[i, tw + 2]
+    v0, v1, v2 = coef[i, tw + 3], coef[i, tw + 4], coef[i, tw + 5]
     for b in range(cnt):
         r00, r01, r02, tx = W[0, b], W[1, b], W[2, b], W[3, b]
         r10, r11, r12, ty = W[4, b], W[5, b], W[6, b], W[7, b]
@@ -230,58 +217,58 @@ def _add_space_column(coef, i, W, Jb, cnt):
         ax = r00 * w0 + r01 * w1 + r02 * w2
         ay = r10 * w0 + r11 * w1 + r12 * w2
         az = r20 * w0 + r21 * w1 + r22 * w2
-        j0[b] += g * ax
-        j1[b] += g * ay
-        j2[b] += g * az
-        j3[b] += g * (ty * az - tz * ay + r00 * v0 + r01 * v1 + r02 * v2)
-        j4[b] += g * (tz * ax - tx * az + r10 * v0 + r11 * v1 + r12 * v2)
-        j5[b] += g * (tx * ay - ty * ax + r20 * v0 + r21 * v1 + r22 * v2)
+        Jb[k, b] += g * ax
+        Jb[n + k, b] += g * ay
+        Jb[2 * n + k, b] += g * az
+        Jb[3 * n + k, b] += g * (ty * az - tz * ay + r00 * v0 + r01 * v1 + r02 * v2)
+        Jb[4 * n + k, b] += g * (tz * ax - tx * az + r10 * v0 + r11 * v1 + r12 * v2)
+        Jb[5 * n + k, b] += g * (tx * ay - ty * ax + r20 * v0 + r21 * v1 + r22 * v2)
 
 
-@njit(cache=True, fastmath=FASTMATH)
-def _store_jacobian(W, c, Jb, frame, out, cnt):
-    """out[b] (6, n) ← the Jacobian in ``frame`` from the block's space columns Jb and products P_b; the
-    frame change of _space_to_frame, done across the block (W needs JACOBIAN_WORK_ROWS rows)."""
+@njit(cache=True, fastmath=FASTMATH, inline="always")
+def _store_jacobian(W, coef, Jb, frame, out, st, cnt):
+    """out[st + b] (6, n) ← the Jacobian in ``frame`` from the block's space columns Jb and products P_b;
+    the frame change of _space_to_frame, done across the block (W needs JACOBIAN_WORK_ROWS rows)."""
     n = Jb.shape[0] // 6
+    m = coef.shape[0] - 1
     if frame != 0:
         h = COL_HAT
         for e in range(12):  # tip T = P · M: R (rows ROW_TIP..+8, row-major), t (ROW_TIP + 9..11)
             r, col = e // 4, e % 4
-            dst = W[ROW_TIP + 3 * r + col] if col < 3 else W[ROW_TIP + 9 + r]
-            x0, x1, x2, x3 = W[4 * r], W[4 * r + 1], W[4 * r + 2], W[4 * r + 3]
-            m0, m1, m2 = c[h + col], c[h + 4 + col], c[h + 8 + col]
+            dst = ROW_TIP + 3 * r + col if col < 3 else ROW_TIP + 9 + r
+            m0, m1, m2 = coef[m, h + col], coef[m, h + 4 + col], coef[m, h + 8 + col]
             add = 1.0 if col == 3 else 0.0
             for b in range(cnt):
-                dst[b] = x0[b] * m0 + x1[b] * m1 + x2[b] * m2 + add * x3[b]
-        r00, r01, r02 = W[ROW_TIP], W[ROW_TIP + 1], W[ROW_TIP + 2]
-        r10, r11, r12 = W[ROW_TIP + 3], W[ROW_TIP + 4], W[ROW_TIP + 5]
-        r20, r21, r22 = W[ROW_TIP + 6], W[ROW_TIP + 7], W[ROW_TIP + 8]
-        t0, t1, t2 = W[ROW_TIP + 9], W[ROW_TIP + 10], W[ROW_TIP + 11]
+                W[dst, b] = W[4 * r, b] * m0 + W[4 * r + 1, b] * m1 + W[4 * r + 2, b] * m2 + add * W[4 * r + 3, b]
+        R, t = ROW_TIP, ROW_TIP + 9
         for j in range(n):
-            j0, j1, j2, j3, j4, j5 = Jb[j], Jb[n + j], Jb[2 * n + j], Jb[3 * n + j], Jb[4 * n + j], Jb[5 * n + j]
             if frame == 2:  # (ω, v − t × ω)
                 for b in range(cnt):
-                    wx, wy, wz = j0[b], j1[b], j2[b]
-                    j3[b] -= t1[b] * wz - t2[b] * wy
-                    j4[b] -= t2[b] * wx - t0[b] * wz
-                    j5[b] -= t0[b] * wy - t1[b] * wx
+                    wx, wy, wz = Jb[j, b], Jb[n + j, b], Jb[2 * n + j, b]
+                    t0, t1, t2 = W[t, b], W[t + 1, b], W[t + 2, b]
+                    Jb[3 * n + j, b] -= t1 * wz - t2 * wy
+                    Jb[4 * n + j, b] -= t2 * wx - t0 * wz
+                    Jb[5 * n + j, b] -= t0 * wy - t1 * wx
             else:  # (Rᵀ ω, Rᵀ (v − t × ω))
                 for b in range(cnt):
-                    wx, wy, wz = j0[b], j1[b], j2[b]
-                    ux = j3[b] - (t1[b] * wz - t2[b] * wy)
-                    uy = j4[b] - (t2[b] * wx - t0[b] * wz)
-                    uz = j5[b] - (t0[b] * wy - t1[b] * wx)
-                    j0[b] = r00[b] * wx + r10[b] * wy + r20[b] * wz
-                    j1[b] = r01[b] * wx + r11[b] * wy + r21[b] * wz
-                    j2[b] = r02[b] * wx + r12[b] * wy + r22[b] * wz
-                    j3[b] = r00[b] * ux + r10[b] * uy + r20[b] * uz
-                    j4[b] = r01[b] * ux + r11[b] * uy + r21[b] * uz
-                    j5[b] = r02[b] * ux + r12[b] * uy + r22[b] * uz
+                    wx, wy, wz = Jb[j, b], Jb[n + j, b], Jb[2 * n + j, b]
+                    t0, t1, t2 = W[t, b], W[t + 1, b], W[t + 2, b]
+                    ux = Jb[3 * n + j, b] - (t1 * wz - t2 * wy)
+                    uy = Jb[4 * n + j, b] - (t2 * wx - t0 * wz)
+                    uz = Jb[5 * n + j, b] - (t0 * wy - t1 * wx)
+                    r00, r01, r02 = W[R, b], W[R + 1, b], W[R + 2, b]
+                    r10, r11, r12 = W[R + 3, b], W[R + 4, b], W[R + 5, b]
+                    r20, r21, r22 = W[R + 6, b], W[R + 7, b], W[R + 8, b]
+                    Jb[j, b] = r00 * wx + r10 * wy + r20 * wz
+                    Jb[n + j, b] = r01 * wx + r11 * wy + r21 * wz
+                    Jb[2 * n + j, b] = r02 * wx + r12 * wy + r22 * wz
+                    Jb[3 * n + j, b] = r00 * ux + r10 * uy + r20 * uz
+                    Jb[4 * n + j, b] = r01 * ux + r11 * uy + r21 * uz
+                    Jb[5 * n + j, b] = r02 * ux + r12 * uy + r22 * uz
     for b in range(cnt):
-        J = out[b]
         for r in range(6):
             for j in range(n):
-                J[r, j] = Jb[r * n + j, b]
+                out[st + b, r, j] = Jb[r * n + j, b]
 
 
 @njit(cache=True, fastmath=FASTMATH)
@@ -297,9 +284,9 @@ def _fk_block(coef, Q, st, cnt, T, L):
             return 1
         _multiply_factor(coef, i, W, cnt)
         if links:
-            _store_pose(W, coef[i], COL_LINK, L[st:st + cnt, i], cnt)
+            _store_pose(W, coef, i, COL_LINK, L[:, i], st, cnt)
     if T.shape[0] > 0:
-        _store_pose(W, coef[m], COL_HAT, T[st:st + cnt], cnt)
+        _store_pose(W, coef, m, COL_HAT, T, st, cnt)
     return 0
 
 
@@ -309,25 +296,27 @@ def jacobian_block_into(coef, Q, st, cnt, frame, J, T, W, Jb):
     pose if T has rows. W (JACOBIAN_WORK_ROWS, ≥ cnt) and Jb (6 n, ≥ cnt) are work arrays (Jb is zeroed
     here). Returns 1 if an angle is not finite, else 0."""
     m = coef.shape[0] - 1
-    Jb[:, :cnt] = 0.0
+    for r in range(Jb.shape[0]):
+        for b in range(cnt):
+            Jb[r, b] = 0.0
     _init_block(W, cnt)
     for i in range(m):
         if not _load_angles(coef, i, Q, st, cnt, W):
             return 1
         _add_space_column(coef, i, W, Jb, cnt)
         _multiply_factor(coef, i, W, cnt)
-    _store_jacobian(W, coef[m], Jb, frame, J[st:st + cnt], cnt)
+    _store_jacobian(W, coef, Jb, frame, J, st, cnt)
     if T.shape[0] > 0:
-        _store_pose(W, coef[m], COL_HAT, T[st:st + cnt], cnt)
+        _store_pose(W, coef, m, COL_HAT, T, st, cnt)
     return 0
 
 
 @njit(cache=True, fastmath=FASTMATH)
 def _jacobian_block(coef, Q, st, cnt, frame, J, T):
-    """:func:`jacobian_block_into` with its own work arrays."""
+    """:func:`jacobian_block_into` with its own work arrays (one allocation: W's rows, then Jb's)."""
     n = J.shape[2]
-    return jacobian_block_into(coef, Q, st, cnt, frame, J, T, np.empty((JACOBIAN_WORK_ROWS, cnt)),
-                               np.empty((6 * n, cnt)))
+    work = np.empty((JACOBIAN_WORK_ROWS + 6 * n, cnt))
+    return jacobian_block_into(coef, Q, st, cnt, frame, J, T, work[:JACOBIAN_WORK_ROWS], work[JACOBIAN_WORK_ROWS:])
 
 
 # ---------------------------------------------------------------------------------------------- drivers
@@ -363,11 +352,11 @@ def fk_one(coef, q, T):
     """T (4, 4) ← T_base_tip(q) for one configuration q (n,): the block path on a block of one, without
     the caller reshaping anything. Returns 1 if an angle is not finite, else 0."""
     m = coef.shape[0] - 1
-    return _fk_block(coef, q.reshape((1, q.shape[0])), 0, 1, T.reshape((1, 4, 4)), np.empty((0, m, 4, 4)))
+    return _fk_block(coef, q[None, :], 0, 1, T[None, :, :], np.empty((0, m, 4, 4)))
 
 
 @njit(cache=True)
 def jacobian_one(coef, q, frame, J):
     """J (6, n) ← the Jacobian in ``frame`` (FRAME_CODES) at one configuration q (n,), as :func:`fk_one`."""
     n = q.shape[0]
-    return _jacobian_block(coef, q.reshape((1, n)), 0, 1, frame, J.reshape((1, 6, n)), np.empty((0, 4, 4)))
+    return _jacobian_block(coef, q[None, :], 0, 1, frame, J[None, :, :], np.empty((0, 4, 4)))
