@@ -7,7 +7,6 @@ import pinocchio as pin
 import pytest
 
 from test_ik_robots import robot
-from urdfkin.kernels import fk as fk_kernels
 from urdfkin.kernels import ik_loop as kernels
 from urdfkin.lie import screws, se3, so3
 from urdfkin.chain import Chain, Coupling
@@ -31,10 +30,9 @@ def _mixed_chain():
 
 def fk_jac(chain, q):
     """The IK loop's T_base_tip (4, 4) and world-aligned Jacobian (6, n) at q (through urdfkin.kernels.fk)."""
-    T1, Jw1 = np.empty((1, 4, 4)), np.empty((1, 6, chain.n))
-    work = np.empty((fk_kernels.JACOBIAN_WORK_ROWS, 1)), np.empty((6 * chain.n, 1))
-    assert kernels._fk_jacobian(chain.packed, np.ascontiguousarray(q, dtype=float), T1, Jw1, *work)
-    return T1[0], Jw1[0]
+    T, Jw = np.empty((4, 4)), np.empty((6, chain.n))
+    assert kernels._fk_jacobian(chain.packed, np.ascontiguousarray(q, dtype=float), T, Jw)
+    return T, Jw
 
 
 @pytest.mark.parametrize("name", ["panda", "ur5", "kinova", "xarm7"])

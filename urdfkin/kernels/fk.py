@@ -10,9 +10,11 @@ same formulas (Eq. 6.4 / 10.3, App. C) and tested against these kernels and Pino
   β = 1 − cos θ (the versine, from its own polynomial: no cancellation near 0) and γ = θ − sin θ (its
   series near 0), so the exponential is accurate to round-off for every θ: no series threshold of the
   Lie groups' kind is crossed.
-- Configurations go through in blocks of :data:`BLOCK`, stored structure-of-arrays (one row of the
-  work array per entry of P, one column per configuration), so every inner loop runs across the block
-  and the compiler vectorises it. One configuration is a block of one. Sine and versine come from
+- Every formula (the factor product, the pose rows, the space column, the frame change) is one scalar
+  function on tuples. A batch goes through in blocks of :data:`BLOCK`, stored structure-of-arrays (one
+  row of the work array per entry of P, one column per configuration), applying those functions inside
+  loops across the block, which the compiler vectorises; one configuration (:func:`fk_one`,
+  :func:`jacobian_one`, the IK loop) applies them with P held in registers. Sine and versine come from
   fdlibm's polynomials (``k_sin.c``, ``k_cos.c``, Cody–Waite reduction of ``e_rem_pio2.c``), which
   vectorise and stay within an ulp of ``math.sin``; |θ| > :data:`FAST_SINCOS_LIMIT` uses ``math.sin``.
 - Space column j is Ad_{P_{j-1}} ξ̄_j (App. C), summed into variable index_j with weight multiplier_j
@@ -60,11 +62,9 @@ SERIES_THETA_MINUS_SIN = 0.5
 """Below this |θ| [rad], θ − sin θ is summed as its series (to θ¹⁹: error < 1e-18 relative); above it
 the difference loses at most ~2 digits of its ≥ 0.02 value."""
 
-# Rows of the block work array: P (3×4 row-major), θ, α, β, then (Jacobians) the tip's R (3×3) and t.
+# Rows of the block work array: P (3×4 row-major), θ, α, β.
 ROW_THETA, ROW_ALPHA, ROW_BETA = 12, 13, 14
-ROW_TIP = 15
 WORK_ROWS = 15
-JACOBIAN_WORK_ROWS = 27
 
 # fdlibm: π/2 = PIO2_1 + PIO2_2 + PIO2_3 (33 + 33 + 53 bits), and the minimax polynomials on [−π/4, π/4].
 TWO_OVER_PI = 6.36619772367581382433e-01
@@ -87,20 +87,14 @@ def theta_minus_sin(x, s):
         1.0 / 39916800.0 - z * (1.0 / 6227020800.0 - z * (1.0 / 1307674368000.0 - z / 355687428096000.0)))))))
 
 
-# ---------------------------------------------------------------------------------------------- blocks
-# The block functions index the 2-D work arrays element by element (W[r, b]), never by row views
-# (W[r]): a view costs a reference-count update, and on a block of one configuration (fk_one,
-# jacobian_one, the IK loop) those updates were most of the time.
+# ---------------------------------------------------------------------------------------------- formulas
+# Each formula is written once, on scalars: P (the product's 3×4 rows) is a 12-tuple, a Jacobian column a
+# 6-tuple. The block path applies them per configuration inside loops over the block (they are inlined,
+# so those loops still vectorise); one configuration keeps P in registers and needs no work arrays.
+IDENTITY_ROWS = (1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0)
+
+
 @njit(cache=True, fastmath=FASTMATH, inline="always")
-def _init_block(W, cnt):
-    """P ← I for the cnt configurations of the block."""
-    for r in range(12):
-        one = 1.0 if r == 0 or r == 5 or r == 10 else 0.0
-        for b in range(cnt):
-            W[r, b] = one
-
-
-@njit(cache=True, fastmath=FASTMATH)
 def _sin_versine(x):
     """(sin x, 1 − cos x) by fdlibm's reduction and polynomials, for |x| ≤ FAST_SINCOS_LIMIT (branch-free,
     so loops over it vectorise). The versine near 0 comes from its own series (no cancellation)."""
@@ -119,17 +113,147 @@ def _sin_versine(x):
 
 
 @njit(cache=True, fastmath=FASTMATH, inline="always")
+def _times_exp(coef, i, P, a, v, g):
+    """P · exp(ξ^_i θ) = P + P[:, :3] D, D = α ξ^ + β (ξ^)² + γ K (rows 0..2), for P the 3×4 rows
+    (12-tuple) and (α, β, γ) = (a, v, g) of factor i; returns the new 12-tuple."""
+    h, h2, kp = COL_HAT, COL_HAT2, COL_PITCH
+    d00, d01, d02 = a * coef[i, h] + v * coef[i, h2], a * coef[i, h + 1] + v * coef[i, h2 + 1], \
+        a * coef[i, h + 2] + v * coef[i, h2 + 2]
+    d10, d11, d12 = a * coef[i, h + 4] + v * coef[i, h2 + 4], a * coef[i, h + 5] + v * coef[i, h2 + 5], \
+        a * coef[i, h + 6] + v * coef[i, h2 + 6]
+    d20, d21, d22 = a * coef[i, h + 8] + v * coef[i, h2 + 8], a * coef[i, h + 9] + v * coef[i, h2 + 9], \
+        a * coef[i, h + 10] + v * coef[i, h2 + 10]
+    d03 = a * coef[i, h + 3] + v * coef[i, h2 + 3] + g * coef[i, kp]
+    d13 = a * coef[i, h + 7] + v * coef[i, h2 + 7] + g * coef[i, kp + 1]
+    d23 = a * coef[i, h + 11] + v * coef[i, h2 + 11] + g * coef[i, kp + 2]
+    p00, p01, p02, p03, p10, p11, p12, p13, p20, p21, p22, p23 = P
+    return (
+        p00 + p00 * d00 + p01 * d10 + p02 * d20,
+        p01 + p00 * d01 + p01 * d11 + p02 * d21,
+        p02 + p00 * d02 + p01 * d12 + p02 * d22,
+        p03 + p00 * d03 + p01 * d13 + p02 * d23,
+        p10 + p10 * d00 + p11 * d10 + p12 * d20,
+        p11 + p10 * d01 + p11 * d11 + p12 * d21,
+        p12 + p10 * d02 + p11 * d12 + p12 * d22,
+        p13 + p10 * d03 + p11 * d13 + p12 * d23,
+        p20 + p20 * d00 + p21 * d10 + p22 * d20,
+        p21 + p20 * d01 + p21 * d11 + p22 * d21,
+        p22 + p20 * d02 + p21 * d12 + p22 * d22,
+        p23 + p20 * d03 + p21 * d13 + p22 * d23,
+    )
+
+
+@njit(cache=True, fastmath=FASTMATH, inline="always")
+def _times_rows(P, coef, row, col):
+    """P · M as 3×4 rows (12-tuple), M = the 3×4 rows stored at coef[row, col:col + 12]."""
+    p00, p01, p02, p03, p10, p11, p12, p13, p20, p21, p22, p23 = P
+    m00, m01, m02, m03 = coef[row, col], coef[row, col + 1], coef[row, col + 2], coef[row, col + 3]
+    m10, m11, m12, m13 = coef[row, col + 4], coef[row, col + 5], coef[row, col + 6], coef[row, col + 7]
+    m20, m21, m22, m23 = coef[row, col + 8], coef[row, col + 9], coef[row, col + 10], coef[row, col + 11]
+    return (
+        p00 * m00 + p01 * m10 + p02 * m20, p00 * m01 + p01 * m11 + p02 * m21,
+        p00 * m02 + p01 * m12 + p02 * m22, p00 * m03 + p01 * m13 + p02 * m23 + p03,
+        p10 * m00 + p11 * m10 + p12 * m20, p10 * m01 + p11 * m11 + p12 * m21,
+        p10 * m02 + p11 * m12 + p12 * m22, p10 * m03 + p11 * m13 + p12 * m23 + p13,
+        p20 * m00 + p21 * m10 + p22 * m20, p20 * m01 + p21 * m11 + p22 * m21,
+        p20 * m02 + p21 * m12 + p22 * m22, p20 * m03 + p21 * m13 + p22 * m23 + p23,
+    )
+
+
+@njit(cache=True, fastmath=FASTMATH, inline="always")
+def _space_column(coef, i, P):
+    """Ad_P ξ_i = (R ω, t × Rω + R v) (App. C) for P = (R, t) the product before factor i (12-tuple)."""
+    tw = COL_TWIST
+    w0, w1, w2 = coef[i, tw], coef[i, tw + 1], coef[i, tw + 2]
+    v0, v1, v2 = coef[i, tw + 3], coef[i, tw + 4], coef[i, tw + 5]
+    r00, r01, r02, tx, r10, r11, r12, ty, r20, r21, r22, tz = P
+    ax = r00 * w0 + r01 * w1 + r02 * w2
+    ay = r10 * w0 + r11 * w1 + r12 * w2
+    az = r20 * w0 + r21 * w1 + r22 * w2
+    return (ax, ay, az,
+            ty * az - tz * ay + r00 * v0 + r01 * v1 + r02 * v2,
+            tz * ax - tx * az + r10 * v0 + r11 * v1 + r12 * v2,
+            tx * ay - ty * ax + r20 * v0 + r21 * v1 + r22 * v2)
+
+
+@njit(cache=True, fastmath=FASTMATH, inline="always")
+def _column_in_frame(frame, wx, wy, wz, vx, vy, vz, tip):
+    """A space Jacobian column (ω, v) in ``frame`` (FRAME_CODES) for the tip pose ``tip`` (12-tuple):
+    world-aligned (ω, v − t × ω), body (Rᵀ ω, Rᵀ (v − t × ω)); space unchanged."""
+    if frame == 0:
+        return wx, wy, wz, vx, vy, vz
+    r00, r01, r02, t0, r10, r11, r12, t1, r20, r21, r22, t2 = tip
+    ux = vx - (t1 * wz - t2 * wy)
+    uy = vy - (t2 * wx - t0 * wz)
+    uz = vz - (t0 * wy - t1 * wx)
+    if frame == 2:
+        return wx, wy, wz, ux, uy, uz
+    return (r00 * wx + r10 * wy + r20 * wz, r01 * wx + r11 * wy + r21 * wz, r02 * wx + r12 * wy + r22 * wz,
+            r00 * ux + r10 * uy + r20 * uz, r01 * ux + r11 * uy + r21 * uz, r02 * ux + r12 * uy + r22 * uz)
+
+
+@njit(cache=True, fastmath=FASTMATH, inline="always")
+def _angle(coef, i, q_value):
+    """θ_i = multiplier_i · q[index_i] + offset_i for q[index_i] = q_value."""
+    return coef[i, COL_MULT] * q_value + coef[i, COL_OFFSET]
+
+
+@njit(cache=True, fastmath=FASTMATH, inline="always")
+def _pitch_term(coef, i, x, a):
+    """γ of factor i: θ − sin θ for a helical factor (a = sin θ), else 0."""
+    return theta_minus_sin(x, a) if coef[i, COL_KIND] == KIND_HELICAL else 0.0
+
+
+@njit(cache=True, fastmath=FASTMATH, inline="always")
+def _store_rows(out, o, P):
+    """out[o] (4, 4) ← the 3×4 rows P (12-tuple) and the row (0, 0, 0, 1)."""
+    for r in range(3):
+        out[o, r, 0] = P[4 * r]
+        out[o, r, 1] = P[4 * r + 1]
+        out[o, r, 2] = P[4 * r + 2]
+        out[o, r, 3] = P[4 * r + 3]
+    out[o, 3, 0] = 0.0
+    out[o, 3, 1] = 0.0
+    out[o, 3, 2] = 0.0
+    out[o, 3, 3] = 1.0
+
+
+# ---------------------------------------------------------------------------------------------- blocks
+# The block work array W holds P's 12 entries in rows 0..11, one column per configuration; the helpers
+# index it element by element (W[r, b]): a row view would cost a reference-count update each.
+@njit(cache=True, fastmath=FASTMATH, inline="always")
+def _rows_at(W, b):
+    """P of configuration b of the block (12-tuple)."""
+    return (W[0, b], W[1, b], W[2, b], W[3, b], W[4, b], W[5, b], W[6, b], W[7, b],
+            W[8, b], W[9, b], W[10, b], W[11, b])
+
+
+@njit(cache=True, fastmath=FASTMATH, inline="always")
+def _set_rows(W, b, P):
+    """Column b of W's rows 0..11 ← P (12-tuple)."""
+    W[0, b], W[1, b], W[2, b], W[3, b] = P[0], P[1], P[2], P[3]
+    W[4, b], W[5, b], W[6, b], W[7, b] = P[4], P[5], P[6], P[7]
+    W[8, b], W[9, b], W[10, b], W[11, b] = P[8], P[9], P[10], P[11]
+
+
+@njit(cache=True, fastmath=FASTMATH, inline="always")
+def _init_block(W, cnt):
+    """P ← I for the cnt configurations of the block."""
+    for b in range(cnt):
+        _set_rows(W, b, IDENTITY_ROWS)
+
+
+@njit(cache=True, fastmath=FASTMATH, inline="always")
 def _load_angles(coef, i, Q, st, cnt, W):
     """θ, α, β of factor i for configurations st … st + cnt − 1 of Q (N, n) into W's rows.
 
     α = sinθ, β = 1 − cosθ (revolute, helical) or α = θ, β = 0 (prismatic). Returns False if some θ is
     not finite."""
     k = int(coef[i, COL_INDEX])
-    mu, off = coef[i, COL_MULT], coef[i, COL_OFFSET]
     prismatic = coef[i, COL_KIND] == KIND_PRISMATIC
     big = False
     for b in range(cnt):
-        x = mu * Q[st + b, k] + off
+        x = _angle(coef, i, Q[st + b, k])
         W[ROW_THETA, b] = x
         big |= not (abs(x) <= FAST_SINCOS_LIMIT)  # also true for NaN and ±inf
     if prismatic:
@@ -152,123 +276,46 @@ def _load_angles(coef, i, Q, st, cnt, W):
 
 @njit(cache=True, fastmath=FASTMATH, inline="always")
 def _multiply_factor(coef, i, W, cnt):
-    """P ← P · exp(ξ^_i θ_i) = P + P[:, :3] D with D = α ξ^ + β (ξ^)² + γ K (rows 0..2), per configuration."""
-    h, h2, kp = COL_HAT, COL_HAT2, COL_PITCH
-    a00, a01, a02, a03 = coef[i, h + 0], coef[i, h + 1], coef[i, h + 2], coef[i, h + 3]
-    a10, a11, a12, a13 = coef[i, h + 4], coef[i, h + 5], coef[i, h + 6], coef[i, h + 7]
-    a20, a21, a22, a23 = coef[i, h + 8], coef[i, h + 9], coef[i, h + 10], coef[i, h + 11]
-    b00, b01, b02, b03 = coef[i, h2 + 0], coef[i, h2 + 1], coef[i, h2 + 2], coef[i, h2 + 3]
-    b10, b11, b12, b13 = coef[i, h2 + 4], coef[i, h2 + 5], coef[i, h2 + 6], coef[i, h2 + 7]
-    b20, b21, b22, b23 = coef[i, h2 + 8], coef[i, h2 + 9], coef[i, h2 + 10], coef[i, h2 + 11]
-    if coef[i, COL_KIND] == KIND_HELICAL:  # the pitch term γ K only moves the translation: t += γ R_P K (R_P before the update)
-        k0, k1, k2 = coef[i, kp], coef[i, kp + 1], coef[i, kp + 2]
-        for b in range(cnt):
-            g = theta_minus_sin(W[ROW_THETA, b], W[ROW_ALPHA, b])
-            for r in range(3):
-                W[4 * r + 3, b] += g * (W[4 * r, b] * k0 + W[4 * r + 1, b] * k1 + W[4 * r + 2, b] * k2)
+    """P ← P · exp(ξ^_i θ_i) for every configuration of the block (:func:`_times_exp`)."""
     for b in range(cnt):
-        a, v = W[ROW_ALPHA, b], W[ROW_BETA, b]
-        d00, d01, d02 = a * a00 + v * b00, a * a01 + v * b01, a * a02 + v * b02
-        d10, d11, d12 = a * a10 + v * b10, a * a11 + v * b11, a * a12 + v * b12
-        d20, d21, d22 = a * a20 + v * b20, a * a21 + v * b21, a * a22 + v * b22
-        d03, d13, d23 = a * a03 + v * b03, a * a13 + v * b13, a * a23 + v * b23
-        for r in range(3):
-            x0, x1, x2 = W[4 * r, b], W[4 * r + 1, b], W[4 * r + 2, b]
-            W[4 * r, b] = x0 + x0 * d00 + x1 * d10 + x2 * d20
-            W[4 * r + 1, b] = x1 + x0 * d01 + x1 * d11 + x2 * d21
-            W[4 * r + 2, b] = x2 + x0 * d02 + x1 * d12 + x2 * d22
-            W[4 * r + 3, b] = W[4 * r + 3, b] + x0 * d03 + x1 * d13 + x2 * d23
+        a = W[ROW_ALPHA, b]
+        g = _pitch_term(coef, i, W[ROW_THETA, b], a)
+        _set_rows(W, b, _times_exp(coef, i, _rows_at(W, b), a, W[ROW_BETA, b], g))
 
 
 @njit(cache=True, fastmath=FASTMATH, inline="always")
 def _store_pose(W, coef, row, col, out, st, cnt):
     """out[st + b] (4, 4) ← P_b · M for the block, M = the 3×4 rows stored at coef[row, col:col + 12]."""
-    m00, m01, m02, m03 = coef[row, col + 0], coef[row, col + 1], coef[row, col + 2], coef[row, col + 3]
-    m10, m11, m12, m13 = coef[row, col + 4], coef[row, col + 5], coef[row, col + 6], coef[row, col + 7]
-    m20, m21, m22, m23 = coef[row, col + 8], coef[row, col + 9], coef[row, col + 10], coef[row, col + 11]
     for b in range(cnt):
-        o = st + b
-        for r in range(3):
-            x0, x1, x2, x3 = W[4 * r, b], W[4 * r + 1, b], W[4 * r + 2, b], W[4 * r + 3, b]
-            out[o, r, 0] = x0 * m00 + x1 * m10 + x2 * m20
-            out[o, r, 1] = x0 * m01 + x1 * m11 + x2 * m21
-            out[o, r, 2] = x0 * m02 + x1 * m12 + x2 * m22
-            out[o, r, 3] = x0 * m03 + x1 * m13 + x2 * m23 + x3
-        out[o, 3, 0] = 0.0
-        out[o, 3, 1] = 0.0
-        out[o, 3, 2] = 0.0
-        out[o, 3, 3] = 1.0
+        _store_rows(out, st + b, _times_rows(_rows_at(W, b), coef, row, col))
 
 
 @njit(cache=True, fastmath=FASTMATH, inline="always")
 def _add_space_column(coef, i, W, Jb, cnt):
-    """Jb[:, k] += g · Ad_P ξ_i = g (R ω, t × Rω + R v) with P = (R, t) the product before factor i,
-    k = variable of factor i, g its multiplier (chain rule of the coupling). Jb is (6 n, block), row r·n + k."""
+    """Jb[:, k] += g · Ad_P ξ_i (:func:`_space_column`) for P the product before factor i, k = variable
+    of factor i, g its multiplier (chain rule of the coupling). Jb is (6 n, block), row r·n + k."""
     n = Jb.shape[0] // 6
     k = int(coef[i, COL_INDEX])
     g = coef[i, COL_MULT]
-    tw = COL_TWIST
-    w0, w1, w2 = coef[i, tw], coef[i, tw + 1], coef[i, tw + 2]
-    v0, v1, v2 = coef[i, tw + 3], coef[i, tw + 4], coef[i, tw + 5]
     for b in range(cnt):
-        r00, r01, r02, tx = W[0, b], W[1, b], W[2, b], W[3, b]
-        r10, r11, r12, ty = W[4, b], W[5, b], W[6, b], W[7, b]
-        r20, r21, r22, tz = W[8, b], W[9, b], W[10, b], W[11, b]
-        ax = r00 * w0 + r01 * w1 + r02 * w2
-        ay = r10 * w0 + r11 * w1 + r12 * w2
-        az = r20 * w0 + r21 * w1 + r22 * w2
-        Jb[k, b] += g * ax
-        Jb[n + k, b] += g * ay
-        Jb[2 * n + k, b] += g * az
-        Jb[3 * n + k, b] += g * (ty * az - tz * ay + r00 * v0 + r01 * v1 + r02 * v2)
-        Jb[4 * n + k, b] += g * (tz * ax - tx * az + r10 * v0 + r11 * v1 + r12 * v2)
-        Jb[5 * n + k, b] += g * (tx * ay - ty * ax + r20 * v0 + r21 * v1 + r22 * v2)
+        c = _space_column(coef, i, _rows_at(W, b))
+        for r in range(6):
+            Jb[r * n + k, b] += g * c[r]
 
 
 @njit(cache=True, fastmath=FASTMATH, inline="always")
 def _store_jacobian(W, coef, Jb, frame, out, st, cnt):
-    """out[st + b] (6, n) ← the Jacobian in ``frame`` from the block's space columns Jb and products P_b;
-    the frame change of _space_to_frame, done across the block (W needs JACOBIAN_WORK_ROWS rows)."""
+    """out[st + b] (6, n) ← the Jacobian in ``frame`` from the block's space columns Jb and products P_b
+    (:func:`_column_in_frame` with the tip pose P_b · M)."""
     n = Jb.shape[0] // 6
     m = coef.shape[0] - 1
-    if frame != 0:
-        h = COL_HAT
-        for e in range(12):  # tip T = P · M: R (rows ROW_TIP..+8, row-major), t (ROW_TIP + 9..11)
-            r, col = e // 4, e % 4
-            dst = ROW_TIP + 3 * r + col if col < 3 else ROW_TIP + 9 + r
-            m0, m1, m2 = coef[m, h + col], coef[m, h + 4 + col], coef[m, h + 8 + col]
-            add = 1.0 if col == 3 else 0.0
-            for b in range(cnt):
-                W[dst, b] = W[4 * r, b] * m0 + W[4 * r + 1, b] * m1 + W[4 * r + 2, b] * m2 + add * W[4 * r + 3, b]
-        R, t = ROW_TIP, ROW_TIP + 9
-        for j in range(n):
-            if frame == 2:  # (ω, v − t × ω)
-                for b in range(cnt):
-                    wx, wy, wz = Jb[j, b], Jb[n + j, b], Jb[2 * n + j, b]
-                    t0, t1, t2 = W[t, b], W[t + 1, b], W[t + 2, b]
-                    Jb[3 * n + j, b] -= t1 * wz - t2 * wy
-                    Jb[4 * n + j, b] -= t2 * wx - t0 * wz
-                    Jb[5 * n + j, b] -= t0 * wy - t1 * wx
-            else:  # (Rᵀ ω, Rᵀ (v − t × ω))
-                for b in range(cnt):
-                    wx, wy, wz = Jb[j, b], Jb[n + j, b], Jb[2 * n + j, b]
-                    t0, t1, t2 = W[t, b], W[t + 1, b], W[t + 2, b]
-                    ux = Jb[3 * n + j, b] - (t1 * wz - t2 * wy)
-                    uy = Jb[4 * n + j, b] - (t2 * wx - t0 * wz)
-                    uz = Jb[5 * n + j, b] - (t0 * wy - t1 * wx)
-                    r00, r01, r02 = W[R, b], W[R + 1, b], W[R + 2, b]
-                    r10, r11, r12 = W[R + 3, b], W[R + 4, b], W[R + 5, b]
-                    r20, r21, r22 = W[R + 6, b], W[R + 7, b], W[R + 8, b]
-                    Jb[j, b] = r00 * wx + r10 * wy + r20 * wz
-                    Jb[n + j, b] = r01 * wx + r11 * wy + r21 * wz
-                    Jb[2 * n + j, b] = r02 * wx + r12 * wy + r22 * wz
-                    Jb[3 * n + j, b] = r00 * ux + r10 * uy + r20 * uz
-                    Jb[4 * n + j, b] = r01 * ux + r11 * uy + r21 * uz
-                    Jb[5 * n + j, b] = r02 * ux + r12 * uy + r22 * uz
     for b in range(cnt):
-        for r in range(6):
-            for j in range(n):
-                out[st + b, r, j] = Jb[r * n + j, b]
+        tip = _times_rows(_rows_at(W, b), coef, m, COL_HAT)
+        for j in range(n):
+            c = _column_in_frame(frame, Jb[j, b], Jb[n + j, b], Jb[2 * n + j, b],
+                                 Jb[3 * n + j, b], Jb[4 * n + j, b], Jb[5 * n + j, b], tip)
+            for r in range(6):
+                out[st + b, r, j] = c[r]
 
 
 @njit(cache=True, fastmath=FASTMATH)
@@ -293,8 +340,8 @@ def _fk_block(coef, Q, st, cnt, T, L):
 @njit(cache=True, fastmath=FASTMATH)
 def jacobian_block_into(coef, Q, st, cnt, frame, J, T, W, Jb):
     """Block st … st + cnt − 1: J[st + b] (6, n) ← Jacobian in ``frame`` (FRAME_CODES); T[st + b] ← the tip
-    pose if T has rows. W (JACOBIAN_WORK_ROWS, ≥ cnt) and Jb (6 n, ≥ cnt) are work arrays (Jb is zeroed
-    here). Returns 1 if an angle is not finite, else 0."""
+    pose if T has rows. W (WORK_ROWS, ≥ cnt) and Jb (6 n, ≥ cnt) are work arrays (Jb is zeroed here).
+    Returns 1 if an angle is not finite, else 0."""
     m = coef.shape[0] - 1
     for r in range(Jb.shape[0]):
         for b in range(cnt):
@@ -315,8 +362,8 @@ def jacobian_block_into(coef, Q, st, cnt, frame, J, T, W, Jb):
 def _jacobian_block(coef, Q, st, cnt, frame, J, T):
     """:func:`jacobian_block_into` with its own work arrays (one allocation: W's rows, then Jb's)."""
     n = J.shape[2]
-    work = np.empty((JACOBIAN_WORK_ROWS + 6 * n, cnt))
-    return jacobian_block_into(coef, Q, st, cnt, frame, J, T, work[:JACOBIAN_WORK_ROWS], work[JACOBIAN_WORK_ROWS:])
+    work = np.empty((WORK_ROWS + 6 * n, cnt))
+    return jacobian_block_into(coef, Q, st, cnt, frame, J, T, work[:WORK_ROWS], work[WORK_ROWS:])
 
 
 # ---------------------------------------------------------------------------------------------- drivers
@@ -347,16 +394,69 @@ jacobian_batch, jacobian_batch_parallel = serial_and_parallel(_jacobian_driver)
 
 
 # ---------------------------------------------------------------------------------------------- one configuration
-@njit(cache=True)
+# The same formulas with P in registers: no work arrays, no loops over a block.
+@njit(cache=True, fastmath=FASTMATH, inline="always")
+def _factor_one(coef, i, q, P):
+    """(P · exp(ξ^_i θ_i), finite θ_i) for one configuration q (n,) and the product P (12-tuple)."""
+    x = _angle(coef, i, q[int(coef[i, COL_INDEX])])
+    if coef[i, COL_KIND] == KIND_PRISMATIC:
+        a, v = x, 0.0
+    elif abs(x) <= FAST_SINCOS_LIMIT:
+        a, v = _sin_versine(x)
+    else:
+        a, v = math.sin(x), 1.0 - math.cos(x)
+    return _times_exp(coef, i, P, a, v, _pitch_term(coef, i, x, a)), math.isfinite(x)
+
+
+@njit(cache=True, fastmath=FASTMATH)
 def fk_one(coef, q, T):
-    """T (4, 4) ← T_base_tip(q) for one configuration q (n,): the block path on a block of one, without
-    the caller reshaping anything. Returns 1 if an angle is not finite, else 0."""
+    """T (4, 4) ← T_base_tip(q) for one configuration q (n,). Returns 1 if an angle is not finite, else 0."""
     m = coef.shape[0] - 1
-    return _fk_block(coef, q[None, :], 0, 1, T[None, :, :], np.empty((0, m, 4, 4)))
+    P = IDENTITY_ROWS
+    for i in range(m):
+        P, finite = _factor_one(coef, i, q, P)
+        if not finite:
+            return 1
+    _store_rows(T[None, :, :], 0, _times_rows(P, coef, m, COL_HAT))
+    return 0
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH, inline="always")
+def _jacobian_one(coef, q, frame, J):
+    """J (6, n) ← the Jacobian in ``frame`` at one configuration q (n,). Returns (1 if an angle is not
+    finite else 0, the tip pose's 3×4 rows as a 12-tuple)."""
+    m = coef.shape[0] - 1
+    n = J.shape[1]
+    for r in range(6):
+        for j in range(n):
+            J[r, j] = 0.0
+    P = IDENTITY_ROWS
+    for i in range(m):
+        c = _space_column(coef, i, P)
+        k, g = int(coef[i, COL_INDEX]), coef[i, COL_MULT]
+        for r in range(6):
+            J[r, k] += g * c[r]
+        P, finite = _factor_one(coef, i, q, P)
+        if not finite:
+            return 1, P
+    tip = _times_rows(P, coef, m, COL_HAT)
+    for j in range(n):
+        c = _column_in_frame(frame, J[0, j], J[1, j], J[2, j], J[3, j], J[4, j], J[5, j], tip)
+        for r in range(6):
+            J[r, j] = c[r]
+    return 0, tip
+
+
+@njit(cache=True, fastmath=FASTMATH)
 def jacobian_one(coef, q, frame, J):
-    """J (6, n) ← the Jacobian in ``frame`` (FRAME_CODES) at one configuration q (n,), as :func:`fk_one`."""
-    n = q.shape[0]
-    return _jacobian_block(coef, q[None, :], 0, 1, frame, J[None, :, :], np.empty((0, 4, 4)))
+    """J (6, n) ← the Jacobian in ``frame`` (FRAME_CODES) at one configuration q (n,). Returns 1 if an
+    angle is not finite, else 0."""
+    return _jacobian_one(coef, q, frame, J)[0]
+
+
+@njit(cache=True, fastmath=FASTMATH)
+def jacobian_pose_one(coef, q, frame, J, T):
+    """:func:`jacobian_one`, and T (4, 4) ← the tip pose T_base_tip(q) (the IK loop needs both)."""
+    bad, tip = _jacobian_one(coef, q, frame, J)
+    _store_rows(T[None, :, :], 0, tip)
+    return bad

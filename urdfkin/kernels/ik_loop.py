@@ -24,7 +24,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from urdfkin.constants import NEAR_PI, SERIES_ANGLE, SMALL_ANGLE
-from urdfkin.kernels.fk import JACOBIAN_WORK_ROWS, jacobian_block_into
+from urdfkin.kernels.fk import jacobian_pose_one
 from urdfkin.kernels.jit import AVAILABLE, njit
 from urdfkin.kernels.packing import FRAME_CODES
 
@@ -70,10 +70,10 @@ WORLD_ALIGNED = FRAME_CODES["world_aligned"]
 
 
 @njit(cache=True)
-def _fk_jacobian(coef, q, T1, Jw1, Wfk, Jb):
-    """T1[0] (4, 4) ← T_base_tip(q), Jw1[0] (6, n) ← the world-aligned Jacobian at q (n,), by the one
-    compiled FK (a block of one configuration); Wfk, Jb: its work arrays. False if an angle is not finite."""
-    return jacobian_block_into(coef, q.reshape((1, q.shape[0])), 0, 1, WORLD_ALIGNED, Jw1, T1, Wfk, Jb) == 0
+def _fk_jacobian(coef, q, T, Jw):
+    """T (4, 4) ← T_base_tip(q), Jw (6, n) ← the world-aligned Jacobian at q (n,), by the one compiled
+    FK. False if an angle is not finite."""
+    return jacobian_pose_one(coef, q, WORLD_ALIGNED, Jw, T) == 0
 
 
 # ---------------------------------------------------------------------------------------------- IK
@@ -265,12 +265,11 @@ def _attempt(coef, lo, hi, cont, kind, Td, q, qref, method, prm, max_iter, stall
     hist[i] ← ‖e‖ after i iterations. Returns (iterations, position error, rotation error, E, converged).
     """
     tol_p, tol_r, lam, lam_up, lam_down, lam_min, lam_max, beta, step_size, stall_ratio, eps = prm
-    T1, Jw1, Wfk, Jb, W, J, Jn, e, en, A, b, g, dq, qn, free = wk
-    T, Jw = T1[0], Jw1[0]
+    T, Jw, W, J, Jn, e, en, A, b, g, dq, qn, free = wk
     n, k = q.shape[0], RESIDUAL_SIZE[kind]
     for j in range(n):
         q[j] = _wrap(q[j]) if cont[j] else min(max(q[j], lo[j]), hi[j])
-    if not _fk_jacobian(coef, q, T1, Jw1, Wfk, Jb):
+    if not _fk_jacobian(coef, q, T, Jw):
         return 0, np.inf, np.inf, np.inf, False
     pe, re = _residual(kind, T, Td, Jw, J, e, W)
     err = 0.0
@@ -294,7 +293,7 @@ def _attempt(coef, lo, hi, cont, kind, Td, q, qref, method, prm, max_iter, stall
         for j in range(n):
             x = q[j] + dq[j]
             qn[j] = _wrap(x) if cont[j] else min(max(x, lo[j]), hi[j])
-        if not _fk_jacobian(coef, qn, T1, Jw1, Wfk, Jb):
+        if not _fk_jacobian(coef, qn, T, Jw):
             break
         pen, ren = _residual(kind, T, Td, Jw, Jn, en, W)
         err_new = 0.0
@@ -331,8 +330,7 @@ def _ik_one(bi, coef, lo, hi, cont, sample_lo, sample_hi, kind, method, prm, max
     sample_hi] drawn by restart_uniform(seed, index[bi], a, j) (index: the targets' global numbers);
     keep the first converged attempt, else the one with the lowest error. Writes row bi of *_out."""
     n = Q0.shape[1]
-    wk = (np.empty((1, 4, 4)), np.empty((1, 6, n)), np.empty((JACOBIAN_WORK_ROWS, 1)), np.empty((6 * n, 1)),
-          np.empty((3, 3)), np.empty((6, n)), np.empty((6, n)), np.empty(6), np.empty(6), np.empty((n, n)),
+    wk = (np.empty((4, 4)), np.empty((6, n)), np.empty((3, 3)), np.empty((6, n)), np.empty((6, n)), np.empty(6), np.empty(6), np.empty((n, n)),
           np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n, dtype=np.bool_))
     q = np.empty(n)
     hist = np.empty(max_iter + 1)
