@@ -62,9 +62,11 @@ SERIES_THETA_MINUS_SIN = 0.5
 """Below this |θ| [rad], θ − sin θ is summed as its series (to θ¹⁹: error < 1e-18 relative); above it
 the difference loses at most ~2 digits of its ≥ 0.02 value."""
 
-# Rows of the block work array: P (3×4 row-major), θ, α, β.
+# Rows of the block work array: P (3×4 row-major), θ, α, β, then (Jacobians) the tip pose's 3×4 rows.
 ROW_THETA, ROW_ALPHA, ROW_BETA = 12, 13, 14
+ROW_TIP = 15
 WORK_ROWS = 15
+JACOBIAN_WORK_ROWS = 27
 
 # fdlibm: π/2 = PIO2_1 + PIO2_2 + PIO2_3 (33 + 33 + 53 bits), and the minimax polynomials on [−π/4, π/4].
 TWO_OVER_PI = 6.36619772367581382433e-01
@@ -89,8 +91,10 @@ def theta_minus_sin(x, s):
 
 # ---------------------------------------------------------------------------------------------- formulas
 # Each formula is written once, on scalars: P (the product's 3×4 rows) is a 12-tuple, a Jacobian column a
-# 6-tuple. The block path applies them per configuration inside loops over the block (they are inlined,
-# so those loops still vectorise); one configuration keeps P in registers and needs no work arrays.
+# 6-tuple, a factor's constants a tuple read from the packed chain before any loop (inside a loop the
+# compiler could not keep them in registers: it cannot tell the packed array from the work array). The
+# block path applies the formulas per configuration inside loops over the block (they are inlined, so
+# those loops vectorise); one configuration keeps P in registers and needs no work arrays.
 IDENTITY_ROWS = (1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0)
 
 
@@ -113,19 +117,34 @@ def _sin_versine(x):
 
 
 @njit(cache=True, fastmath=FASTMATH, inline="always")
-def _times_exp(coef, i, P, a, v, g):
-    """P · exp(ξ^_i θ) = P + P[:, :3] D, D = α ξ^ + β (ξ^)² + γ K (rows 0..2), for P the 3×4 rows
-    (12-tuple) and (α, β, γ) = (a, v, g) of factor i; returns the new 12-tuple."""
-    h, h2, kp = COL_HAT, COL_HAT2, COL_PITCH
-    d00, d01, d02 = a * coef[i, h] + v * coef[i, h2], a * coef[i, h + 1] + v * coef[i, h2 + 1], \
-        a * coef[i, h + 2] + v * coef[i, h2 + 2]
-    d10, d11, d12 = a * coef[i, h + 4] + v * coef[i, h2 + 4], a * coef[i, h + 5] + v * coef[i, h2 + 5], \
-        a * coef[i, h + 6] + v * coef[i, h2 + 6]
-    d20, d21, d22 = a * coef[i, h + 8] + v * coef[i, h2 + 8], a * coef[i, h + 9] + v * coef[i, h2 + 9], \
-        a * coef[i, h + 10] + v * coef[i, h2 + 10]
-    d03 = a * coef[i, h + 3] + v * coef[i, h2 + 3] + g * coef[i, kp]
-    d13 = a * coef[i, h + 7] + v * coef[i, h2 + 7] + g * coef[i, kp + 1]
-    d23 = a * coef[i, h + 11] + v * coef[i, h2 + 11] + g * coef[i, kp + 2]
+def _rows(coef, row, col):
+    """The 12 values coef[row, col:col + 12] (3×4 rows, row-major) as a tuple."""
+    return (coef[row, col], coef[row, col + 1], coef[row, col + 2], coef[row, col + 3],
+            coef[row, col + 4], coef[row, col + 5], coef[row, col + 6], coef[row, col + 7],
+            coef[row, col + 8], coef[row, col + 9], coef[row, col + 10], coef[row, col + 11])
+
+
+@njit(cache=True, fastmath=FASTMATH, inline="always")
+def _twist(coef, i):
+    """ξ_i = (ω, v) of factor i as a 6-tuple."""
+    t = COL_TWIST
+    return coef[i, t], coef[i, t + 1], coef[i, t + 2], coef[i, t + 3], coef[i, t + 4], coef[i, t + 5]
+
+
+@njit(cache=True, fastmath=FASTMATH, inline="always")
+def _pitch(coef, i):
+    """ω (ω·v) of factor i (the translation column of K) as a 3-tuple."""
+    return coef[i, COL_PITCH], coef[i, COL_PITCH + 1], coef[i, COL_PITCH + 2]
+
+
+@njit(cache=True, fastmath=FASTMATH, inline="always")
+def _times_exp(A, B, K, P, a, v, g):
+    """P · exp(ξ^ θ) = P + P[:, :3] D, D = α ξ^ + β (ξ^)² + γ K (rows 0..2), for P the 3×4 rows
+    (12-tuple), A = ξ^ and B = (ξ^)² rows (12-tuples), K the pitch column (3-tuple) and (α, β, γ) =
+    (a, v, g); returns the new 12-tuple."""
+    d00, d01, d02, d03 = a * A[0] + v * B[0], a * A[1] + v * B[1], a * A[2] + v * B[2], a * A[3] + v * B[3] + g * K[0]
+    d10, d11, d12, d13 = a * A[4] + v * B[4], a * A[5] + v * B[5], a * A[6] + v * B[6], a * A[7] + v * B[7] + g * K[1]
+    d20, d21, d22, d23 = a * A[8] + v * B[8], a * A[9] + v * B[9], a * A[10] + v * B[10], a * A[11] + v * B[11] + g * K[2]
     p00, p01, p02, p03, p10, p11, p12, p13, p20, p21, p22, p23 = P
     return (
         p00 + p00 * d00 + p01 * d10 + p02 * d20,
@@ -144,12 +163,10 @@ def _times_exp(coef, i, P, a, v, g):
 
 
 @njit(cache=True, fastmath=FASTMATH, inline="always")
-def _times_rows(P, coef, row, col):
-    """P · M as 3×4 rows (12-tuple), M = the 3×4 rows stored at coef[row, col:col + 12]."""
+def _times_rows(P, M):
+    """P · M as 3×4 rows (12-tuple), for P and M 3×4 rows of rigid transforms (12-tuples)."""
     p00, p01, p02, p03, p10, p11, p12, p13, p20, p21, p22, p23 = P
-    m00, m01, m02, m03 = coef[row, col], coef[row, col + 1], coef[row, col + 2], coef[row, col + 3]
-    m10, m11, m12, m13 = coef[row, col + 4], coef[row, col + 5], coef[row, col + 6], coef[row, col + 7]
-    m20, m21, m22, m23 = coef[row, col + 8], coef[row, col + 9], coef[row, col + 10], coef[row, col + 11]
+    m00, m01, m02, m03, m10, m11, m12, m13, m20, m21, m22, m23 = M
     return (
         p00 * m00 + p01 * m10 + p02 * m20, p00 * m01 + p01 * m11 + p02 * m21,
         p00 * m02 + p01 * m12 + p02 * m22, p00 * m03 + p01 * m13 + p02 * m23 + p03,
@@ -161,11 +178,10 @@ def _times_rows(P, coef, row, col):
 
 
 @njit(cache=True, fastmath=FASTMATH, inline="always")
-def _space_column(coef, i, P):
-    """Ad_P ξ_i = (R ω, t × Rω + R v) (App. C) for P = (R, t) the product before factor i (12-tuple)."""
-    tw = COL_TWIST
-    w0, w1, w2 = coef[i, tw], coef[i, tw + 1], coef[i, tw + 2]
-    v0, v1, v2 = coef[i, tw + 3], coef[i, tw + 4], coef[i, tw + 5]
+def _space_column(xi, P):
+    """Ad_P ξ = (R ω, t × Rω + R v) (App. C) for the twist ξ = (ω, v) (6-tuple) and P = (R, t) the
+    product before its factor (12-tuple)."""
+    w0, w1, w2, v0, v1, v2 = xi
     r00, r01, r02, tx, r10, r11, r12, ty, r20, r21, r22, tz = P
     ax = r00 * w0 + r01 * w1 + r02 * w2
     ay = r10 * w0 + r11 * w1 + r12 * w2
@@ -193,18 +209,6 @@ def _column_in_frame(frame, wx, wy, wz, vx, vy, vz, tip):
 
 
 @njit(cache=True, fastmath=FASTMATH, inline="always")
-def _angle(coef, i, q_value):
-    """θ_i = multiplier_i · q[index_i] + offset_i for q[index_i] = q_value."""
-    return coef[i, COL_MULT] * q_value + coef[i, COL_OFFSET]
-
-
-@njit(cache=True, fastmath=FASTMATH, inline="always")
-def _pitch_term(coef, i, x, a):
-    """γ of factor i: θ − sin θ for a helical factor (a = sin θ), else 0."""
-    return theta_minus_sin(x, a) if coef[i, COL_KIND] == KIND_HELICAL else 0.0
-
-
-@njit(cache=True, fastmath=FASTMATH, inline="always")
 def _store_rows(out, o, P):
     """out[o] (4, 4) ← the 3×4 rows P (12-tuple) and the row (0, 0, 0, 1)."""
     for r in range(3):
@@ -219,28 +223,29 @@ def _store_rows(out, o, P):
 
 
 # ---------------------------------------------------------------------------------------------- blocks
-# The block work array W holds P's 12 entries in rows 0..11, one column per configuration; the helpers
-# index it element by element (W[r, b]): a row view would cost a reference-count update each.
+# The block work array W holds P's 12 entries in rows 0..11 (the tip pose's in ROW_TIP..ROW_TIP + 11 for
+# Jacobians), one column per configuration; the helpers index it element by element (W[r, b]): a row
+# view would cost a reference-count update each.
 @njit(cache=True, fastmath=FASTMATH, inline="always")
-def _rows_at(W, b):
-    """P of configuration b of the block (12-tuple)."""
-    return (W[0, b], W[1, b], W[2, b], W[3, b], W[4, b], W[5, b], W[6, b], W[7, b],
-            W[8, b], W[9, b], W[10, b], W[11, b])
+def _rows_at(W, base, b):
+    """Rows base … base + 11 of column b of W (12-tuple)."""
+    return (W[base, b], W[base + 1, b], W[base + 2, b], W[base + 3, b], W[base + 4, b], W[base + 5, b],
+            W[base + 6, b], W[base + 7, b], W[base + 8, b], W[base + 9, b], W[base + 10, b], W[base + 11, b])
 
 
 @njit(cache=True, fastmath=FASTMATH, inline="always")
-def _set_rows(W, b, P):
-    """Column b of W's rows 0..11 ← P (12-tuple)."""
-    W[0, b], W[1, b], W[2, b], W[3, b] = P[0], P[1], P[2], P[3]
-    W[4, b], W[5, b], W[6, b], W[7, b] = P[4], P[5], P[6], P[7]
-    W[8, b], W[9, b], W[10, b], W[11, b] = P[8], P[9], P[10], P[11]
+def _set_rows(W, base, b, P):
+    """Rows base … base + 11 of column b of W ← P (12-tuple)."""
+    W[base, b], W[base + 1, b], W[base + 2, b], W[base + 3, b] = P[0], P[1], P[2], P[3]
+    W[base + 4, b], W[base + 5, b], W[base + 6, b], W[base + 7, b] = P[4], P[5], P[6], P[7]
+    W[base + 8, b], W[base + 9, b], W[base + 10, b], W[base + 11, b] = P[8], P[9], P[10], P[11]
 
 
 @njit(cache=True, fastmath=FASTMATH, inline="always")
 def _init_block(W, cnt):
     """P ← I for the cnt configurations of the block."""
     for b in range(cnt):
-        _set_rows(W, b, IDENTITY_ROWS)
+        _set_rows(W, 0, b, IDENTITY_ROWS)
 
 
 @njit(cache=True, fastmath=FASTMATH, inline="always")
@@ -250,10 +255,11 @@ def _load_angles(coef, i, Q, st, cnt, W):
     α = sinθ, β = 1 − cosθ (revolute, helical) or α = θ, β = 0 (prismatic). Returns False if some θ is
     not finite."""
     k = int(coef[i, COL_INDEX])
+    mu, off = coef[i, COL_MULT], coef[i, COL_OFFSET]
     prismatic = coef[i, COL_KIND] == KIND_PRISMATIC
     big = False
     for b in range(cnt):
-        x = _angle(coef, i, Q[st + b, k])
+        x = mu * Q[st + b, k] + off
         W[ROW_THETA, b] = x
         big |= not (abs(x) <= FAST_SINCOS_LIMIT)  # also true for NaN and ±inf
     if prismatic:
@@ -277,17 +283,22 @@ def _load_angles(coef, i, Q, st, cnt, W):
 @njit(cache=True, fastmath=FASTMATH, inline="always")
 def _multiply_factor(coef, i, W, cnt):
     """P ← P · exp(ξ^_i θ_i) for every configuration of the block (:func:`_times_exp`)."""
-    for b in range(cnt):
-        a = W[ROW_ALPHA, b]
-        g = _pitch_term(coef, i, W[ROW_THETA, b], a)
-        _set_rows(W, b, _times_exp(coef, i, _rows_at(W, b), a, W[ROW_BETA, b], g))
+    A, B, K = _rows(coef, i, COL_HAT), _rows(coef, i, COL_HAT2), _pitch(coef, i)
+    if coef[i, COL_KIND] == KIND_HELICAL:
+        for b in range(cnt):
+            a = W[ROW_ALPHA, b]
+            g = theta_minus_sin(W[ROW_THETA, b], a)
+            _set_rows(W, 0, b, _times_exp(A, B, K, _rows_at(W, 0, b), a, W[ROW_BETA, b], g))
+    else:
+        for b in range(cnt):
+            _set_rows(W, 0, b, _times_exp(A, B, K, _rows_at(W, 0, b), W[ROW_ALPHA, b], W[ROW_BETA, b], 0.0))
 
 
 @njit(cache=True, fastmath=FASTMATH, inline="always")
-def _store_pose(W, coef, row, col, out, st, cnt):
-    """out[st + b] (4, 4) ← P_b · M for the block, M = the 3×4 rows stored at coef[row, col:col + 12]."""
+def _store_pose(W, M, out, st, cnt):
+    """out[st + b] (4, 4) ← P_b · M for the block, M the 3×4 rows of a rigid transform (12-tuple)."""
     for b in range(cnt):
-        _store_rows(out, st + b, _times_rows(_rows_at(W, b), coef, row, col))
+        _store_rows(out, st + b, _times_rows(_rows_at(W, 0, b), M))
 
 
 @njit(cache=True, fastmath=FASTMATH, inline="always")
@@ -297,25 +308,36 @@ def _add_space_column(coef, i, W, Jb, cnt):
     n = Jb.shape[0] // 6
     k = int(coef[i, COL_INDEX])
     g = coef[i, COL_MULT]
+    xi = _twist(coef, i)
     for b in range(cnt):
-        c = _space_column(coef, i, _rows_at(W, b))
-        for r in range(6):
-            Jb[r * n + k, b] += g * c[r]
+        c = _space_column(xi, _rows_at(W, 0, b))
+        Jb[k, b] += g * c[0]
+        Jb[n + k, b] += g * c[1]
+        Jb[2 * n + k, b] += g * c[2]
+        Jb[3 * n + k, b] += g * c[3]
+        Jb[4 * n + k, b] += g * c[4]
+        Jb[5 * n + k, b] += g * c[5]
 
 
 @njit(cache=True, fastmath=FASTMATH, inline="always")
 def _store_jacobian(W, coef, Jb, frame, out, st, cnt):
     """out[st + b] (6, n) ← the Jacobian in ``frame`` from the block's space columns Jb and products P_b
-    (:func:`_column_in_frame` with the tip pose P_b · M)."""
+    (:func:`_column_in_frame` with the tip pose P_b · M; W needs JACOBIAN_WORK_ROWS rows)."""
     n = Jb.shape[0] // 6
-    m = coef.shape[0] - 1
-    for b in range(cnt):
-        tip = _times_rows(_rows_at(W, b), coef, m, COL_HAT)
+    if frame != 0:
+        M = _rows(coef, coef.shape[0] - 1, COL_HAT)
+        for b in range(cnt):
+            _set_rows(W, ROW_TIP, b, _times_rows(_rows_at(W, 0, b), M))
         for j in range(n):
-            c = _column_in_frame(frame, Jb[j, b], Jb[n + j, b], Jb[2 * n + j, b],
-                                 Jb[3 * n + j, b], Jb[4 * n + j, b], Jb[5 * n + j, b], tip)
-            for r in range(6):
-                out[st + b, r, j] = c[r]
+            for b in range(cnt):
+                c = _column_in_frame(frame, Jb[j, b], Jb[n + j, b], Jb[2 * n + j, b],
+                                     Jb[3 * n + j, b], Jb[4 * n + j, b], Jb[5 * n + j, b], _rows_at(W, ROW_TIP, b))
+                Jb[j, b], Jb[n + j, b], Jb[2 * n + j, b] = c[0], c[1], c[2]
+                Jb[3 * n + j, b], Jb[4 * n + j, b], Jb[5 * n + j, b] = c[3], c[4], c[5]
+    for b in range(cnt):
+        for r in range(6):
+            for j in range(n):
+                out[st + b, r, j] = Jb[r * n + j, b]
 
 
 @njit(cache=True, fastmath=FASTMATH)
@@ -331,17 +353,17 @@ def _fk_block(coef, Q, st, cnt, T, L):
             return 1
         _multiply_factor(coef, i, W, cnt)
         if links:
-            _store_pose(W, coef, i, COL_LINK, L[:, i], st, cnt)
+            _store_pose(W, _rows(coef, i, COL_LINK), L[:, i], st, cnt)
     if T.shape[0] > 0:
-        _store_pose(W, coef, m, COL_HAT, T, st, cnt)
+        _store_pose(W, _rows(coef, m, COL_HAT), T, st, cnt)
     return 0
 
 
 @njit(cache=True, fastmath=FASTMATH)
 def jacobian_block_into(coef, Q, st, cnt, frame, J, T, W, Jb):
     """Block st … st + cnt − 1: J[st + b] (6, n) ← Jacobian in ``frame`` (FRAME_CODES); T[st + b] ← the tip
-    pose if T has rows. W (WORK_ROWS, ≥ cnt) and Jb (6 n, ≥ cnt) are work arrays (Jb is zeroed here).
-    Returns 1 if an angle is not finite, else 0."""
+    pose if T has rows. W (JACOBIAN_WORK_ROWS, ≥ cnt) and Jb (6 n, ≥ cnt) are work arrays (Jb is zeroed
+    here). Returns 1 if an angle is not finite, else 0."""
     m = coef.shape[0] - 1
     for r in range(Jb.shape[0]):
         for b in range(cnt):
@@ -354,7 +376,7 @@ def jacobian_block_into(coef, Q, st, cnt, frame, J, T, W, Jb):
         _multiply_factor(coef, i, W, cnt)
     _store_jacobian(W, coef, Jb, frame, J, st, cnt)
     if T.shape[0] > 0:
-        _store_pose(W, coef, m, COL_HAT, T, st, cnt)
+        _store_pose(W, _rows(coef, m, COL_HAT), T, st, cnt)
     return 0
 
 
@@ -362,8 +384,8 @@ def jacobian_block_into(coef, Q, st, cnt, frame, J, T, W, Jb):
 def _jacobian_block(coef, Q, st, cnt, frame, J, T):
     """:func:`jacobian_block_into` with its own work arrays (one allocation: W's rows, then Jb's)."""
     n = J.shape[2]
-    work = np.empty((WORK_ROWS + 6 * n, cnt))
-    return jacobian_block_into(coef, Q, st, cnt, frame, J, T, work[:WORK_ROWS], work[WORK_ROWS:])
+    work = np.empty((JACOBIAN_WORK_ROWS + 6 * n, cnt))
+    return jacobian_block_into(coef, Q, st, cnt, frame, J, T, work[:JACOBIAN_WORK_ROWS], work[JACOBIAN_WORK_ROWS:])
 
 
 # ---------------------------------------------------------------------------------------------- drivers
@@ -397,15 +419,17 @@ jacobian_batch, jacobian_batch_parallel = serial_and_parallel(_jacobian_driver)
 # The same formulas with P in registers: no work arrays, no loops over a block.
 @njit(cache=True, fastmath=FASTMATH, inline="always")
 def _factor_one(coef, i, q, P):
-    """(P · exp(ξ^_i θ_i), finite θ_i) for one configuration q (n,) and the product P (12-tuple)."""
-    x = _angle(coef, i, q[int(coef[i, COL_INDEX])])
-    if coef[i, COL_KIND] == KIND_PRISMATIC:
+    """(P · exp(ξ^_i θ_i), θ_i finite) for one configuration q (n,) and the product P (12-tuple)."""
+    x = coef[i, COL_MULT] * q[int(coef[i, COL_INDEX])] + coef[i, COL_OFFSET]
+    kind = coef[i, COL_KIND]
+    if kind == KIND_PRISMATIC:
         a, v = x, 0.0
     elif abs(x) <= FAST_SINCOS_LIMIT:
         a, v = _sin_versine(x)
     else:
         a, v = math.sin(x), 1.0 - math.cos(x)
-    return _times_exp(coef, i, P, a, v, _pitch_term(coef, i, x, a)), math.isfinite(x)
+    g = theta_minus_sin(x, a) if kind == KIND_HELICAL else 0.0
+    return _times_exp(_rows(coef, i, COL_HAT), _rows(coef, i, COL_HAT2), _pitch(coef, i), P, a, v, g), math.isfinite(x)
 
 
 @njit(cache=True, fastmath=FASTMATH)
@@ -417,7 +441,7 @@ def fk_one(coef, q, T):
         P, finite = _factor_one(coef, i, q, P)
         if not finite:
             return 1
-    _store_rows(T[None, :, :], 0, _times_rows(P, coef, m, COL_HAT))
+    _store_rows(T[None, :, :], 0, _times_rows(P, _rows(coef, m, COL_HAT)))
     return 0
 
 
@@ -432,14 +456,14 @@ def _jacobian_one(coef, q, frame, J):
             J[r, j] = 0.0
     P = IDENTITY_ROWS
     for i in range(m):
-        c = _space_column(coef, i, P)
+        c = _space_column(_twist(coef, i), P)
         k, g = int(coef[i, COL_INDEX]), coef[i, COL_MULT]
         for r in range(6):
             J[r, k] += g * c[r]
         P, finite = _factor_one(coef, i, q, P)
         if not finite:
             return 1, P
-    tip = _times_rows(P, coef, m, COL_HAT)
+    tip = _times_rows(P, _rows(coef, m, COL_HAT))
     for j in range(n):
         c = _column_in_frame(frame, J[0, j], J[1, j], J[2, j], J[3, j], J[4, j], J[5, j], tip)
         for r in range(6):
