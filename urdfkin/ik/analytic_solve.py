@@ -28,7 +28,6 @@ from urdfkin import backends
 from urdfkin.errors import InvalidInputError
 from urdfkin.ik import analytic, closed_form, iterative
 from urdfkin.ik.decompose import decompose
-from urdfkin.ik.settings import CHUNK_SIZE
 from urdfkin.ik.subproblems import FREE_TOLERANCE, TANGENT_TOLERANCE, wrap
 from urdfkin.ik.targets import planar_pose
 from urdfkin.lie import se3, so3
@@ -43,10 +42,6 @@ REFINE_STEPS = 4
 falls quadratically to rounding in two or three."""
 REFINE_RADIUS = 1e-3
 """Branches within this of their target (relative to the robot's scale, and rad) are refined."""
-
-FEW_TARGETS = 16
-"""Up to this many targets are solved in one compiled call that computes the poses itself (the kernel's
-own FK): Chain.fk from Python costs more than the rest of a one-target solve."""
 
 SINGULAR_MESSAGE = ("singular target: infinitely many solutions (a joint angle is free, as at a wrist or "
                     "shoulder singularity); a representative set is returned, the free angle taken from q0")
@@ -195,13 +190,13 @@ def messages(dec, kind, count, any_inside, singular, pe, re) -> np.ndarray:
 def _kernel_args(chain, dec):
     """The plain arrays of urdfkin.kernels.analytic_ik for this decomposition (made once, kept on it)."""
     if "args" not in dec.cache:
-        from urdfkin.kernels import analytic_ik as kern
+        from urdfkin.kernels import analytic_branches as kb
 
         fixed_index = np.array([i for i, _ in dec.fixed], dtype=np.int64)
         fixed_value = np.array([v for _, v in dec.fixed], dtype=float)
         dec.cache["args"] = (
-            kern.FAMILY_CODES[dec.family], kern.CASE_CODES.get(dec.position, 0), bool(dec.reverse),
-            kern.pack(dec, FREE_TOLERANCE, TANGENT_TOLERANCE), se3.inverse(dec.home),
+            kb.FAMILY_CODES[dec.family], kb.CASE_CODES.get(dec.position, 0), bool(dec.reverse),
+            kb.pack(dec, FREE_TOLERANCE, TANGENT_TOLERANCE), se3.inverse(dec.home),
             np.ascontiguousarray(dec.solved, dtype=np.int64), fixed_index, fixed_value,
             np.ascontiguousarray(chain.lower, dtype=float), np.ascontiguousarray(chain.upper, dtype=float),
         )
@@ -209,29 +204,17 @@ def _kernel_args(chain, dec):
 
 
 def _solve_compiled(chain, dec, T_d, Q0, ptol, rtol, scale):
-    """Stages 2–4 with the kernels (pose targets; chunks of CHUNK_SIZE targets bound the memory)."""
+    """Stages 2–4 in one compiled call (pose targets): branches, their FK (the chain's packed FK kernel)
+    and the selection per block of targets; memory beyond the outputs is a few kB per thread."""
     from urdfkin.kernels import analytic_ik as kern
 
-    args = _kernel_args(chain, dec)
     N, K, n = len(T_d), dec.max_solutions, chain.n
     sols, inside = np.empty((N, K, n)), np.empty((N, K), dtype=bool)
     q, info = np.empty((N, n)), np.empty((N, 5))
     T_d, Q0 = np.ascontiguousarray(T_d, dtype=float), np.ascontiguousarray(Q0, dtype=float)
-    if N <= FEW_TARGETS:
-        kern.solve_few(args, chain.screw_axes, chain.home, T_d, Q0, ptol, rtol, SAME_SOLUTION, scale, sols, inside,
-                       q, info)
-    else:  # work arrays for one chunk, reused by the next
-        M = min(N, CHUNK_SIZE)
-        Qw, freew, Qz, Tw = np.empty((M, K, n)), np.empty((M, K), dtype=bool), np.empty((M, K, n)), np.empty((M, K, 4, 4))
-        for s in range(0, N, CHUNK_SIZE):
-            e = min(N, s + CHUNK_SIZE)
-            Q, free, T = Qw[: e - s], freew[: e - s], Tw[: e - s]
-            kern.branches_batch(args, T_d[s:e], Q0[s:e], Q, free)
-            np.copyto(Qz[: e - s], Q)
-            Qz[: e - s][np.isnan(Q)] = 0.0  # Chain.fk refuses NaN: those rows are skipped in select
-            chain.fk(Qz[: e - s], out=T)
-            kern.select_batch(Q, free, T, T_d[s:e], Q0[s:e], args[8], args[9], ptol, rtol, SAME_SOLUTION, scale,
-                              sols[s:e], inside[s:e], q[s:e], info[s:e])
+    if kern.solve_batch(_kernel_args(chain, dec), chain.packed, T_d, Q0, ptol, rtol, SAME_SOLUTION, scale, sols,
+                        inside, q, info):
+        raise InvalidInputError("analytic IK: a branch has a non-finite joint value")  # the FK refused it
     count = info[:, 0].astype(int)
     return sols, inside, q, count, info[:, 1], info[:, 2], info[:, 3] > 0, info[:, 4] > 0
 
@@ -306,7 +289,7 @@ class AnalyticIK:
             K = self.dec.max_solutions
             self._out = (np.empty((1, K, chain.n)), np.empty((1, K), dtype=bool), np.empty((1, chain.n)),
                          np.empty((1, 5)))
-            self._packed = kern.pack_few(self._args, chain.screw_axes, chain.home, self.position_tolerance,
+            self._packed = kern.pack_few(self._args, chain.packed, self.position_tolerance,
                                          self.rotation_tolerance, SAME_SOLUTION, self.dec.scale)
 
     def solutions(self, T_d, q0=None) -> np.ndarray:
@@ -327,7 +310,8 @@ class AnalyticIK:
             sols = out["solutions"][0]
             return sols[np.all(np.isfinite(sols), axis=1)]
         sols, inside, q, info = self._out
-        self._kern.solve_packed(*self._packed, T.reshape(1, 4, 4), q0, sols, inside, q, info)
+        if self._kern.solve_packed(*self._packed, T.reshape(1, 4, 4), q0, sols, inside, q, info):
+            raise InvalidInputError("analytic IK: a branch has a non-finite joint value")
         count = int(info[0, 0])
         if count < 0:
             raise InvalidInputError("T_d: contains NaN or inf")

@@ -1,23 +1,18 @@
-"""Compiled (numba) analytic IK: the branches of :mod:`urdfkin.ik.analytic` and the selection of
-:mod:`urdfkin.ik.analytic_solve`, on plain arrays, batched (``prange`` over targets).
+"""Compiled (numba) analytic IK: the solve of :mod:`urdfkin.ik.analytic_solve` on plain arrays, every
+stage of a target in one compiled call, batched (``prange`` over blocks of targets).
 
-The numpy modules are the reference: same subproblems (:mod:`urdfkin.ik.subproblems`), same branch
-order, same tolerances (passed in, not imported: this file imports numpy and numba only, and no other
-compiled module, because numba's cache does not notice edits in other files). Vectors are tuples of
-three floats, so nothing is allocated per target.
+Per block of :data:`TARGETS_PER_BLOCK` targets: (A) every branch of each target
+(:func:`urdfkin.kernels.analytic_branches.branches_one`, the Paden–Kahan subproblems), (B) the poses of
+all the block's branches through the one compiled FK (:func:`urdfkin.kernels.fk._fk_block` on the chain
+packed by :func:`urdfkin.kernels.packing.pack`, ``Chain.packed``: one FK block of K × 16 configurations),
+(C) pose errors, duplicates, order and the chosen q (:func:`_select_one`). The numpy modules are the
+reference (same branch order, tolerances, selection rule); the kernels' arguments are described in
+:mod:`urdfkin.kernels.analytic_branches`. Other kernel modules are imported freely: numba's cache is keyed
+on the whole folder (:mod:`urdfkin.kernels.cache`).
 
-:func:`branches_batch` (stage A): targets T_d (N, 4, 4) → every branch (N, K, n) in the chain's joint
-order, wrapped into the limits near q0, and ``free`` (N, K). The caller computes their poses by
-``Chain.fk`` (stage B). :func:`select_batch` (stage C): pose errors, duplicates, order, the chosen q.
-
-Arguments shared by the kernels (``geometry`` packs the decomposition, :func:`pack`):
-    family   0 spherical wrist, 1 three parallel, 2 pincher
-    case     spherical wrist's position case: 0 "23_parallel", 1 "12_parallel", 2 "12_intersect", 3 "23_intersect"
-    reverse  solve the inverse chain (angles −θ in reverse order)
-    geo      (k + 2, 2, 3): rows 0..k−1 (axis direction, axis point) in solving order, row k (centre, meet),
-             row k + 1 (free tolerance, tangent tolerance, 0) and (0, 0, 0)
-    Minv     (4, 4) the home pose's inverse; solved (k,) int: chain indices of the solved joints;
-    fixed_index (f,) int and fixed_value (f,): the held joints.
+Entry points: :func:`solve_batch` (targets (N, 4, 4), the parallel driver from :data:`PARALLEL_MIN`
+targets) and :func:`solve_packed` (the same for one or a few targets, its constants packed into two
+arrays by :func:`pack_few` so that numba's dispatch checks few arguments).
 """
 
 from __future__ import annotations
@@ -26,535 +21,15 @@ import math
 
 import numpy as np
 
-from urdfkin.kernels.jit import njit, prange
+from urdfkin.kernels.analytic_branches import NAN, _wrap, branches_one
+from urdfkin.kernels.fk import _fk_block
+from urdfkin.kernels.jit import njit, prange, serial_and_parallel
 
-FAMILY_CODES = {"spherical_wrist": 0, "three_parallel": 1, "pincher": 2}
-CASE_CODES = {"23_parallel": 0, "12_parallel": 1, "12_intersect": 2, "23_intersect": 3}
+TARGETS_PER_BLOCK = 16
+"""Targets per work item: their branches (128 for K = 8) go through one FK block, and the work arrays are
+allocated once per block."""
 PARALLEL_MIN = 256
 """Batches smaller than this run on the calling thread (starting the thread pool costs ~10 µs)."""
-BLOCK = 64
-"""Targets per parallel work item (its work arrays are allocated once per block)."""
-
-TWO_PI = 2.0 * math.pi
-NAN = math.nan
-TINY = 2.2250738585072014e-308
-
-
-def pack(dec, free_tolerance: float, tangent_tolerance: float) -> np.ndarray:
-    """The decomposition's arrays as the kernels' ``geo`` (k + 2, 2, 3) float array."""
-    k = len(dec.axes)
-    geo = np.zeros((k + 2, 2, 3))
-    geo[:k, 0], geo[:k, 1] = dec.axes, dec.points
-    geo[k, 0], geo[k, 1] = dec.centre, dec.meet
-    geo[k + 1, 0, 0], geo[k + 1, 0, 1] = free_tolerance, tangent_tolerance
-    return geo
-
-
-# ------------------------------------------------------------------ 3-vectors as tuples
-@njit(cache=True)
-def _dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-@njit(cache=True)
-def _cross(a, b):
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-@njit(cache=True)
-def _add(a, b):
-    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
-
-
-@njit(cache=True)
-def _sub(a, b):
-    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
-
-
-@njit(cache=True)
-def _mul(a, s):
-    return (a[0] * s, a[1] * s, a[2] * s)
-
-
-@njit(cache=True)
-def _norm(a):
-    return math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
-
-
-@njit(cache=True)
-def _angle(t):
-    """An angle as (θ, cos θ, sin θ): rotations reuse its cosine and sine."""
-    return (t, math.cos(t), math.sin(t))
-
-
-@njit(cache=True)
-def _neg(a):
-    return (-a[0], a[1], -a[2])
-
-
-NO_ANGLE = (NAN, NAN, NAN)
-
-
-@njit(cache=True)
-def _rot(k, a, p):
-    """R(k, θ) p (Rodrigues) for the angle a = (θ, cos θ, sin θ)."""
-    c, s = a[1], a[2]
-    kp = _dot(k, p) * (1.0 - c)
-    x = _cross(k, p)
-    return (p[0] * c + x[0] * s + k[0] * kp, p[1] * c + x[1] * s + k[1] * kp, p[2] * c + x[2] * s + k[2] * kp)
-
-
-@njit(cache=True)
-def _mat(G, p):
-    """G[:3, :3] p."""
-    return (G[0, 0] * p[0] + G[0, 1] * p[1] + G[0, 2] * p[2], G[1, 0] * p[0] + G[1, 1] * p[1] + G[1, 2] * p[2],
-            G[2, 0] * p[0] + G[2, 1] * p[1] + G[2, 2] * p[2])
-
-
-@njit(cache=True)
-def _matT(G, p):
-    """G[:3, :3]ᵀ p."""
-    return (G[0, 0] * p[0] + G[1, 0] * p[1] + G[2, 0] * p[2], G[0, 1] * p[0] + G[1, 1] * p[1] + G[2, 1] * p[2],
-            G[0, 2] * p[0] + G[1, 2] * p[1] + G[2, 2] * p[2])
-
-
-@njit(cache=True)
-def _wrap(a):
-    return a - TWO_PI * math.floor((a + math.pi) / TWO_PI)
-
-
-@njit(cache=True)
-def _round_half_even(x):
-    """np.round of a scalar: to the nearest integer, halves to even."""
-    r = math.floor(x + 0.5)
-    if r - x == 0.5 and r % 2.0 != 0.0:
-        r -= 1.0
-    return r
-
-
-# ------------------------------------------------------------------ subproblems (urdfkin.ik.subproblems)
-@njit(cache=True)
-def _from_cs(c, s):
-    """The angle with cosine ∝ c and sine ∝ s (not both 0)."""
-    n = math.sqrt(c * c + s * s)
-    return (math.atan2(s, c), c / n, s / n)
-
-
-@njit(cache=True)
-def _sp1(p1, p2, k, free_tol):
-    """SP1 R(k, θ) p1 = p2 (least squares): (angle, free: p1 on the axis, angle 0). Tolerances compare
-    squares (no square roots)."""
-    kxp = _cross(k, p1)
-    xs = _dot(kxp, p2)
-    xc = -_dot(_cross(k, kxp), p2)
-    free = _dot(kxp, kxp) <= free_tol * free_tol * max(_dot(p1, p1), _dot(p2, p2), TINY)
-    if free or (xs == 0.0 and xc == 0.0):
-        return (0.0, 1.0, 0.0), free
-    return _from_cs(xc, xs), False
-
-
-@njit(cache=True)
-def _sp4(h, p, k, d, free_tol, tangent_tol):
-    """SP4 hᵀ R(k, θ) p = d: θ = φ ± acos(b / r) as (angle a, angle b (NaN unless two roots), free); the
-    cosines and sines of φ ± h come from those of φ and h, so each root costs one atan2."""
-    kp = _dot(k, p)
-    hk = _dot(h, k)
-    xs = _dot(h, _cross(k, p))
-    xc = _dot(h, p) - hk * kp
-    b = d - hk * kp
-    r2 = xs * xs + xc * xc
-    if r2 <= free_tol * free_tol * max(_dot(h, h) * _dot(p, p), d * d, TINY):
-        return (0.0, 1.0, 0.0), NO_ANGLE, True
-    r = math.sqrt(r2)
-    ratio = min(1.0, max(-1.0, b / r))
-    cp, sp = xc / r, xs / r
-    sh = math.sqrt(max(0.0, 1.0 - ratio * ratio))
-    ca, sa = cp * ratio - sp * sh, sp * ratio + cp * sh  # φ + h
-    a = (math.atan2(sa, ca), ca, sa)
-    if 1.0 - ratio * ratio > tangent_tol and abs(b) < r:
-        cb, sb = cp * ratio + sp * sh, sp * ratio - cp * sh  # φ − h
-        return a, (math.atan2(sb, cb), cb, sb), False
-    return a, NO_ANGLE, False
-
-
-@njit(cache=True)
-def _sp3(p1, p2, k, d, free_tol, tangent_tol):
-    """SP3 ‖R(k, θ) p1 − p2‖ = d, as the SP4 p2ᵀ R p1 = (‖p1‖² + ‖p2‖² − d²) / 2."""
-    return _sp4(p2, p1, k, 0.5 * (_dot(p1, p1) + _dot(p2, p2) - d * d), free_tol, tangent_tol)
-
-
-@njit(cache=True)
-def _sp2(p1, p2, k1, k2, free_tol, tangent_tol):
-    """SP2 R(k1, θ1) p1 = R(k2, θ2) p2: (θ1 a, θ2 a, θ1 b, θ2 b (NaN unless two), free1, free2), angles."""
-    n1, n2 = _norm(p1), _norm(p2)
-    u1 = _mul(p1, 1.0 / n1) if n1 > 0 else p1
-    u2 = _mul(p2, 1.0 / n2) if n2 > 0 else p2
-    a1, a2 = _dot(k1, u1), _dot(k2, u2)
-    c = _dot(k1, k2)
-    n = _cross(k1, k2)
-    nn = _dot(n, n)
-    if nn <= free_tol * free_tol:
-        t, _ = _sp1(u1, u2, k1, free_tol)
-        return t, (0.0, 1.0, 0.0), NO_ANGLE, NO_ANGLE, True, True
-    alpha = (a1 - c * a2) / nn
-    beta = (a2 - c * a1) / nn
-    x0 = _add(_mul(k1, alpha), _mul(k2, beta))
-    g2 = (1.0 - _dot(x0, x0)) / nn
-    g = math.sqrt(max(g2, 0.0))
-    xa = _add(x0, _mul(n, g))
-    t1a, f1 = _sp1(u1, xa, k1, free_tol)
-    t2a, f2 = _sp1(u2, xa, k2, free_tol)
-    if g2 * nn > tangent_tol:
-        xb = _sub(x0, _mul(n, g))
-        t1b, _ = _sp1(u1, xb, k1, free_tol)
-        t2b, _ = _sp1(u2, xb, k2, free_tol)
-        return t1a, t2a, t1b, t2b, f1, f2
-    return t1a, t2a, NO_ANGLE, NO_ANGLE, f1, f2
-
-
-@njit(cache=True)
-def _planar_2r(ka, oa, kb, ob, x, y, qa, qb, free_tol, tangent_tol):
-    """urdfkin.ik.analytic.planar_2r for one x, y: (θa, θb, free) for elbow 0 then elbow 1 (angles).
-
-    The same SP3 and SP1, written in the plane perpendicular to the axes (coordinates on e1, e2 with
-    e1 × e2 = ka, origin on axis a): b = ob, u = x − ob, t = y; joint b turns u by φ = (ka·kb) θb, and
-    ‖b + R(φ) u‖ = ‖t‖ is cos φ (b·u) + sin φ (b2 u1 − b1 u2) = (‖t‖² − ‖b‖² − ‖u‖²) / 2; then θa turns
-    z = b + R(φ) u onto t."""
-    e1 = _cross(ka, (1.0, 0.0, 0.0) if abs(ka[0]) < 0.9 else (0.0, 1.0, 0.0))
-    e1 = _mul(e1, 1.0 / _norm(e1))
-    e2 = _cross(ka, e1)
-    rb, rx, ry = _sub(ob, oa), _sub(x, oa), _sub(y, oa)
-    b1, b2 = _dot(rb, e1), _dot(rb, e2)
-    u1, u2 = _dot(rx, e1) - b1, _dot(rx, e2) - b2
-    t1, t2 = _dot(ry, e1), _dot(ry, e2)
-    sb = 1.0 if _dot(ka, kb) > 0 else -1.0
-    P, Q = b1 * u1 + b2 * u2, b2 * u1 - b1 * u2
-    bb, uu, tt_ = b1 * b1 + b2 * b2, u1 * u1 + u2 * u2, t1 * t1 + t2 * t2
-    c = 0.5 * (tt_ - bb - uu)
-    r2 = P * P + Q * Q
-    if r2 <= free_tol * free_tol * max(bb * uu, c * c, TINY):  # u on axis b: θb is free
-        phis = ((qb * sb, math.cos(qb * sb), math.sin(qb * sb)), NO_ANGLE)
-        fb = True
-    else:
-        r = math.sqrt(r2)
-        ratio = min(1.0, max(-1.0, c / r))
-        cp, sp = P / r, Q / r
-        sh = math.sqrt(max(0.0, 1.0 - ratio * ratio))
-        # roots φ0 ± h; SP3 in 3D (about kb, from ob towards oa) lists φ0 − (ka·kb) h first
-        sh = sh * sb
-        ca, sa = cp * ratio + sp * sh, sp * ratio - cp * sh  # φ0 − sb h
-        first = (math.atan2(sa, ca), ca, sa)
-        if 1.0 - ratio * ratio > tangent_tol and abs(c) < r:
-            cb, sb_ = cp * ratio - sp * sh, sp * ratio + cp * sh  # φ0 + sb h
-            phis = (first, (math.atan2(sb_, cb), cb, sb_))
-        else:
-            phis = (first, NO_ANGLE)
-        fb = False
-    a0, f0 = _planar_elbow(phis[0], b1, b2, u1, u2, t1, t2, tt_, qa, free_tol)
-    if phis[1][0] != phis[1][0]:
-        return a0, (sb * phis[0][0], phis[0][1], sb * phis[0][2]), f0 or fb, NO_ANGLE, NO_ANGLE, False
-    a1, f1 = _planar_elbow(phis[1], b1, b2, u1, u2, t1, t2, tt_, qa, free_tol)
-    return (a0, (sb * phis[0][0], phis[0][1], sb * phis[0][2]), f0 or fb,
-            a1, (sb * phis[1][0], phis[1][1], sb * phis[1][2]), f1 or fb)
-
-
-@njit(cache=True)
-def _planar_elbow(ph, b1, b2, u1, u2, t1, t2, tt_, qa, free_tol):
-    """θa turning z = b + R(φ) u onto t (in the plane), and whether z is on axis a (θa = qa then)."""
-    z1 = b1 + ph[1] * u1 - ph[2] * u2
-    z2 = b2 + ph[2] * u1 + ph[1] * u2
-    zz = z1 * z1 + z2 * z2
-    xs, xc = z1 * t2 - z2 * t1, z1 * t1 + z2 * t2
-    if zz <= free_tol * free_tol * max(zz, tt_, TINY):
-        return _angle(qa), True
-    if xs == 0.0 and xc == 0.0:
-        return (0.0, 1.0, 0.0), False
-    return _from_cs(xc, xs), False
-
-
-# ------------------------------------------------------------------ families (urdfkin.ik.analytic)
-@njit(cache=True)
-def _ax(geo, i):
-    return (geo[i, 0, 0], geo[i, 0, 1], geo[i, 0, 2])
-
-
-@njit(cache=True)
-def _pt(geo, i):
-    return (geo[i, 1, 0], geo[i, 1, 1], geo[i, 1, 2])
-
-
-@njit(cache=True)
-def _minus(a):
-    return (-a[0], -a[1], -a[2])
-
-
-@njit(cache=True)
-def _position_branch(case, geo, w, p, qf, A, B, fa, ft, tt):
-    """The two position branches (θ1, θ2, θ3) that follow the first angle A (and its free flag fa) of the
-    position case: ((θ1, θ2, θ3, free) for each, NaN angles where a subproblem has one root)."""
-    k1, k2, k3 = _ax(geo, 0), _ax(geo, 1), _ax(geo, 2)
-    o1, o2, o3 = _pt(geo, 0), _pt(geo, 1), _pt(geo, 2)
-    meet = _pt(geo, 6)
-    if case == 0:  # A = θ1; the 2R of axes 2 ∥ 3 places w at e1⁻¹ p
-        q = _add(o1, _rot(k1, _neg(A), _sub(p, o1)))
-        a0, b0, f0, a1, b1, f1 = _planar_2r(k2, o2, k3, o3, w, q, qf[1], qf[2], ft, tt)
-        return (A, a0, b0, fa or f0), (A, a1, b1, fa or f1)
-    if case == 1:  # A = θ3; the 2R of axes 1 ∥ 2 places e3 w at p
-        x = _add(o3, _rot(k3, A, _sub(w, o3)))
-        a0, b0, f0, a1, b1, f1 = _planar_2r(k1, o1, k2, o2, x, p, qf[0], qf[1], ft, tt)
-        return (a0, b0, A, fa or f0), (a1, b1, A, fa or f1)
-    if case == 2:  # A = θ3; SP2 R1ᵀ (p − c) = R2 (e3 w − c)
-        x = _add(o3, _rot(k3, A, _sub(w, o3)))
-        s1a, s2a, s1b, s2b, g1, g2 = _sp2(_sub(p, meet), _sub(x, meet), _minus(k1), k2, ft, tt)
-        if g1:
-            s1a, s1b = _angle(qf[0]), (_angle(qf[0]) if s1b[0] == s1b[0] else NO_ANGLE)
-        if g2:
-            s2a, s2b = _angle(qf[1]), (_angle(qf[1]) if s2b[0] == s2b[0] else NO_ANGLE)
-        f = fa or g1 or g2
-        return (s1a, s2a, A, f), (s1b, s2b, A, f)
-    # case 3: A = θ1; SP2 R3 (w − c) = R2ᵀ (e1⁻¹ p − c)
-    q = _add(o1, _rot(k1, _neg(A), _sub(p, o1)))
-    s3a, s2a, s3b, s2b, g3, g2 = _sp2(_sub(w, meet), _sub(q, meet), k3, _minus(k2), ft, tt)
-    if g3:
-        s3a, s3b = _angle(qf[2]), (_angle(qf[2]) if s3b[0] == s3b[0] else NO_ANGLE)
-    if g2:
-        s2a, s2b = _angle(qf[1]), (_angle(qf[1]) if s2b[0] == s2b[0] else NO_ANGLE)
-    f = fa or g2 or g3
-    return (A, s2a, s3a, f), (A, s2b, s3b, f)
-
-
-@njit(cache=True)
-def _first_angle(case, geo, w, p, qf, ft, tt):
-    """The position case's first subproblem: θ1 (cases 0, 3) or θ3 (cases 1, 2): (angle a, angle b, free)."""
-    k1, k2, k3 = _ax(geo, 0), _ax(geo, 1), _ax(geo, 2)
-    o1, o3 = _pt(geo, 0), _pt(geo, 2)
-    meet = _pt(geo, 6)
-    if case == 0:
-        a, b, f = _sp4(_sub(p, o1), k2, k1, _dot(k2, _sub(w, o1)), ft, tt)
-    elif case == 1:
-        a, b, f = _sp4(k1, _sub(w, o3), k3, _dot(k1, _sub(p, o3)), ft, tt)
-    elif case == 2:
-        a, b, f = _sp3(_sub(w, o3), _sub(meet, o3), k3, _norm(_sub(p, meet)), ft, tt)
-    else:
-        a, b, f = _sp3(_sub(p, o1), _sub(meet, o1), _minus(k1), _norm(_sub(w, meet)), ft, tt)
-    if f:
-        return _angle(qf[0] if (case == 0 or case == 3) else qf[2]), NO_ANGLE, True
-    return a, b, False
-
-
-@njit(cache=True)
-def _put(th, fr, row, values, free):
-    for c in range(len(values)):
-        th[row, c] = values[c]
-    fr[row] = free
-
-
-@njit(cache=True)
-def _spherical_wrist(case, geo, G, qf, th, fr, ft, tt):
-    """Rows 2j, 2j + 1 of th (8, 6): position branch j = 2i + e (first angle i, second e), wrist flip."""
-    k1, k2, k3, k4, k5, k6 = _ax(geo, 0), _ax(geo, 1), _ax(geo, 2), _ax(geo, 3), _ax(geo, 4), _ax(geo, 5)
-    w = _ax(geo, 6)  # the centre
-    p = _add(_mat(G, w), (G[0, 3], G[1, 3], G[2, 3]))
-    v = _cross(k6, k5)
-    v = _mul(v, 1.0 / _norm(v))
-    Gk6, Gv = _mat(G, k6), _mat(G, v)
-    mk4 = _minus(k4)
-    for r in range(8):
-        th[r, 0] = NAN
-    A0, A1, fa = _first_angle(case, geo, w, p, qf, ft, tt)
-    for i in range(2):
-        A = A0 if i == 0 else A1
-        if A[0] != A[0]:
-            continue
-        branch0, branch1 = _position_branch(case, geo, w, p, qf, A, A, fa, ft, tt)
-        for e in range(2):
-            t1, t2, t3, fpos = branch0 if e == 0 else branch1
-            if t1[0] != t1[0] or t2[0] != t2[0] or t3[0] != t3[0]:
-                continue
-            a = _rot(k3, _neg(t3), _rot(k2, _neg(t2), _rot(k1, _neg(t1), Gk6)))  # Rw ω6
-            b = _rot(k3, _neg(t3), _rot(k2, _neg(t2), _rot(k1, _neg(t1), Gv)))  # Rw v
-            t5a, t4a, t5b, t4b, f5, f4 = _sp2(k6, a, k5, mk4, ft, tt)
-            if f4:
-                t4a = _angle(qf[3])
-                t4b = _angle(qf[3]) if t4b[0] == t4b[0] else NO_ANGLE
-            for f in range(2):
-                t5 = t5a if f == 0 else t5b
-                t4 = t4a if f == 0 else t4b
-                if t5[0] != t5[0]:
-                    continue
-                t6, f6 = _sp1(v, _rot(k5, _neg(t5), _rot(k4, _neg(t4), b)), k6, ft)
-                if f6:
-                    t6 = _angle(qf[5])
-                _put(th, fr, 4 * i + 2 * e + f, (t1[0], t2[0], t3[0], t4[0], t5[0], t6[0]), fpos or f4 or f5 or f6)
-
-
-@njit(cache=True)
-def _three_parallel(geo, G, qf, th, fr, ft, tt):
-    """Row 4i + 2j + e of th (8, 6): θ1 root i, θ5 root j, elbow e."""
-    w1, w2, w3, w4, w5, w6 = _ax(geo, 0), _ax(geo, 1), _ax(geo, 2), _ax(geo, 3), _ax(geo, 4), _ax(geo, 5)
-    o1, o2, o3, o4, o5, o6 = _pt(geo, 0), _pt(geo, 1), _pt(geo, 2), _pt(geo, 3), _pt(geo, 4), _pt(geo, 5)
-    k = w2
-    c = _ax(geo, 6)  # the 5 ∩ 6 point
-    t = (G[0, 3], G[1, 3], G[2, 3])
-    pc = _add(_mat(G, c), t)
-    a0, a1, f1 = _sp4(_sub(pc, o1), k, w1, _dot(k, _sub(c, o1)), ft, tt)
-    if f1:
-        a0, a1 = _angle(qf[0]), NO_ANGLE
-    Rw6 = _mat(G, w6)
-    vv = _cross(k, w5 if abs(_dot(k, w5)) < 0.9 else w6)
-    vv = _mul(vv, 1.0 / _norm(vv))
-    s3, s4 = _dot(w3, k), _dot(w4, k)
-    for row in range(8):
-        th[row, 0] = NAN
-    for i in range(2):
-        t1 = a0 if i == 0 else a1
-        if t1[0] != t1[0]:
-            continue
-        R1k = _rot(w1, t1, k)
-        b0, b1, f5 = _sp4(k, w6, w5, _dot(R1k, Rw6), ft, tt)
-        if f5:
-            b0, b1 = _angle(qf[4]), NO_ANGLE
-        a = _matT(G, R1k)
-        for j in range(2):
-            t5 = b0 if j == 0 else b1
-            if t5[0] != t5[0]:
-                continue
-            m5 = _neg(t5)
-            t6, f6 = _sp1(a, _rot(w5, m5, k), w6, ft)
-            if f6:
-                t6 = _angle(qf[5])
-            m6 = _neg(t6)
-            total, _ = _sp1(vv, _rot(w1, _neg(t1), _mat(G, _rot(w6, m6, _rot(w5, m5, vv)))), k, ft)
-            y = _add(o5, _rot(w5, m5, _sub(o4, o5)))
-            y = _add(o6, _rot(w6, m6, _sub(y, o6)))
-            y = _add(_mat(G, y), t)
-            y = _add(o1, _rot(w1, _neg(t1), _sub(y, o1)))
-            ta0, tb0, fe0, ta1, tb1, fe1 = _planar_2r(w2, o2, w3, o3, o4, y, qf[1], qf[2], ft, tt)
-            for e in range(2):
-                t2 = ta0 if e == 0 else ta1
-                t3 = tb0 if e == 0 else tb1
-                if t2[0] != t2[0]:
-                    continue
-                t4 = s4 * (total[0] - t2[0] - s3 * t3[0])
-                _put(th, fr, 4 * i + 2 * j + e, (t1[0], t2[0], t3[0], t4, t5[0], t6[0]),
-                     f1 or f5 or f6 or (fe0 if e == 0 else fe1))
-
-
-@njit(cache=True)
-def _pincher(geo, G, qf, th, fr, ft, tt):
-    """Row 2i + e of th (4, 4): θ1 root i, elbow e."""
-    w1, w2, w3, w4 = _ax(geo, 0), _ax(geo, 1), _ax(geo, 2), _ax(geo, 3)
-    o1, o2, o3, o4 = _pt(geo, 0), _pt(geo, 1), _pt(geo, 2), _pt(geo, 3)
-    k = w2
-    pt = _ax(geo, 4)  # the tool point
-    pd = _add(_mat(G, pt), (G[0, 3], G[1, 3], G[2, 3]))
-    a0, a1, f1 = _sp4(_sub(pd, o1), k, w1, _dot(k, _sub(pt, o1)), ft, tt)
-    if f1:
-        a0, a1 = _angle(qf[0]), NO_ANGLE
-    vv = _cross(k, w1)
-    vv = _mul(vv, 1.0 / _norm(vv))
-    Gv = _mat(G, vv)
-    s3, s4 = _dot(w3, k), _dot(w4, k)
-    for row in range(4):
-        th[row, 0] = NAN
-    for i in range(2):
-        t1 = a0 if i == 0 else a1
-        if t1[0] != t1[0]:
-            continue
-        m1 = _neg(t1)
-        total, _ = _sp1(vv, _rot(w1, m1, Gv), k, ft)
-        q = _add(o1, _rot(w1, m1, _sub(pd, o1)))
-        q4 = _sub(q, _rot(k, total, _sub(pt, o4)))
-        ta0, tb0, fe0, ta1, tb1, fe1 = _planar_2r(w2, o2, w3, o3, o4, q4, qf[1], qf[2], ft, tt)
-        for e in range(2):
-            t2 = ta0 if e == 0 else ta1
-            t3 = tb0 if e == 0 else tb1
-            if t2[0] != t2[0]:
-                continue
-            _put(th, fr, 2 * i + e, (t1[0], t2[0], t3[0], s4 * (total[0] - t2[0] - s3 * t3[0])),
-                 f1 or (fe0 if e == 0 else fe1))
-
-
-# ------------------------------------------------------------------ stage A: one target, and the batch
-@njit(cache=True)
-def _branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td, q0,
-                  G, qf, th, Q, free):
-    """Branches of one target: G = T_d M⁻¹ (inverted when reverse), th (K, k) work, Q (K, n), free (K,)."""
-    k = solved.shape[0]
-    K = Q.shape[0]
-    for r in range(3):
-        for c in range(4):
-            s = 0.0
-            for m in range(4):
-                s += Td[r, m] * Minv[m, c]
-            G[r, c] = s
-    if reverse:  # G⁻¹ = [Rᵀ, −Rᵀ t]
-        t0, t1, t2 = G[0, 3], G[1, 3], G[2, 3]
-        for r in range(3):
-            for c in range(r + 1, 3):
-                G[r, c], G[c, r] = G[c, r], G[r, c]
-        G[0, 3] = -(G[0, 0] * t0 + G[0, 1] * t1 + G[0, 2] * t2)
-        G[1, 3] = -(G[1, 0] * t0 + G[1, 1] * t1 + G[1, 2] * t2)
-        G[2, 3] = -(G[2, 0] * t0 + G[2, 1] * t1 + G[2, 2] * t2)
-    for j in range(k):
-        qf[j] = -q0[solved[k - 1 - j]] if reverse else q0[solved[j]]
-    for r in range(K):
-        free[r] = False
-    ft, tt = geo[k + 1, 0, 0], geo[k + 1, 0, 1]
-    if family == 0:
-        _spherical_wrist(case, geo, G, qf, th, free, ft, tt)
-    elif family == 1:
-        _three_parallel(geo, G, qf, th, free, ft, tt)
-    else:
-        _pincher(geo, G, qf, th, free, ft, tt)
-    for r in range(K):
-        valid = th[r, 0] == th[r, 0]  # the families leave rows without a root at NaN in column 0
-        for j in range(k):
-            v = -th[r, k - 1 - j] if reverse else th[r, j]
-            i = solved[j]
-            if valid:  # into the limits by multiples of 2π, nearest q0 (closed_form.into_limits of the wrapped v)
-                m = _round_half_even((q0[i] - v) / TWO_PI)
-                best = v + TWO_PI * m
-                if not (best >= lower[i] and best <= upper[i]):
-                    for shift in (-1.0, 1.0, -2.0, 2.0):
-                        cand = v + TWO_PI * (m + shift)
-                        if cand >= lower[i] and cand <= upper[i]:
-                            best = cand
-                            break
-                v = best
-            Q[r, i] = v if valid else NAN
-        for f in range(fixed_index.shape[0]):
-            Q[r, fixed_index[f]] = fixed_value[f] if valid else NAN
-
-
-@njit(cache=True, parallel=True)
-def _branches_parallel(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td, Q0,
-                       Q, free):
-    N, K = Q.shape[0], Q.shape[1]
-    k = solved.shape[0]
-    for b in prange((N + BLOCK - 1) // BLOCK):  # work arrays once per block of targets
-        G, qf, th = np.empty((4, 4)), np.empty(k), np.empty((K, k))
-        for n in range(b * BLOCK, min(N, (b + 1) * BLOCK)):
-            _branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td[n],
-                          Q0[n], G, qf, th, Q[n], free[n])
-
-
-@njit(cache=True)
-def _branches_serial(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td, Q0,
-                     Q, free):
-    N, K = Q.shape[0], Q.shape[1]
-    k = solved.shape[0]
-    G, qf, th = np.empty((4, 4)), np.empty(k), np.empty((K, k))
-    for n in range(N):
-        _branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td[n], Q0[n],
-                      G, qf, th, Q[n], free[n])
-
-
-def branches_batch(args, Td, Q0, Q, free) -> None:
-    """Stage A into Q (N, K, n) and free (N, K) for targets Td (N, 4, 4) and q0 (N, n); ``args`` is the
-    tuple (family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper)."""
-    run = _branches_parallel if len(Td) >= PARALLEL_MIN else _branches_serial
-    run(*args, Td, Q0, Q, free)
 
 
 # ------------------------------------------------------------------ stage C: errors, duplicates, order, q
@@ -579,9 +54,10 @@ def _errors(T, Td):
 
 
 @njit(cache=True)
-def _select_one(Q, free, T, Td, q0, lower, upper, ptol, rtol, same, scale, sols, inside, pe, re, exact, order, qout):
-    """Solutions first (sols (K, n), NaN-padded), inside (K,), the chosen q (n,); pe, re, exact, order (K,)
-    are work arrays. Returns (count, position error and rotation error of q, any inside, singular).
+def _select_one(Q, free, T, Td, q0, lower, upper, ptol, rtol, same, scale, sols, inside, exact, order, qout):
+    """Stage C of one target T_d (4, 4) from its branches Q (K, n) [rad], free (K,) and their poses T (K, 4, 4):
+    solutions first (sols (K, n), NaN-padded), inside (K,), the chosen q (n,); exact, order (K,) are work
+    arrays. Returns (count, position error [m] and rotation error [rad] of q, any inside, singular).
 
     A row is exact when ‖Δp‖² ≤ ptol² and ‖R(q) − R_d‖²_F = 8 sin²(θ/2) ≤ 8 sin²(rtol/2) (no square root
     or arc tangent per row); the errors themselves are computed for q, and for every row when none is exact."""
@@ -655,127 +131,96 @@ def _select_one(Q, free, T, Td, q0, lower, upper, ptol, rtol, same, scale, sols,
     return count, e1, e2, any_inside, singular
 
 
-@njit(cache=True, parallel=True)
-def _select_batch(Q, free, T, Td, Q0, lower, upper, ptol, rtol, same, scale, sols, inside, q, info):
-    N, K = Q.shape[0], Q.shape[1]
-    for b in prange((N + BLOCK - 1) // BLOCK):
-        pe, re = np.empty(K), np.empty(K)
-        exact, order = np.empty(K, dtype=np.bool_), np.empty(K, dtype=np.int64)
-        for i in range(b * BLOCK, min(N, (b + 1) * BLOCK)):
-            c, e1, e2, a, s = _select_one(Q[i], free[i], T[i], Td[i], Q0[i], lower, upper, ptol, rtol, same, scale,
-                                          sols[i], inside[i], pe, re, exact, order, q[i])
-            info[i, 0], info[i, 1], info[i, 2], info[i, 3], info[i, 4] = c, e1, e2, a, s
-
-
+# ------------------------------------------------------------------ stages A–C for a block of targets
 @njit(cache=True)
-def _select_serial(Q, free, T, Td, Q0, lower, upper, ptol, rtol, same, scale, sols, inside, q, info):
-    N, K = Q.shape[0], Q.shape[1]
-    pe, re = np.empty(K), np.empty(K)
-    exact, order = np.empty(K, dtype=np.bool_), np.empty(K, dtype=np.int64)
-    for i in range(N):
-        c, e1, e2, a, s = _select_one(Q[i], free[i], T[i], Td[i], Q0[i], lower, upper, ptol, rtol, same, scale,
-                                      sols[i], inside[i], pe, re, exact, order, q[i])
-        info[i, 0], info[i, 1], info[i, 2], info[i, 3], info[i, 4] = c, e1, e2, a, s
-
-
-def select_batch(Q, free, T, Td, Q0, lower, upper, ptol, rtol, same, scale, sols, inside, q, info) -> None:
-    """Stage C: info (N, 5) = (count, position error of q, rotation error of q, any inside, singular)."""
-    run = _select_batch if len(Q) >= PARALLEL_MIN else _select_serial
-    run(Q, free, T, Td, Q0, lower, upper, ptol, rtol, same, scale, sols, inside, q, info)
-
-
-# ------------------------------------------------------------------ one call for a few targets, FK inside
-@njit(cache=True)
-def _fk_row(S, home, q, T):
-    """T (4, 4) = e^{ξ̂1 q1} ⋯ e^{ξ̂n qn} M for unit revolute twists S (n, 6) = (ω, v): R by Rodrigues,
-    t = (I − R)(ω × v) + ω (ω·v) q (MLS Prop. 2.9). The few-target path's own FK: calling Chain.fk from
-    Python costs more than the whole solve for one target (measured: ~30 µs against ~13 µs)."""
-    p00, p01, p02, p03 = 1.0, 0.0, 0.0, 0.0
-    p10, p11, p12, p13 = 0.0, 1.0, 0.0, 0.0
-    p20, p21, p22, p23 = 0.0, 0.0, 1.0, 0.0
-    for i in range(S.shape[0]):
-        w0, w1, w2 = S[i, 0], S[i, 1], S[i, 2]
-        c, s = math.cos(q[i]), math.sin(q[i])
-        vc = 1.0 - c
-        r00, r11, r22 = c + w0 * w0 * vc, c + w1 * w1 * vc, c + w2 * w2 * vc
-        r01, r10 = w0 * w1 * vc - w2 * s, w0 * w1 * vc + w2 * s
-        r02, r20 = w0 * w2 * vc + w1 * s, w0 * w2 * vc - w1 * s
-        r12, r21 = w1 * w2 * vc - w0 * s, w1 * w2 * vc + w0 * s
-        u0 = w1 * S[i, 5] - w2 * S[i, 4]
-        u1 = w2 * S[i, 3] - w0 * S[i, 5]
-        u2 = w0 * S[i, 4] - w1 * S[i, 3]
-        a = (w0 * S[i, 3] + w1 * S[i, 4] + w2 * S[i, 5]) * q[i]
-        t0 = u0 - (r00 * u0 + r01 * u1 + r02 * u2) + w0 * a
-        t1 = u1 - (r10 * u0 + r11 * u1 + r12 * u2) + w1 * a
-        t2 = u2 - (r20 * u0 + r21 * u1 + r22 * u2) + w2 * a
-        p03 += p00 * t0 + p01 * t1 + p02 * t2
-        p13 += p10 * t0 + p11 * t1 + p12 * t2
-        p23 += p20 * t0 + p21 * t1 + p22 * t2
-        p00, p01, p02 = p00 * r00 + p01 * r10 + p02 * r20, p00 * r01 + p01 * r11 + p02 * r21, p00 * r02 + p01 * r12 + p02 * r22
-        p10, p11, p12 = p10 * r00 + p11 * r10 + p12 * r20, p10 * r01 + p11 * r11 + p12 * r21, p10 * r02 + p11 * r12 + p12 * r22
-        p20, p21, p22 = p20 * r00 + p21 * r10 + p22 * r20, p20 * r01 + p21 * r11 + p22 * r21, p20 * r02 + p21 * r12 + p22 * r22
-    for c_ in range(4):
-        h0, h1, h2 = home[0, c_], home[1, c_], home[2, c_]
-        e = 1.0 if c_ == 3 else 0.0
-        T[0, c_] = p00 * h0 + p01 * h1 + p02 * h2 + p03 * e
-        T[1, c_] = p10 * h0 + p11 * h1 + p12 * h2 + p13 * e
-        T[2, c_] = p20 * h0 + p21 * h1 + p22 * h2 + p23 * e
-        T[3, c_] = e
-
-
-@njit(cache=True)
-def _solve_few(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, S, home, Td, Q0,
-               ptol, rtol, same, scale, sols, inside, q, info):
-    """Stages A–C for a few targets in one call, with :func:`_fk_row` for the poses; a target with a
-    non-finite entry gets info[i, 0] = −1 and nothing else."""
-    N, K, n = sols.shape[0], sols.shape[1], sols.shape[2]
+def _solve_block(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef, Td, Q0,
+                 st, cnt, ptol, rtol, same, scale, sols, inside, q, info):
+    """Targets st … st + cnt − 1 of Td (N, 4, 4) [base frame, m] with q0 Q0 (N, n): sols (N, K, n) [rad],
+    inside (N, K), q (N, n) and info (N, 5) = (count, position error [m] and rotation error [rad] of q,
+    any inside, singular). A target with a non-finite entry gets info[i, 0] = −1 and nothing else (the
+    caller raises). Returns 1 if the FK refused a joint value (cannot happen for finite inputs), else 0."""
+    K, n = sols.shape[1], sols.shape[2]
     k = solved.shape[0]
+    R = cnt * K
     G, qf, th = np.empty((4, 4)), np.empty(k), np.empty((K, k))
-    Q, free, T = np.empty((K, n)), np.empty(K, dtype=np.bool_), np.empty((K, 4, 4))
-    pe, re = np.empty(K), np.empty(K)
+    Q, free, skip = np.empty((R, n)), np.empty(R, dtype=np.bool_), np.empty(cnt, dtype=np.bool_)
+    Qfk, T = np.empty((R, n)), np.empty((R, 4, 4))
     exact, order = np.empty(K, dtype=np.bool_), np.empty(K, dtype=np.int64)
-    for i in range(N):
+    for t in range(cnt):
+        i = st + t
         finite = True
         for a in range(4):
             for b in range(4):
                 finite = finite and math.isfinite(Td[i, a, b])
-        if not finite:  # the caller raises
+        skip[t] = not finite
+        if finite:
+            branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td[i],
+                         Q0[i], G, qf, th, Q[t * K:(t + 1) * K], free[t * K:(t + 1) * K])
+        else:
+            Q[t * K:(t + 1) * K] = NAN
             info[i, 0] = -1.0
+    for r in range(R):  # rows without a root: FK at 0 (never used), since the FK refuses NaN
+        for c in range(n):
+            v = Q[r, c]
+            Qfk[r, c] = v if v == v else 0.0
+    bad = _fk_block(coef, Qfk, 0, R, T, np.empty((0, coef.shape[0] - 1, 4, 4)))
+    for t in range(cnt):
+        if skip[t]:
             continue
-        _branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td[i], Q0[i],
-                      G, qf, th, Q, free)
-        for r in range(K):
-            if Q[r, 0] == Q[r, 0]:
-                _fk_row(S, home, Q[r], T[r])
-        c, e1, e2, a, s = _select_one(Q, free, T, Td[i], Q0[i], lower, upper, ptol, rtol, same, scale, sols[i],
-                                      inside[i], pe, re, exact, order, q[i])
+        i = st + t
+        c, e1, e2, a, s = _select_one(Q[t * K:(t + 1) * K], free[t * K:(t + 1) * K], T[t * K:(t + 1) * K], Td[i],
+                                      Q0[i], lower, upper, ptol, rtol, same, scale, sols[i], inside[i], exact, order,
+                                      q[i])
         info[i, 0], info[i, 1], info[i, 2], info[i, 3], info[i, 4] = c, e1, e2, a, s
+    return bad
 
 
-def solve_few(args, S, home, Td, Q0, ptol, rtol, same, scale, sols, inside, q, info) -> None:
-    """Stages A–C in one compiled call (own FK) for a few targets: what single-target solves use."""
-    _solve_few(*args, S, home, Td, Q0, ptol, rtol, same, scale, sols, inside, q, info)
+def _solve_driver(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef, Td, Q0,
+                  ptol, rtol, same, scale, sols, inside, q, info):
+    """:func:`_solve_block` over all N targets of Td, block by block. Returns the blocks the FK refused."""
+    N = Td.shape[0]
+    bad = 0
+    for b in prange((N + TARGETS_PER_BLOCK - 1) // TARGETS_PER_BLOCK):
+        st = b * TARGETS_PER_BLOCK
+        bad += _solve_block(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef,
+                            Td, Q0, st, min(TARGETS_PER_BLOCK, N - st), ptol, rtol, same, scale, sols, inside, q, info)
+    return bad
 
 
+_solve_serial, _solve_parallel = serial_and_parallel(_solve_driver)
+
+
+def solve_batch(args, coef, Td, Q0, ptol, rtol, same, scale, sols, inside, q, info) -> int:
+    """Stages A–C for targets Td (N, 4, 4) and q0 Q0 (N, n) into sols (N, K, n), inside (N, K), q (N, n),
+    info (N, 5) (see :func:`_solve_block`); ``args`` is the tuple (family, case, reverse, geo, Minv, solved,
+    fixed_index, fixed_value, lower, upper), coef the packed chain (``Chain.packed``). Returns the number
+    of blocks whose FK refused a joint value (0)."""
+    run = _solve_parallel if len(Td) >= PARALLEL_MIN else _solve_serial
+    return run(*args, coef, Td, Q0, ptol, rtol, same, scale, sols, inside, q, info)
+
+
+# ------------------------------------------------------------------ one call with few arguments
 # numba's dispatch costs ~0.3–1 µs per argument: the one-target path takes its constants in two arrays.
-HEAD = 7  # codes: family, case, reverse, k, f, n, m; then solved (k), fixed_index (f)
-CONSTANTS = 4  # data: ptol, rtol, same, scale; then geo, Minv, fixed_value, lower, upper, S, home
+HEAD = 7  # codes: family, case, reverse, k, f, n, rows of coef; then solved (k), fixed_index (f)
+CONSTANTS = 4  # data: ptol, rtol, same, scale; then geo, Minv, fixed_value, lower, upper, coef
 
 
-def pack_few(args, S, home, ptol, rtol, same, scale):
-    """(codes int64, data float64): ``args`` of :func:`branches_batch` with the chain's screw axes S (n, 6),
-    home (4, 4) and the selection constants, for :func:`solve_packed`."""
+def pack_few(args, coef, ptol, rtol, same, scale):
+    """(codes int64, data float64): ``args`` of :func:`solve_batch` with the packed chain coef (m + 1, NCOEF)
+    and the selection constants, for :func:`solve_packed`."""
     family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper = args
     k, f, n = len(solved), len(fixed_index), len(lower)
-    codes = np.array([family, case, int(reverse), k, f, n, S.shape[0], *solved, *fixed_index], dtype=np.int64)
+    codes = np.array([family, case, int(reverse), k, f, n, coef.shape[0], *solved, *fixed_index], dtype=np.int64)
     data = np.concatenate([[ptol, rtol, same, scale], geo.ravel(), np.asarray(Minv).ravel(), fixed_value, lower,
-                           upper, np.asarray(S).ravel(), np.asarray(home).ravel()]).astype(np.float64)
+                           upper, np.asarray(coef).ravel()]).astype(np.float64)
     return codes, data
 
 
 @njit(cache=True)
-def _solve_packed(codes, data, Td, Q0, sols, inside, q, info):
-    family, case, reverse, k, f, n, m = codes[0], codes[1], codes[2] != 0, codes[3], codes[4], codes[5], codes[6]
+def solve_packed(codes, data, Td, Q0, sols, inside, q, info):
+    """:func:`solve_batch` (on the calling thread) with the constants packed by :func:`pack_few`: for one
+    or a few targets Td (N, 4, 4), the fewest arguments to dispatch. Returns as :func:`solve_batch`."""
+    family, case, reverse, k, f, n, rows = codes[0], codes[1], codes[2] != 0, codes[3], codes[4], codes[5], codes[6]
     solved, fixed_index = codes[HEAD:HEAD + k], codes[HEAD + k:HEAD + k + f]
     o = CONSTANTS
     geo = data[o:o + (k + 2) * 6].reshape((k + 2, 2, 3))
@@ -786,12 +231,7 @@ def _solve_packed(codes, data, Td, Q0, sols, inside, q, info):
     o += f
     lower, upper = data[o:o + n], data[o + n:o + 2 * n]
     o += 2 * n
-    S = data[o:o + 6 * m].reshape((m, 6))
-    home = data[o + 6 * m:o + 6 * m + 16].reshape((4, 4))
-    _solve_few(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, S, home, Td, Q0,
-               data[0], data[1], data[2], data[3], sols, inside, q, info)
-
-
-def solve_packed(codes, data, Td, Q0, sols, inside, q, info) -> None:
-    """:func:`solve_few` with the constants packed by :func:`pack_few` (the fewest arguments to dispatch)."""
-    _solve_packed(codes, data, Td, Q0, sols, inside, q, info)
+    ncoef = (data.shape[0] - o) // rows
+    coef = data[o:o + rows * ncoef].reshape((rows, ncoef))
+    return _solve_serial(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef,
+                         Td, Q0, data[0], data[1], data[2], data[3], sols, inside, q, info)
