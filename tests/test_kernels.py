@@ -223,3 +223,33 @@ def test_ik_kernel_writes_every_output_row_even_without_a_finite_error(monkeypat
     assert np.all(out["attempts"] == 3) and not np.any(out["converged"])
     with pytest.raises(ValueError, match="step_size"):
         Settings.for_method("transpose", step_size=np.inf)
+
+
+def test_kernel_atan2_is_within_two_ulp_of_the_c_library():
+    """urdfkin.kernels.arctan.atan2 against math.atan2 (the C library, correctly rounded) over all four
+    quadrants, many magnitudes and the signed zeros / infinities."""
+    import math
+
+    import numba
+
+    from urdfkin.kernels.arctan import atan2
+
+    @numba.njit
+    def run(y, x, out):
+        for i in range(y.shape[0]):
+            out[i] = atan2(y[i], x[i])
+
+    rng = np.random.default_rng(3)
+    y = rng.normal(size=20000) * np.exp(rng.normal(size=20000) * 8)
+    x = rng.normal(size=20000) * np.exp(rng.normal(size=20000) * 8)
+    special = [0.0, -0.0, 1.0, -1.0, 1e-300, -1e300, np.inf, -np.inf, np.tan(np.pi / 8), 1.0 + 1e-16]
+    sy, sx = np.meshgrid(special, special)
+    y, x = np.concatenate([y, sy.ravel()]), np.concatenate([x, sx.ravel()])
+    got = np.empty_like(y)
+    run(y, x, got)
+    ref = np.array([math.atan2(a, b) for a, b in zip(y, x)])
+    assert np.all(np.abs(got - ref) <= 2 * np.spacing(np.abs(ref)))
+    assert np.array_equal(np.signbit(got), np.signbit(ref))  # the signs of zero and of ±π
+    nan = np.empty(1)
+    run(np.array([np.nan]), np.array([1.0]), nan)
+    assert np.isnan(nan[0])

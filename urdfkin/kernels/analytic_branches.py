@@ -20,6 +20,7 @@ import math
 
 import numpy as np
 
+from urdfkin.kernels.arctan import atan2
 from urdfkin.kernels.jit import njit
 
 FAMILY_CODES = {"spherical_wrist": 0, "three_parallel": 1, "pincher": 2}
@@ -127,7 +128,7 @@ def _round_half_even(x):
 def _from_cs(c, s):
     """The angle with cosine ∝ c and sine ∝ s (not both 0)."""
     n = math.sqrt(c * c + s * s)
-    return (math.atan2(s, c), c / n, s / n)
+    return (atan2(s, c), c / n, s / n)
 
 
 @njit(cache=True)
@@ -160,10 +161,10 @@ def _sp4(h, p, k, d, free_tol, tangent_tol):
     cp, sp = xc / r, xs / r
     sh = math.sqrt(max(0.0, 1.0 - ratio * ratio))
     ca, sa = cp * ratio - sp * sh, sp * ratio + cp * sh  # φ + h
-    a = (math.atan2(sa, ca), ca, sa)
+    a = (atan2(sa, ca), ca, sa)
     if 1.0 - ratio * ratio > tangent_tol and abs(b) < r:
         cb, sb = cp * ratio + sp * sh, sp * ratio - cp * sh  # φ − h
-        return a, (math.atan2(sb, cb), cb, sb), False
+        return a, (atan2(sb, cb), cb, sb), False
     return a, NO_ANGLE, False
 
 
@@ -233,10 +234,10 @@ def _planar_2r(ka, oa, kb, ob, x, y, qa, qb, free_tol, tangent_tol):
         # roots φ0 ± h; SP3 in 3D (about kb, from ob towards oa) lists φ0 − (ka·kb) h first
         sh = sh * sb
         ca, sa = cp * ratio + sp * sh, sp * ratio - cp * sh  # φ0 − sb h
-        first = (math.atan2(sa, ca), ca, sa)
+        first = (atan2(sa, ca), ca, sa)
         if 1.0 - ratio * ratio > tangent_tol and abs(c) < r:
             cb, sb_ = cp * ratio - sp * sh, sp * ratio + cp * sh  # φ0 + sb h
-            phis = (first, (math.atan2(sb_, cb), cb, sb_))
+            phis = (first, (atan2(sb_, cb), cb, sb_))
         else:
             phis = (first, NO_ANGLE)
         fb = False
