@@ -285,12 +285,15 @@ class AnalyticIK:
         if self._fused:
             from urdfkin.kernels import analytic_ik as kern
 
-            self._kern, self._args = kern, _kernel_args(chain, self.dec)
-            K = self.dec.max_solutions
-            self._out = (np.empty((1, K, chain.n)), np.empty((1, K), dtype=bool), np.empty((1, chain.n)),
-                         np.empty((1, 5)))
-            self._packed = kern.pack_few(self._args, chain.packed, self.position_tolerance,
-                                         self.rotation_tolerance, SAME_SOLUTION, self.dec.scale)
+            K, n = self.dec.max_solutions, chain.n
+            self._solve_one = kern.solve_one
+            self._packed = kern.pack_one(_kernel_args(chain, self.dec), chain.packed, K, self.position_tolerance,
+                                         self.rotation_tolerance, SAME_SOLUTION, self.dec.scale, self._q0[0])
+            lay = kern.one_layout(len(self.dec.solved), len(self.dec.fixed), n, K, chain.packed.size)
+            data = self._packed[1]
+            self._q0_slot = data[lay["q0"][0]:lay["q0"][1]]
+            self._sols = data[lay["sols"][0]:lay["sols"][1]].reshape(K, n)
+            self._q0_given = False
 
     def solutions(self, T_d, q0=None) -> np.ndarray:
         """Every solution (K, n) of one pose T_d (4, 4), solutions first in branch order (q0 (n,) only
@@ -301,21 +304,27 @@ class AnalyticIK:
             T = np.ascontiguousarray(T_d, dtype=float)
             if T.shape != (4, 4):
                 raise InvalidInputError(f"T_d: expected one (4, 4) pose, got shape {T.shape}")
-        q0 = self._q0 if q0 is None else self.chain.check_q(q0).reshape(1, self.chain.n)
+        q0 = None if q0 is None else self.chain.check_q(q0).reshape(1, self.chain.n)
         if not self._fused:
             if not np.isfinite(T).all():
                 raise InvalidInputError("T_d: contains NaN or inf")
-            out = solve_chain(self.chain, "pose", T[None], q0, self.position_tolerance, self.rotation_tolerance,
+            out = solve_chain(self.chain, "pose", T[None], self._q0 if q0 is None else q0, self.position_tolerance,
+                              self.rotation_tolerance,
                               self.fixed, self.backend)
             sols = out["solutions"][0]
             return sols[np.all(np.isfinite(sols), axis=1)]
-        sols, inside, q, info = self._out
-        if self._kern.solve_packed(*self._packed, T.reshape(1, 4, 4), q0, sols, inside, q, info):
-            raise InvalidInputError("analytic IK: a branch has a non-finite joint value")
-        count = int(info[0, 0])
+        if q0 is None:
+            if self._q0_given:  # back to the default q0 in the kernel's arrays
+                self._q0_slot[:] = self._q0[0]
+                self._q0_given = False
+        else:
+            self._q0_slot[:] = q0[0]
+            self._q0_given = True
+        count = self._solve_one(*self._packed, T)
         if count < 0:
-            raise InvalidInputError("T_d: contains NaN or inf")
-        return sols[0, :count].copy()
+            raise InvalidInputError("T_d: contains NaN or inf" if count == -1
+                                    else "analytic IK: a branch has a non-finite joint value")
+        return self._sols[:count].copy()
 
     def solve(self, T_d, q0=None):
         """urdfkin.ik.solve(chain, T_d, method="analytic", ...) with this solver's settings."""

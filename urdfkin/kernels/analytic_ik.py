@@ -11,8 +11,8 @@ reference (same branch order, tolerances, selection rule); the kernels' argument
 on the whole folder (:mod:`urdfkin.kernels.cache`).
 
 Entry points: :func:`solve_batch` (targets (N, 4, 4), the parallel driver from :data:`PARALLEL_MIN`
-targets) and :func:`solve_packed` (the same for one or a few targets, its constants packed into two
-arrays by :func:`pack_few` so that numba's dispatch checks few arguments).
+targets) and :func:`solve_one` (one target on the calling thread, its constants, q0, outputs and work
+arrays packed once by :func:`pack_one`, so that numba's dispatch checks four arguments).
 """
 
 from __future__ import annotations
@@ -22,6 +22,7 @@ import math
 import numpy as np
 
 from urdfkin.kernels.analytic_branches import NAN, _wrap, branches_one
+from urdfkin.kernels.arctan import atan2
 from urdfkin.kernels.fk import _fk_block
 from urdfkin.kernels.jit import njit, prange, serial_and_parallel
 
@@ -50,7 +51,7 @@ def _errors(T, Td):
         m12 += T[j, 1] * Td[j, 2]
         m21 += T[j, 2] * Td[j, 1]
     s = 0.5 * math.sqrt((m21 - m12) ** 2 + (m02 - m20) ** 2 + (m10 - m01) ** 2)
-    return math.sqrt(dx * dx + dy * dy + dz * dz), math.atan2(s, 0.5 * (tr - 1.0))
+    return math.sqrt(dx * dx + dy * dy + dz * dz), atan2(s, 0.5 * (tr - 1.0))
 
 
 @njit(cache=True)
@@ -142,10 +143,21 @@ def _solve_block(family, case, reverse, geo, Minv, solved, fixed_index, fixed_va
     K, n = sols.shape[1], sols.shape[2]
     k = solved.shape[0]
     R = cnt * K
-    G, qf, th = np.empty((4, 4)), np.empty(k), np.empty((K, k))
-    Q, free, skip = np.empty((R, n)), np.empty(R, dtype=np.bool_), np.empty(cnt, dtype=np.bool_)
-    Qfk, T = np.empty((R, n)), np.empty((R, 4, 4))
-    exact, order = np.empty(K, dtype=np.bool_), np.empty(K, dtype=np.int64)
+    return _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef,
+                             Td, Q0, st, cnt, ptol, rtol, same, scale, sols, inside, q, info, np.empty((4, 4)),
+                             np.empty(k), np.empty((K, k)), np.empty((R, n)), np.empty(R, dtype=np.bool_),
+                             np.empty(cnt, dtype=np.bool_), np.empty((R, n)), np.empty((R, 4, 4)),
+                             np.empty(K, dtype=np.bool_), np.empty(K, dtype=np.int64))
+
+
+@njit(cache=True)
+def _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef, Td,
+                      Q0, st, cnt, ptol, rtol, same, scale, sols, inside, q, info, G, qf, th, Q, free, skip, Qfk, T,
+                      exact, order):
+    """:func:`_solve_block` with its work arrays given: G (4, 4), qf (k,), th (K, k); the block's branches
+    Q (R, n), free (R,), Qfk (R, n) and poses T (R, 4, 4) for R ≥ cnt K rows; skip (≥ cnt,); exact, order (K,)."""
+    K, n = sols.shape[1], sols.shape[2]
+    R = cnt * K
     for t in range(cnt):
         i = st + t
         finite = True
@@ -163,7 +175,7 @@ def _solve_block(family, case, reverse, geo, Minv, solved, fixed_index, fixed_va
         for c in range(n):
             v = Q[r, c]
             Qfk[r, c] = v if v == v else 0.0
-    bad = _fk_block(coef, Qfk, 0, R, T, np.empty((0, coef.shape[0] - 1, 4, 4)))
+    bad = _fk_block(coef, Qfk, 0, R, T, np.empty((0, coef.shape[0] - 1, 4, 4)))  # the chain's one FK
     for t in range(cnt):
         if skip[t]:
             continue
@@ -199,29 +211,53 @@ def solve_batch(args, coef, Td, Q0, ptol, rtol, same, scale, sols, inside, q, in
     return run(*args, coef, Td, Q0, ptol, rtol, same, scale, sols, inside, q, info)
 
 
-# ------------------------------------------------------------------ one call with few arguments
-# numba's dispatch costs ~0.3–1 µs per argument: the one-target path takes its constants in two arrays.
-HEAD = 7  # codes: family, case, reverse, k, f, n, rows of coef; then solved (k), fixed_index (f)
-CONSTANTS = 4  # data: ptol, rtol, same, scale; then geo, Minv, fixed_value, lower, upper, coef
+# ------------------------------------------------------------------ one target, four arguments
+# numba's dispatch costs ~0.45 µs per array argument and an allocation ~0.15 µs: the one-target path takes
+# its constants, q0, outputs and work arrays as views of three arrays made once (:func:`pack_one`).
+HEAD = 9  # codes: family, case, reverse, k, f, n, K, rows and columns of coef; then solved (k), fixed_index (f), order work (K)
+CONSTANTS = 4  # data: ptol, rtol, same, scale; then geo, Minv, fixed_value, lower, upper, coef, q0, the outputs, work
 
 
-def pack_few(args, coef, ptol, rtol, same, scale):
-    """(codes int64, data float64): ``args`` of :func:`solve_batch` with the packed chain coef (m + 1, NCOEF)
-    and the selection constants, for :func:`solve_packed`."""
+def one_layout(k: int, f: int, n: int, K: int, coef_size: int) -> dict:
+    """Offsets in ``data`` of :func:`pack_one`: name → (start, stop)."""
+    sizes = [("consts", CONSTANTS), ("geo", (k + 2) * 6), ("Minv", 16), ("fixed_value", f), ("lower", n),
+             ("upper", n), ("coef", coef_size), ("q0", n), ("sols", K * n), ("q", n), ("info", 5), ("G", 16),
+             ("qf", k), ("th", K * k), ("Q", K * n), ("Qfk", K * n), ("T", K * 16)]
+    out, o = {}, 0
+    for name, size in sizes:
+        out[name] = (o, o + size)
+        o += size
+    return out
+
+
+def pack_one(args, coef, K, ptol, rtol, same, scale, q0):
+    """(codes int64, data float64, flags bool) for :func:`solve_one`: ``args`` of :func:`solve_batch`, the
+    packed chain coef (m + 1, NCOEF), K branches per target, the selection constants and the default q0
+    (n,); data also holds
+    the outputs (``one_layout``: sols (K, n), q (n,), info (5,)), flags inside (K,) and bool work."""
     family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper = args
     k, f, n = len(solved), len(fixed_index), len(lower)
-    codes = np.array([family, case, int(reverse), k, f, n, coef.shape[0], *solved, *fixed_index], dtype=np.int64)
-    data = np.concatenate([[ptol, rtol, same, scale], geo.ravel(), np.asarray(Minv).ravel(), fixed_value, lower,
-                           upper, np.asarray(coef).ravel()]).astype(np.float64)
-    return codes, data
+    coef = np.ascontiguousarray(coef, dtype=np.float64)
+    codes = np.array([family, case, int(reverse), k, f, n, K, coef.shape[0], coef.shape[1], *solved, *fixed_index,
+                      *([0] * K)], dtype=np.int64)
+    lay = one_layout(k, f, n, K, coef.size)
+    data = np.zeros(lay["T"][1])
+    for name, value in (("consts", [ptol, rtol, same, scale]), ("geo", geo), ("Minv", Minv),
+                        ("fixed_value", fixed_value), ("lower", lower), ("upper", upper), ("coef", coef), ("q0", q0)):
+        a, b = lay[name]
+        data[a:b] = np.asarray(value, dtype=np.float64).ravel()
+    return codes, data, np.zeros(3 * K + 1, dtype=np.bool_)
 
 
 @njit(cache=True)
-def solve_packed(codes, data, Td, Q0, sols, inside, q, info):
-    """:func:`solve_batch` (on the calling thread) with the constants packed by :func:`pack_few`: for one
-    or a few targets Td (N, 4, 4), the fewest arguments to dispatch. Returns as :func:`solve_batch`."""
-    family, case, reverse, k, f, n, rows = codes[0], codes[1], codes[2] != 0, codes[3], codes[4], codes[5], codes[6]
+def solve_one(codes, data, flags, Td):
+    """Stages A–C for one target Td (4, 4) [base frame, m] on the calling thread, everything else in the
+    arrays of :func:`pack_one` (q0 read from data, sols / q / info written there, inside in flags[:K]).
+    Returns the number of solutions, −1 for a non-finite Td, −2 if the FK refused a joint value."""
+    family, case, reverse, k, f, n, K = codes[0], codes[1], codes[2] != 0, codes[3], codes[4], codes[5], codes[6]
+    rows, cols = codes[7], codes[8]
     solved, fixed_index = codes[HEAD:HEAD + k], codes[HEAD + k:HEAD + k + f]
+    order = codes[HEAD + k + f:HEAD + k + f + K]
     o = CONSTANTS
     geo = data[o:o + (k + 2) * 6].reshape((k + 2, 2, 3))
     o += (k + 2) * 6
@@ -231,7 +267,31 @@ def solve_packed(codes, data, Td, Q0, sols, inside, q, info):
     o += f
     lower, upper = data[o:o + n], data[o + n:o + 2 * n]
     o += 2 * n
-    ncoef = (data.shape[0] - o) // rows
-    coef = data[o:o + rows * ncoef].reshape((rows, ncoef))
-    return _solve_serial(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef,
-                         Td, Q0, data[0], data[1], data[2], data[3], sols, inside, q, info)
+    coef = data[o:o + rows * cols].reshape((rows, cols))
+    o += rows * cols
+    q0 = data[o:o + n].reshape((1, n))
+    o += n
+    sols = data[o:o + K * n].reshape((1, K, n))
+    o += K * n
+    q = data[o:o + n].reshape((1, n))
+    o += n
+    info = data[o:o + 5].reshape((1, 5))
+    o += 5
+    G = data[o:o + 16].reshape((4, 4))
+    o += 16
+    qf = data[o:o + k]
+    o += k
+    th = data[o:o + K * k].reshape((K, k))
+    o += K * k
+    Q = data[o:o + K * n].reshape((K, n))
+    o += K * n
+    Qfk = data[o:o + K * n].reshape((K, n))
+    o += K * n
+    T = data[o:o + K * 16].reshape((K, 4, 4))
+    inside = flags[:K].reshape((1, K))
+    bad = _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef,
+                            Td.reshape((1, 4, 4)), q0, 0, 1, data[0], data[1], data[2], data[3], sols, inside, q, info,
+                            G, qf, th, Q, flags[K:2 * K], flags[3 * K:3 * K + 1], Qfk, T, flags[2 * K:3 * K], order)
+    if bad:
+        return -2
+    return int(info[0, 0])
