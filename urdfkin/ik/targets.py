@@ -72,6 +72,18 @@ def _det3(R) -> np.ndarray:
             + R[:, 0, 2] * (R[:, 1, 0] * R[:, 2, 1] - R[:, 1, 1] * R[:, 2, 0]))
 
 
+def _orthonormality_gap(R) -> np.ndarray:
+    """max |R Rᵀ − I| of rotations (N, 3, 3) → (N,): the six distinct entries of R Rᵀ as row dot products
+    (R Rᵀ is symmetric; a stacked matmul of 3×3 blocks costs ~6× more in numpy)."""
+    r0, r1, r2 = R[:, 0], R[:, 1], R[:, 2]
+
+    def dot(a, b):
+        return a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1] + a[:, 2] * b[:, 2]
+
+    gaps = (dot(r0, r0) - 1.0, dot(r1, r1) - 1.0, dot(r2, r2) - 1.0, dot(r0, r1), dot(r0, r2), dot(r1, r2))
+    return np.max(np.abs(np.stack(gaps)), axis=0)
+
+
 def check_kind(kind) -> str:
     if kind not in KINDS:
         raise InvalidInputError(f"kind: must be one of {', '.join(KINDS)}, got {kind!r}")
@@ -106,7 +118,7 @@ def check_targets(chain, target, kind: str) -> tuple[np.ndarray, bool]:
         raise InvalidInputError(f"target: contains NaN or inf (target {int(np.flatnonzero(~finite)[0])})")
     if kind == "pose":
         R = batch[:, :3, :3]
-        dev = np.max(np.abs(R @ np.swapaxes(R, 1, 2) - np.eye(3)), axis=(1, 2))
+        dev = _orthonormality_gap(R)
         bad = (dev > RIGID_TOLERANCE) | (np.abs(_det3(R) - 1.0) > RIGID_TOLERANCE)
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
@@ -128,7 +140,7 @@ def check_targets(chain, target, kind: str) -> tuple[np.ndarray, bool]:
             f"target: kind={kind!r} needs a chain moving in the base xy-plane (joint axes ±z, tool z along +z); "
             f"{chain.name} is not planar: give a 'pose' or 'position' target"
         )
-    return embed(kind, batch), single
+    return (batch if kind == "pose" else embed(kind, batch)), single  # a pose batch is a fresh copy already
 
 
 def check_q0(chain, q0, count: int, name: str = "q0") -> np.ndarray:
