@@ -28,7 +28,6 @@ from urdfkin import backends
 from urdfkin.errors import InvalidInputError
 from urdfkin.ik import analytic, closed_form, iterative
 from urdfkin.ik.decompose import decompose
-from urdfkin.ik.settings import CHUNK_SIZE
 from urdfkin.ik.subproblems import FREE_TOLERANCE, TANGENT_TOLERANCE, wrap
 from urdfkin.ik.targets import planar_pose
 from urdfkin.lie import se3, so3
@@ -43,10 +42,6 @@ REFINE_STEPS = 4
 falls quadratically to rounding in two or three."""
 REFINE_RADIUS = 1e-3
 """Branches within this of their target (relative to the robot's scale, and rad) are refined."""
-
-FEW_TARGETS = 16
-"""Up to this many targets are solved in one compiled call that computes the poses itself (the kernel's
-own FK): Chain.fk from Python costs more than the rest of a one-target solve."""
 
 SINGULAR_MESSAGE = ("singular target: infinitely many solutions (a joint angle is free, as at a wrist or "
                     "shoulder singularity); a representative set is returned, the free angle taken from q0")
@@ -195,13 +190,13 @@ def messages(dec, kind, count, any_inside, singular, pe, re) -> np.ndarray:
 def _kernel_args(chain, dec):
     """The plain arrays of urdfkin.kernels.analytic_ik for this decomposition (made once, kept on it)."""
     if "args" not in dec.cache:
-        from urdfkin.kernels import analytic_ik as kern
+        from urdfkin.kernels import analytic_branches as kb
 
         fixed_index = np.array([i for i, _ in dec.fixed], dtype=np.int64)
         fixed_value = np.array([v for _, v in dec.fixed], dtype=float)
         dec.cache["args"] = (
-            kern.FAMILY_CODES[dec.family], kern.CASE_CODES.get(dec.position, 0), bool(dec.reverse),
-            kern.pack(dec, FREE_TOLERANCE, TANGENT_TOLERANCE), se3.inverse(dec.home),
+            kb.FAMILY_CODES[dec.family], kb.CASE_CODES.get(dec.position, 0), bool(dec.reverse),
+            kb.pack(dec, FREE_TOLERANCE, TANGENT_TOLERANCE), se3.inverse(dec.home),
             np.ascontiguousarray(dec.solved, dtype=np.int64), fixed_index, fixed_value,
             np.ascontiguousarray(chain.lower, dtype=float), np.ascontiguousarray(chain.upper, dtype=float),
         )
@@ -209,29 +204,17 @@ def _kernel_args(chain, dec):
 
 
 def _solve_compiled(chain, dec, T_d, Q0, ptol, rtol, scale):
-    """Stages 2–4 with the kernels (pose targets; chunks of CHUNK_SIZE targets bound the memory)."""
+    """Stages 2–4 in one compiled call (pose targets): branches, their FK (the chain's packed FK kernel)
+    and the selection per block of targets; memory beyond the outputs is a few kB per thread."""
     from urdfkin.kernels import analytic_ik as kern
 
-    args = _kernel_args(chain, dec)
     N, K, n = len(T_d), dec.max_solutions, chain.n
     sols, inside = np.empty((N, K, n)), np.empty((N, K), dtype=bool)
     q, info = np.empty((N, n)), np.empty((N, 5))
     T_d, Q0 = np.ascontiguousarray(T_d, dtype=float), np.ascontiguousarray(Q0, dtype=float)
-    if N <= FEW_TARGETS:
-        kern.solve_few(args, chain.screw_axes, chain.home, T_d, Q0, ptol, rtol, SAME_SOLUTION, scale, sols, inside,
-                       q, info)
-    else:  # work arrays for one chunk, reused by the next
-        M = min(N, CHUNK_SIZE)
-        Qw, freew, Qz, Tw = np.empty((M, K, n)), np.empty((M, K), dtype=bool), np.empty((M, K, n)), np.empty((M, K, 4, 4))
-        for s in range(0, N, CHUNK_SIZE):
-            e = min(N, s + CHUNK_SIZE)
-            Q, free, T = Qw[: e - s], freew[: e - s], Tw[: e - s]
-            kern.branches_batch(args, T_d[s:e], Q0[s:e], Q, free)
-            np.copyto(Qz[: e - s], Q)
-            Qz[: e - s][np.isnan(Q)] = 0.0  # Chain.fk refuses NaN: those rows are skipped in select
-            chain.fk(Qz[: e - s], out=T)
-            kern.select_batch(Q, free, T, T_d[s:e], Q0[s:e], args[8], args[9], ptol, rtol, SAME_SOLUTION, scale,
-                              sols[s:e], inside[s:e], q[s:e], info[s:e])
+    if kern.solve_batch(_kernel_args(chain, dec), chain.packed, T_d, Q0, ptol, rtol, SAME_SOLUTION, scale, sols,
+                        inside, q, info):
+        raise InvalidInputError("analytic IK: a branch has a non-finite joint value")  # the FK refused it
     count = info[:, 0].astype(int)
     return sols, inside, q, count, info[:, 1], info[:, 2], info[:, 3] > 0, info[:, 4] > 0
 
@@ -302,12 +285,15 @@ class AnalyticIK:
         if self._fused:
             from urdfkin.kernels import analytic_ik as kern
 
-            self._kern, self._args = kern, _kernel_args(chain, self.dec)
-            K = self.dec.max_solutions
-            self._out = (np.empty((1, K, chain.n)), np.empty((1, K), dtype=bool), np.empty((1, chain.n)),
-                         np.empty((1, 5)))
-            self._packed = kern.pack_few(self._args, chain.screw_axes, chain.home, self.position_tolerance,
-                                         self.rotation_tolerance, SAME_SOLUTION, self.dec.scale)
+            K, n = self.dec.max_solutions, chain.n
+            self._solve_one = kern.solve_one
+            self._packed = kern.pack_one(_kernel_args(chain, self.dec), chain.packed, K, self.position_tolerance,
+                                         self.rotation_tolerance, SAME_SOLUTION, self.dec.scale, self._q0[0])
+            lay = kern.one_layout(len(self.dec.solved), len(self.dec.fixed), n, K, chain.packed.size)
+            data = self._packed[1]
+            self._q0_slot = data[lay["q0"][0]:lay["q0"][1]]
+            self._sols = data[lay["sols"][0]:lay["sols"][1]].reshape(K, n)
+            self._q0_given = False
 
     def solutions(self, T_d, q0=None) -> np.ndarray:
         """Every solution (K, n) of one pose T_d (4, 4), solutions first in branch order (q0 (n,) only
@@ -318,20 +304,27 @@ class AnalyticIK:
             T = np.ascontiguousarray(T_d, dtype=float)
             if T.shape != (4, 4):
                 raise InvalidInputError(f"T_d: expected one (4, 4) pose, got shape {T.shape}")
-        q0 = self._q0 if q0 is None else self.chain.check_q(q0).reshape(1, self.chain.n)
+        q0 = None if q0 is None else self.chain.check_q(q0).reshape(1, self.chain.n)
         if not self._fused:
             if not np.isfinite(T).all():
                 raise InvalidInputError("T_d: contains NaN or inf")
-            out = solve_chain(self.chain, "pose", T[None], q0, self.position_tolerance, self.rotation_tolerance,
+            out = solve_chain(self.chain, "pose", T[None], self._q0 if q0 is None else q0, self.position_tolerance,
+                              self.rotation_tolerance,
                               self.fixed, self.backend)
             sols = out["solutions"][0]
             return sols[np.all(np.isfinite(sols), axis=1)]
-        sols, inside, q, info = self._out
-        self._kern.solve_packed(*self._packed, T.reshape(1, 4, 4), q0, sols, inside, q, info)
-        count = int(info[0, 0])
+        if q0 is None:
+            if self._q0_given:  # back to the default q0 in the kernel's arrays
+                self._q0_slot[:] = self._q0[0]
+                self._q0_given = False
+        else:
+            self._q0_slot[:] = q0[0]
+            self._q0_given = True
+        count = self._solve_one(*self._packed, T)
         if count < 0:
-            raise InvalidInputError("T_d: contains NaN or inf")
-        return sols[0, :count].copy()
+            raise InvalidInputError("T_d: contains NaN or inf" if count == -1
+                                    else "analytic IK: a branch has a non-finite joint value")
+        return self._sols[:count].copy()
 
     def solve(self, T_d, q0=None):
         """urdfkin.ik.solve(chain, T_d, method="analytic", ...) with this solver's settings."""
