@@ -141,3 +141,50 @@ def test_counter_generator_compiled_equals_numpy_and_does_not_depend_on_blocks()
     assert abs(np.corrcoef(u[:-1, 0], u[1:, 0])[0, 1]) < 0.02 and abs(np.corrcoef(u[:, 0], u[:, 1])[0, 1]) < 0.02
     other = np.concatenate(list(chunk_configurations(plan, 0, lo, hi)))[:1000]  # chunks differ
     assert not np.any(np.all(other == compiled[:1000], axis=1))
+
+
+def test_fused_pipeline_equals_the_unfused_kernels_bit_for_bit():
+    """compute_chunks (sample → FK → codes in one kernel, no poses kept) gives the map of the unfused
+    path (counter_rng.uniform_box → Chain.fk / Chain.jacobian → workspace.sample_values and scatter), bit
+    for bit, with and without Jacobians (κ⁻¹ pruning included)."""
+    from urdfkin.workspace.compute import compute_chunks
+    from urdfkin.workspace.sampling import BLOCK_SAMPLES
+
+    chain = urdfkin.load("ur5", tip="tool0")
+    for manipulability in (False, True):
+        spec = prepare(chain, 150_000, 0.05, manipulability=manipulability, chunk_samples=70_000, seed=3)
+        fused = VoxelMap.empty(spec.grid, spec.bins)
+        fused_solves = compute_chunks(spec, range(spec.plan.chunks), fused)
+        unfused = VoxelMap.empty(spec.grid, spec.bins)
+        unfused_solves = 0
+        for chunk in range(spec.plan.chunks):
+            for Q in chunk_configurations(spec.plan, chunk, spec.lo, spec.hi, BLOCK_SAMPLES, compiled=True):
+                J = chain.jacobian(Q, "space", backend="compiled") if manipulability else None
+                unfused_solves += measures.accumulate(unfused, chain.fk(Q, backend="compiled"), J, spec.space, True)
+        np.testing.assert_array_equal(fused.cells, unfused.cells)
+        np.testing.assert_array_equal(fused.stats, unfused.stats)
+        assert fused_solves == unfused_solves
+        assert fused.counts.sum() == spec.plan.samples
+        assert (fused_solves > 1000) == manipulability
+
+
+def test_lockstep_jacobi_gives_each_matrix_its_own_eigenvalues():
+    """The Jacobi solve across matrices: each matrix's eigenvalues as _eigenvalues finds them alone
+    (bit for bit, so a sample's κ⁻¹ does not depend on the samples solved with it) and as numpy's eigvalsh."""
+    from urdfkin.kernels import workspace as K
+
+    rng = np.random.default_rng(5)
+    B = rng.normal(size=(40, 6, 6))
+    B[3, :, 5] = B[3, :, 4]  # a singular one
+    G = B @ np.swapaxes(B, 1, 2)
+    G[7] = np.diag([3.0, 2.0, 1.0, 1.0, 0.5, 0.25])  # already diagonal: no rotation at all
+    soa = np.ascontiguousarray(np.moveaxis(G, 0, -1))
+    active, off, diag = np.empty(40, np.bool_), np.empty(40), np.empty(40)
+    K._eigenvalues_soa(soa, 6, 40, active, off, diag)
+    together = np.sort(np.diagonal(soa, axis1=0, axis2=1), axis=1)[:, ::-1]
+    alone = np.empty((40, 6))
+    for b in range(40):
+        K._eigenvalues(G[b].copy(), 6, np.empty((6, 6)), alone[b])
+    np.testing.assert_array_equal(together, alone)
+    reference = np.linalg.eigvalsh(G)[:, ::-1]
+    np.testing.assert_allclose(together, reference, rtol=1e-12, atol=1e-12 * np.abs(reference).max())

@@ -19,7 +19,7 @@ import numpy as np
 
 from urdfkin.kernels.jit import AVAILABLE, njit, prange
 
-__all__ = ["AVAILABLE", "GAMMA", "MIX1", "MIX2", "uniform_box"]
+__all__ = ["AVAILABLE", "GAMMA", "MIX1", "MIX2", "uniform_box", "uniform_rows"]
 
 GAMMA = 0x9E3779B97F4A7C15
 MIX1 = 0xBF58476D1CE4E5B9
@@ -46,3 +46,17 @@ def uniform_box(key, first, lo, span, out) -> None:
         base = np.uint64(first + i) * np.uint64(n)
         for j in range(n):
             out[i, j] = lo[j] + span[j] * _value(key, base + np.uint64(j))
+
+
+@njit(cache=True)
+def uniform_rows(key, first, lo, span, out, cnt) -> None:
+    """out[j, b] ← value j of row first + b of :func:`uniform_box`'s stream (the same bits) for b < cnt:
+    the fused workspace pipeline's draw of one FK block, transposed (out (n, ≥ cnt): one row per joint,
+    so that the loop runs across configurations), on the calling thread."""
+    n = lo.shape[0]
+    key = np.uint64(key)
+    for j in range(n):
+        a, s = lo[j], span[j]
+        row = out[j]
+        for b in range(cnt):
+            row[b] = a + s * _value(key, np.uint64(first + b) * np.uint64(n) + np.uint64(j))

@@ -148,6 +148,65 @@ def _eigenvalues(G, s, A, out) -> None:
         out[b + 1] = v
 
 
+@njit(cache=True, error_model="numpy")
+def _eigenvalues_soa(A, s, m, active, off, diag) -> None:
+    """:func:`_eigenvalues` (unsorted: left on the diagonals) of the m symmetric matrices A[:s, :s, b],
+    b < m, at once, in loops across the matrices: each goes through exactly the sweeps and rotations
+    _eigenvalues makes on it alone (a matrix that has met the tolerance, or whose a_pq is 0, is left
+    as it is by selects), so its eigenvalues do not depend on the other matrices of the call."""
+    R = np.empty((3, m))  # per matrix: 1 where it is rotated (else 0), sin and tau of the rotation
+    for b in range(m):
+        active[b] = True
+    for _ in range(JACOBI_SWEEPS):
+        for b in range(m):
+            off[b] = 0.0
+            diag[b] = 0.0
+        for p in range(s):
+            for b in range(m):
+                diag[b] += A[p, p, b] * A[p, p, b]
+            for q in range(p + 1, s):
+                for b in range(m):
+                    off[b] += A[p, q, b] * A[p, q, b]
+        more = False
+        for b in range(m):
+            active[b] = active[b] and not (off[b] <= JACOBI_TOL * diag[b])
+            more |= active[b]
+        if not more:
+            break
+        for p in range(s - 1):
+            for q in range(p + 1, s):
+                for b in range(m):  # the rotation of _eigenvalues where it applies, else the identity
+                    apq = A[p, q, b]
+                    rot = active[b] and apq != 0.0
+                    theta = (A[q, q, b] - A[p, p, b]) / (2.0 * (apq if rot else 1.0))
+                    t = 1.0 / (abs(theta) + math.sqrt(theta * theta + 1.0))
+                    t = -t if theta < 0.0 else t
+                    c = 1.0 / math.sqrt(t * t + 1.0)
+                    sn = t * c
+                    R[0, b] = 1.0 if rot else 0.0
+                    R[1, b] = sn if rot else 0.0
+                    R[2, b] = sn / (1.0 + c) if rot else 0.0
+                    app, aqq = A[p, p, b], A[q, q, b]
+                    A[p, p, b] = app - t * apq if rot else app
+                    A[q, q, b] = aqq + t * apq if rot else aqq
+                    A[p, q, b] = 0.0 if rot else apq
+                    A[q, p, b] = 0.0 if rot else apq
+                for k in range(s):
+                    if k == p or k == q:
+                        continue
+                    for b in range(m):
+                        g = A[k, p, b]
+                        h = A[k, q, b]
+                        sn, tau = R[1, b], R[2, b]
+                        rot = R[0, b] != 0.0
+                        g2 = g - sn * (h + g * tau) if rot else g
+                        h2 = h + sn * (g - h * tau) if rot else h
+                        A[k, p, b] = g2
+                        A[k, q, b] = h2
+                        A[p, k, b] = g2
+                        A[q, k, b] = h2
+
+
 @njit(cache=True)
 def inverse_condition(G, s, rank, A, ev) -> float:
     """κ⁻¹ = √(λ_rank / λ_1) of the Gram matrix G[:s, :s] (0 at a singularity); A (6, 6), ev (6,) work."""
@@ -157,7 +216,7 @@ def inverse_condition(G, s, rank, A, ev) -> float:
     return math.sqrt(max(ev[rank - 1], 0.0) / ev[0])
 
 
-@njit(cache=True, fastmath=FASTMATH)
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 def _rayleigh_soa(G, s, x, m, out) -> None:
     """out[b] = x_bᵀ G_b x_b / x_bᵀ x_b for the m samples of a block (G (6, 6, SOA), x (6, SOA))."""
     for b in range(m):
@@ -173,9 +232,9 @@ def _rayleigh_soa(G, s, x, m, out) -> None:
         out[b] = out[b] / den if den > 0.0 else 0.0
 
 
-@njit(cache=True, fastmath=FASTMATH)
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin, inv_voxel, shape,
-                    flat, w, ic, R, P, G, L, inv, x, y, low, high, ok, A, ev) -> None:
+                    flat, w, ic, R, P, G, L, inv, x, y, low, high, ok, A, ev, idx) -> None:
     """The manipulability and κ⁻¹ of samples start … start + m − 1 (structure of arrays, see module)."""
     n = J.shape[2]
     r0 = 3 if task == TASK_POSE else 0
@@ -299,20 +358,54 @@ def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best
             for b in range(m):
                 y[a, b] = x[a, b]
     _rayleigh_soa(G, s, y, m, high)  # ≤ λ_max
+    need = 0
     for b in range(m):
         i = start + b
+        ic[i] = -1.0
         if not ok[b]:  # numerically singular (κ⁻¹ ≲ 1e-8): w and κ⁻¹ count as 0, which never raises a best
-            ic[i] = -1.0
             continue
         best = best_ic[flat[i]]
         bound = min(math.sqrt(max(low[b], 0.0) / high[b]), 1.0) if high[b] > 0.0 else 1.0
         if best < PRUNE_FLOOR or bound + PRUNE_MARGIN >= best:
-            for a in range(s):
-                for c in range(s):
-                    A[a, c] = G[a, c, b]
-            ic[i] = inverse_condition(A, s, rank, A, ev)
-        else:
-            ic[i] = -1.0
+            idx[need] = b
+            need += 1
+    if need == 0:
+        return
+    for a in range(s):  # the Gram matrices to solve, moved to the front of G (idx[j] ≥ j: in place)
+        for c in range(s):
+            for j in range(need):
+                G[a, c, j] = G[a, c, idx[j]]
+    _eigenvalues_soa(G, s, need, ok, low, high)
+    for j in range(need):  # rank = s here: κ⁻¹ = √(λ_min / λ_max), the eigenvalues on the diagonal
+        top = G[0, 0, j]
+        bottom = G[0, 0, j]
+        for a in range(1, s):
+            top = max(top, G[a, a, j])
+            bottom = min(bottom, G[a, a, j])
+        ic[start + idx[j]] = math.sqrt(max(bottom, 0.0) / top) if top > 0.0 else 0.0
+
+
+@njit(cache=True)
+def block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin, inv_voxel, shape,
+                   flat, w, ic) -> None:
+    """Voxel, w and κ⁻¹ (or −1) of samples start … start + m − 1 (m ≤ SOA) of T (k, 4, 4), J (k, 6, n) into
+    flat, w, ic (k,), as :func:`sample_values` (its arguments), with work arrays of its own."""
+    n = J.shape[2]
+    R = np.empty((6, n, SOA))
+    P = np.empty((6, n, SOA))
+    G = np.empty((GRAM_MAX, GRAM_MAX, SOA))
+    L = np.zeros((GRAM_MAX, GRAM_MAX, SOA))
+    inv = np.empty((GRAM_MAX, SOA))
+    x = np.empty((GRAM_MAX, SOA))
+    y = np.empty((GRAM_MAX, SOA))
+    low = np.empty(SOA)
+    high = np.empty(SOA)
+    ok = np.empty(SOA, dtype=np.bool_)
+    A = np.empty((GRAM_MAX, GRAM_MAX))
+    ev = np.empty(GRAM_MAX)
+    idx = np.empty(SOA, np.int64)
+    _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin,
+                    inv_voxel, shape, flat, w, ic, R, P, G, L, inv, x, y, low, high, ok, A, ev, idx)
 
 
 @njit(cache=True, parallel=True)
@@ -329,21 +422,9 @@ def sample_values(T, J, origin, inv_voxel, shape, task, basis, inv_scale, w_fact
     n = J.shape[2]
     nblocks = (k + SOA - 1) // SOA
     for blk in prange(nblocks):
-        R = np.empty((6, n, SOA))
-        P = np.empty((6, n, SOA))
-        G = np.empty((GRAM_MAX, GRAM_MAX, SOA))
-        L = np.zeros((GRAM_MAX, GRAM_MAX, SOA))
-        inv = np.empty((GRAM_MAX, SOA))
-        x = np.empty((GRAM_MAX, SOA))
-        y = np.empty((GRAM_MAX, SOA))
-        low = np.empty(SOA)
-        high = np.empty(SOA)
-        ok = np.empty(SOA, dtype=np.bool_)
-        A = np.empty((GRAM_MAX, GRAM_MAX))
-        ev = np.empty(GRAM_MAX)
         start = blk * SOA
-        _block_measures(T, J, start, min(SOA, k - start), task, basis, inv_scale, w_factor, rank, best_ic, origin,
-                        inv_voxel, shape, flat, w, ic, R, P, G, L, inv, x, y, low, high, ok, A, ev)
+        block_measures(T, J, start, min(SOA, k - start), task, basis, inv_scale, w_factor, rank, best_ic, origin,
+                       inv_voxel, shape, flat, w, ic)
 
 
 @njit(cache=True, parallel=True)

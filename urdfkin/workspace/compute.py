@@ -65,17 +65,28 @@ def _kinematics(chain, Q, with_jacobian: bool, compiled: bool, work: dict):
     return T, (chain.jacobian(Q, "space", out=work["J"][:k], backend="compiled") if with_jacobian else None)
 
 
+def _reference_chunk(spec: MapSpec, chunk: int, vmap: VoxelMap, work: dict) -> int:
+    """One chunk block by block through poses (k, 4, 4) and Jacobians (k, 6, n): the numpy reference."""
+    solves = 0
+    for Q in chunk_configurations(spec.plan, chunk, spec.lo, spec.hi, BLOCK_SAMPLES, spec.compiled):
+        T, J = _kinematics(spec.chain, Q, spec.space is not None, spec.compiled, work)
+        solves += accumulate(vmap, T, J, spec.space, spec.compiled, work)
+    return solves
+
+
 def compute_chunks(spec: MapSpec, chunks, vmap: VoxelMap, after_chunk=None) -> int:
     """Accumulate the samples of ``chunks`` (chunk indices) into ``vmap``; returns Jacobi solves made.
 
+    Compiled: the fused pipeline (:mod:`urdfkin.workspace.fused`); else the numpy reference.
     after_chunk(chunk, samples) is called after each chunk is complete (and only then)."""
     work: dict = {}
     solves = 0
-    with_jacobian = spec.space is not None
+    if spec.compiled:
+        from urdfkin.workspace.fused import FusedRunner
+
+        runner = FusedRunner(spec, vmap)
     for chunk in chunks:
-        for Q in chunk_configurations(spec.plan, chunk, spec.lo, spec.hi, BLOCK_SAMPLES, spec.compiled):
-            T, J = _kinematics(spec.chain, Q, with_jacobian, spec.compiled, work)
-            solves += accumulate(vmap, T, J, spec.space, spec.compiled, work)
+        solves += runner.chunk(chunk) if spec.compiled else _reference_chunk(spec, chunk, vmap, work)
         if after_chunk is not None:
             after_chunk(chunk, spec.plan.size(chunk))
     return solves

@@ -1,0 +1,278 @@
+"""The fused per-block pipeline of a workspace map: sample → FK (→ Jacobian measures) → voxel and
+orientation bin, without materialising poses or Jacobians for the whole block.
+
+:func:`reach_codes` / :func:`measure_codes` run over the ``k`` consecutive samples ``first … first + k − 1``
+of a chunk's counter stream (:mod:`urdfkin.kernels.counter_rng`), BLOCK (the FK block of
+:mod:`urdfkin.kernels.fk`) samples at a time per thread. Each FK block draws its configurations into a
+small (BLOCK, n) buffer, runs the block functions of :mod:`urdfkin.kernels.fk` (the one compiled FK:
+``_init_block`` / ``_load_angles`` / ``_multiply_factor``, or ``jacobian_block_into``) and reduces the
+block at once, while it is in L1, to one int64 **code** per sample,
+
+    code = (flat voxel index << BIN_BITS) | orientation bin      (bins < 2**BIN_BITS = 512),
+
+plus (measure_codes) its manipulability w and κ⁻¹ (or −1: pruned) from
+:func:`urdfkin.kernels.workspace.block_measures`, and the block's tip statistics. :func:`scatter_codes`
+then adds the codes to the map, in parallel over disjoint voxel ranges (exact operations: counts add,
+maxima max, bits OR), so the map is the same whatever the threads, blocks or chunk grouping.
+
+Every sample's code, w and κ⁻¹ depend on that sample alone (its configuration and, for pruning, the
+map's best κ⁻¹ before the call, which only decides whether an exact value or −1 is written): the same
+bits as the unfused path (counter_rng.uniform_box → fk_batch / jacobian_batch → workspace.sample_values
+and workspace.scatter), which tests/test_workspace_kernels.py checks.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from urdfkin.kernels.counter_rng import uniform_rows
+from urdfkin.kernels.fk import BLOCK, JACOBIAN_WORK_ROWS, WORK_ROWS, _init_block, _load_angles, _multiply_factor, \
+    jacobian_block_into
+from urdfkin.kernels.jit import FASTMATH, njit, prange
+from urdfkin.kernels.packing import COL_HAT
+from urdfkin.kernels.workspace import SOA, block_measures
+
+__all__ = ["BIN_BITS", "STATS_COLUMNS", "part_bounds", "reach_codes", "measure_codes", "scatter_codes", "reduce_stats"]
+
+BIN_BITS = 9
+"""Bits of the orientation bin in a code (MAX_ORIENTATION_BINS = 512 of urdfkin.workspace.measures)."""
+BIN_MASK = (1 << BIN_BITS) - 1
+STATS_COLUMNS = 7
+"""Per FK block: [max |p|², min x, y, z, max x, y, z] of its tip positions."""
+
+
+def part_bounds(voxels: int, parts: int) -> np.ndarray:
+    """Code boundaries (parts + 1,) int64 of ``parts`` equal ranges of the ``voxels`` flat indices."""
+    return np.array([(p * voxels // parts) << BIN_BITS for p in range(parts + 1)], dtype=np.int64)
+
+
+@njit(cache=True, fastmath=FASTMATH)
+def _tip_rows(W, home, axis, cnt, X):
+    """X[r, b] ← tip position (r = 0..2) and approach direction (r = 3..5) of configuration b < cnt of the
+    block, from its product P (rows 0..11 of W) and home M (its rows 0..2, 12 values in ``home``): the
+    translation and column ``axis`` of P·M, by the expressions of fk's _store_pose."""
+    m03, m13, m23 = home[3], home[7], home[11]
+    ma0, ma1, ma2 = home[axis], home[4 + axis], home[8 + axis]
+    for r in range(3):
+        x0, x1, x2, x3 = W[4 * r], W[4 * r + 1], W[4 * r + 2], W[4 * r + 3]
+        p, a = X[r], X[3 + r]
+        for b in range(cnt):
+            p[b] = x0[b] * m03 + x1[b] * m13 + x2[b] * m23 + x3[b]
+            a[b] = x0[b] * ma0 + x1[b] * ma1 + x2[b] * ma2
+
+
+@njit(cache=True, error_model="numpy")
+def _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, codes, st):
+    """codes[b] ← (voxel << BIN_BITS) | orientation bin of the tips X (6, ≥ cnt) (positions; approach
+    directions), the formulas of urdfkin.kernels.workspace._voxel / _orientation in loops across the
+    block; st (STATS_COLUMNS,) ← the block's tip statistics."""
+    p0, p1, p2, a0, a1, a2 = X[0], X[1], X[2], X[3], X[4], X[5]
+    o0, o1, o2 = origin[0], origin[1], origin[2]
+    n0, n1, n2 = shape[0] - 1, shape[1] - 1, shape[2] - 1
+    s1, s2 = shape[1], shape[2]
+    last = bounds.shape[0]  # sectors − 1
+    guess = (last + 1) * 0.25
+    for b in range(cnt):  # voxel, band and the sector's first guess: branch-free, vectorised
+        ix = min(max(int(math.floor((p0[b] - o0) * inv_voxel)), 0), n0)
+        iy = min(max(int(math.floor((p1[b] - o1) * inv_voxel)), 0), n1)
+        iz = min(max(int(math.floor((p2[b] - o2) * inv_voxel)), 0), n2)
+        band = min(max(int(math.floor((a2[b] + 1.0) * band_scale)), 0), bands - 1)
+        x, y = a0[b], a1[b]
+        den = abs(x) + abs(y)
+        d = y / den if den != 0.0 else 0.0
+        psi = d if x >= 0.0 else (2.0 - d if y >= 0.0 else -2.0 - d)
+        X[6, b] = psi
+        sector = min(max(int((psi + 2.0) * guess), 0), last)
+        codes[b] = (((ix * s1 + iy) * s2 + iz) << BIN_BITS) | (band * (last + 1) + sector)
+    if last > 0:
+        for b in range(cnt):  # the guess is within a sector or two of the answer
+            psi = X[6, b]
+            c = codes[b]
+            bin_ = c & BIN_MASK
+            band = bin_ // (last + 1)
+            sector = bin_ - band * (last + 1)
+            while sector < last and psi >= bounds[sector]:
+                sector += 1
+            while sector > 0 and psi < bounds[sector - 1]:
+                sector -= 1
+            codes[b] = (c - bin_) | (band * (last + 1) + sector)
+    r, x0, y0, z0, x1, y1, z1 = st[0], st[1], st[2], st[3], st[4], st[5], st[6]
+    for b in range(cnt):
+        r = max(r, p0[b] * p0[b] + p1[b] * p1[b] + p2[b] * p2[b])
+        x0, y0, z0 = min(x0, p0[b]), min(y0, p1[b]), min(z0, p2[b])
+        x1, y1, z1 = max(x1, p0[b]), max(y1, p1[b]), max(z1, p2[b])
+    st[0], st[1], st[2], st[3], st[4], st[5], st[6] = r, x0, y0, z0, x1, y1, z1
+
+
+@njit(cache=True)
+def _empty_stats(st):
+    st[0] = 0.0
+    for c in range(1, 4):
+        st[c] = np.inf
+        st[c + 3] = -np.inf
+
+
+@njit(cache=True)
+def reduce_stats(blocks, stats):
+    """stats (7,) ← merged with the per-block rows (nblocks, STATS_COLUMNS) (max |p| from max |p|²)."""
+    for r in range(blocks.shape[0]):
+        stats[0] = max(stats[0], math.sqrt(blocks[r, 0]))
+        for c in range(1, 4):
+            stats[c] = min(stats[c], blocks[r, c])
+            stats[c + 3] = max(stats[c + 3], blocks[r, c + 3])
+
+
+@njit(cache=True)
+def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, split):
+    """Block-local codes (and w, κ⁻¹ if w has rows) → codes[st0 …] grouped by part (part p: codes in
+    [part_bounds[p], part_bounds[p + 1])), split (parts + 1,) ← the absolute starts of the groups."""
+    parts = part_bounds.shape[0] - 1
+    with_jacobian = w.shape[0] > 0
+    for p in range(parts + 1):
+        split[p] = 0
+    for b in range(cnt):
+        c = local[b]
+        p = 0
+        while p < parts - 1 and c >= part_bounds[p + 1]:
+            p += 1
+        split[p + 1] += 1
+    split[0] = st0
+    for p in range(parts):
+        split[p + 1] += split[p]
+    at = np.empty(parts, np.int64)
+    for p in range(parts):
+        at[p] = split[p]
+    for b in range(cnt):
+        c = local[b]
+        p = 0
+        while p < parts - 1 and c >= part_bounds[p + 1]:
+            p += 1
+        i = at[p]
+        at[p] = i + 1
+        codes[i] = c
+        if with_jacobian:
+            w[i] = wl[b]
+            ic[i] = icl[b]
+
+
+@njit(cache=True, parallel=True)
+def reach_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, bands, band_scale, bounds, part_bounds,
+                codes, splits, block_stats) -> int:
+    """The codes (k,) int64 of samples first … first + k − 1 of the stream ``key`` (uint64) in the joint
+    box [lo, lo + span] (n,), FK block by FK block, each block's grouped by the voxel parts of
+    part_bounds (parts + 1,) (code boundaries, increasing, first 0): splits (nblocks, parts + 1) ← where
+    each block's groups start in ``codes`` (row blk: splits[blk, p] … splits[blk, p + 1] − 1 for part p);
+    block_stats (nblocks, STATS_COLUMNS) ← each block's tip statistics. nblocks = ceil(k / BLOCK).
+    origin (3,) m, inv_voxel 1/m, shape (3,) int64: the grid; axis, bands, band_scale, bounds: the
+    orientation bins (see urdfkin.kernels.workspace). Returns the FK blocks holding a non-finite angle."""
+    k = codes.shape[0]
+    n = lo.shape[0]
+    m = coef.shape[0] - 1
+    home = coef[m, COL_HAT:COL_HAT + 12].copy()
+    nblocks = (k + BLOCK - 1) // BLOCK
+    none = np.empty(0)
+    bad = 0
+    for blk in prange(nblocks):
+        st0 = blk * BLOCK
+        cnt = min(BLOCK, k - st0)
+        QT = np.empty((n, BLOCK))
+        W = np.empty((WORK_ROWS, BLOCK))
+        X = np.empty((7, BLOCK))
+        local = np.empty(BLOCK, np.int64)
+        uniform_rows(key, first + st0, lo, span, QT, cnt)
+        Q = QT.T  # (BLOCK, n) rows read across the block by _load_angles
+        _init_block(W, cnt)
+        finite = True
+        for i in range(m):
+            if not _load_angles(coef, i, Q, 0, cnt, W):
+                finite = False
+                break
+            _multiply_factor(coef, i, W, cnt)
+        st = block_stats[blk]
+        _empty_stats(st)
+        if not finite:
+            bad += 1
+            splits[blk, :] = st0
+            continue
+        _tip_rows(W, home, axis, cnt, X)
+        _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, local, st)
+        _place(local, none, none, cnt, part_bounds, st0, codes, none, none, splits[blk])
+    return bad
+
+
+@njit(cache=True, parallel=True)
+def measure_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, bands, band_scale, bounds, part_bounds,
+                  task, basis, inv_scale, w_factor, rank, best_ic, codes, w, ic, splits, block_stats) -> int:
+    """:func:`reach_codes` with the Jacobian measures: also w and ic (k,), placed as the codes, of each
+    sample, as urdfkin.kernels.workspace.sample_values computes them from its tip pose and space
+    Jacobian (task, basis (r, d) or (0, 0), inv_scale, w_factor, rank: the task space; best_ic (V,): the
+    map's best κ⁻¹ so far, read only, for pruning: ic = −1 where the sample cannot beat it). Returns
+    the FK blocks holding a non-finite angle."""
+    k = codes.shape[0]
+    n = lo.shape[0]
+    nblocks = (k + BLOCK - 1) // BLOCK
+    no_tips = np.empty((0, 4, 4))
+    bad = 0
+    for blk in prange(nblocks):
+        st0 = blk * BLOCK
+        cnt = min(BLOCK, k - st0)
+        QT = np.empty((n, BLOCK))
+        W = np.empty((JACOBIAN_WORK_ROWS, BLOCK))
+        Jb = np.empty((6 * n, BLOCK))
+        Tt = np.empty((BLOCK, 4, 4))
+        Jt = np.empty((BLOCK, 6, n))
+        X = np.empty((7, BLOCK))
+        local = np.empty(BLOCK, np.int64)
+        flat = np.empty(BLOCK, np.int64)
+        wl = np.empty(BLOCK)
+        icl = np.empty(BLOCK)
+        uniform_rows(key, first + st0, lo, span, QT, cnt)
+        st = block_stats[blk]
+        _empty_stats(st)
+        if jacobian_block_into(coef, QT.T, 0, cnt, 0, Jt, Tt, W, Jb) != 0:
+            bad += 1
+            splits[blk, :] = st0
+            continue
+        for s0 in range(0, cnt, SOA):
+            block_measures(Tt, Jt, s0, min(SOA, cnt - s0), task, basis, inv_scale, w_factor, rank, best_ic, origin,
+                           inv_voxel, shape, flat, wl, icl)
+        for r in range(3):
+            for b in range(cnt):
+                X[r, b] = Tt[b, r, 3]
+                X[3 + r, b] = Tt[b, r, axis]
+        _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, local, st)
+        _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, splits[blk])
+    return bad
+
+
+@njit(cache=True, parallel=True)
+def scatter_codes(codes, w, ic, splits, counts, best_w, best_ic, bits) -> int:
+    """Accumulate the codes (k,) (and w, ic (k,), or (0,) for a map without Jacobians) grouped by part as
+    splits (nblocks, parts + 1) says (see :func:`reach_codes`): counts (V,) int64 += 1, bits (V, words)
+    uint64 |= the bin's bit, best_w / best_ic (V,) = max (ic < 0: pruned, not used); each part's voxels
+    by one thread. Returns the κ⁻¹ values used."""
+    nblocks = splits.shape[0]
+    parts = splits.shape[1] - 1
+    with_jacobian = w.shape[0] > 0
+    solved = np.zeros((parts, 8), dtype=np.int64)  # one 64-byte row per part
+    one = np.uint64(1)
+    for part in prange(parts):
+        used = 0
+        for blk in range(nblocks):
+            for i in range(splits[blk, part], splits[blk, part + 1]):
+                c = codes[i]
+                v = c >> BIN_BITS
+                b = c & BIN_MASK
+                counts[v] += 1
+                bits[v, b >> 6] |= one << np.uint64(b & 63)
+                if with_jacobian:
+                    if w[i] > best_w[v]:
+                        best_w[v] = w[i]
+                    if ic[i] >= 0.0:
+                        used += 1
+                        if ic[i] > best_ic[v]:
+                            best_ic[v] = ic[i]
+        solved[part, 0] = used
+    return solved[:, 0].sum()

@@ -1,0 +1,70 @@
+"""The compiled path of a workspace map: each chunk through the fused kernels of
+:mod:`urdfkin.kernels.workspace_fused` (sample → FK → codes → scatter), BLOCK_SAMPLES samples per call.
+
+Memory: one int64 code (and, with Jacobians, w and κ⁻¹) per sample of a block — 8 or 24 bytes — plus
+the map; no poses, Jacobians or configurations of the block are kept.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from urdfkin.errors import InvalidInputError
+from urdfkin.workspace.measures import scatter_parts
+from urdfkin.workspace.sampling import BLOCK_SAMPLES, chunk_key
+
+
+class FusedRunner:
+    """Accumulates chunks of ``spec`` (a :class:`~urdfkin.workspace.compute.MapSpec`) into ``vmap``,
+    holding the kernels' constant arguments and the block's output buffers."""
+
+    def __init__(self, spec, vmap, block: int = BLOCK_SAMPLES):
+        from urdfkin.kernels import fk as FK
+        from urdfkin.kernels import workspace_fused as F
+
+        self.F, self.spec, self.vmap, self.block = F, spec, vmap, int(block)
+        g, bins, space = spec.grid, spec.bins, spec.space
+        self.coef = np.ascontiguousarray(spec.chain.packed)
+        self.lo = np.asarray(spec.lo, dtype=float)
+        self.span = np.asarray(spec.hi, dtype=float) - self.lo
+        self.bins_args = (np.asarray(g.origin, float), 1.0 / g.voxel, np.asarray(g.shape, np.int64), bins.axis,
+                          bins.bands, bins.band_scale, np.ascontiguousarray(bins.sector_bounds))
+        self.codes = np.empty(self.block, np.int64)
+        self.stats = np.empty((-(-self.block // FK.BLOCK), F.STATS_COLUMNS))
+        self.fk_block = FK.BLOCK
+        self.bounds = self.splits = None
+        if space is None:
+            self.w = self.ic = np.empty(0)
+        else:
+            self.w, self.ic = np.empty(self.block), np.empty(self.block)
+            basis = space.basis if space.basis is not None else np.empty((0, 0))
+            self.space_args = (space.task, np.ascontiguousarray(basis, dtype=float), 1.0 / space.length,
+                               space.w_factor, space.rank)
+
+    def chunk(self, chunk: int) -> int:
+        """Add chunk ``chunk``'s samples to the map; returns the κ⁻¹ values used (0 without Jacobians)."""
+        F, spec, vmap = self.F, self.spec, self.vmap
+        key = np.uint64(chunk_key(spec.plan.seed, chunk))
+        size = spec.plan.size(chunk)
+        parts = scatter_parts()
+        if self.bounds is None or len(self.bounds) != parts + 1:
+            self.bounds = F.part_bounds(spec.grid.size, parts)
+            self.splits = np.empty((len(self.stats), parts + 1), np.int64)
+        used = 0
+        for first in range(0, size, self.block):
+            k = min(self.block, size - first)
+            nb = -(-k // self.fk_block)
+            codes, stats, splits = self.codes[:k], self.stats[:nb], self.splits[:nb]
+            if spec.space is None:
+                bad = F.reach_codes(self.coef, key, first, self.lo, self.span, *self.bins_args, self.bounds, codes,
+                                    splits, stats)
+                w = ic = self.w
+            else:
+                w, ic = self.w[:k], self.ic[:k]
+                bad = F.measure_codes(self.coef, key, first, self.lo, self.span, *self.bins_args, self.bounds,
+                                      *self.space_args, vmap.best_ic, codes, w, ic, splits, stats)
+            if bad:
+                raise InvalidInputError("q: a joint angle multiplier · q + offset is not finite")
+            used += int(F.scatter_codes(codes, w, ic, splits, vmap.counts, vmap.best_w, vmap.best_ic, vmap.bits))
+            F.reduce_stats(stats, vmap.stats)
+        return used
