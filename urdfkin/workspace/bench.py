@@ -61,7 +61,7 @@ def _row(what, mode, N, seconds, peak, goal, note=""):
 def bench_workspace(chain, samples: int = DEFAULT_SAMPLES, voxel: float = DEFAULT_VOXEL,
                     workers: int = DEFAULT_WORKERS, progress=None) -> list[dict]:
     """Rows of the workspace benchmark on ``chain`` (see the module docstring)."""
-    from urdfkin.workspace.dask_driver import default_local_threads, local_client
+    from urdfkin.workspace.dask_driver import default_local_threads, local_client, warm_up
     from urdfkin.workspace.run import workspace_map
 
     say = progress or (lambda message: None)
@@ -82,8 +82,9 @@ def bench_workspace(chain, samples: int = DEFAULT_SAMPLES, voxel: float = DEFAUL
         start_s = time.perf_counter() - t
         for what, manipulability in (("fk-only", False), ("manipulability", True)):
             say(f"workspace {what} on the cluster: warm-up, then {samples:.3g} samples")
-            workspace_map(chain, WARMUP_SAMPLES, voxel, manipulability=manipulability, singularity_starts=0,
-                          client=client, local_threads=threads)
+            warm = workspace_map(chain, WARMUP_SAMPLES, voxel, manipulability=manipulability, singularity_starts=0,
+                                 client=client, local_threads=threads)
+            warm_up(client, warm.spec, threads)  # every worker, not only the one the warm-up map ran on
             seconds, peak = _timed(chain, samples, voxel, manipulability, client, threads)
             share = samples / seconds / single[what]
             rows.append(_row(what, f"LocalCluster, {workers} workers ({100 * share:.0f} % of single process)",

@@ -16,12 +16,15 @@ import os
 from urdfkin.errors import InvalidInputError, UrdfkinError
 
 MAX_CHUNKS_PER_TASK = 8
-TASKS_PER_WORKER = 4
-"""Aim for this many tasks per worker (load balance) before capping the task size."""
+TASKS_PER_WORKER = 3
+"""Aim for this many tasks per worker (load balance; each task's result costs a transfer and a merge)
+before capping the task size."""
 IN_FLIGHT_PER_WORKER = 2
 CONNECT_TIMEOUT_S = 10
 """How long --scheduler waits for a scheduler to answer."""
 MAX_LOCAL_WORKERS = 256
+WARM_UP_SAMPLES = 1 << 14
+"""Samples of the map each worker computes in :func:`warm_up`."""
 
 
 class DaskUnavailableError(UrdfkinError):
@@ -76,6 +79,45 @@ def worker_threads(client) -> dict:
     return {addr: info.get("nthreads", 1) for addr, info in client.scheduler_info()["workers"].items()}
 
 
+def task_groups(chunks: list, slots: int) -> list[list]:
+    """``chunks`` cut into tasks for ``slots`` worker threads: about TASKS_PER_WORKER per slot, at most
+    MAX_CHUNKS_PER_TASK chunks each, the number of tasks a multiple of ``slots`` (while there are
+    chunks enough) and sizes within one chunk of each other, largest first — so that the slots finish
+    together (the last round is not left to one worker)."""
+    if not chunks:
+        return []
+    per_task = max(1, min(MAX_CHUNKS_PER_TASK, -(-len(chunks) // (TASKS_PER_WORKER * slots))))
+    tasks = -(-len(chunks) // per_task)
+    tasks = min(len(chunks), -(-tasks // slots) * slots)
+    size, extra = divmod(len(chunks), tasks)
+    groups, at = [], 0
+    for t in range(tasks):
+        k = size + (t < extra)
+        groups.append(chunks[at:at + k])
+        at += k
+    return groups
+
+
+def warm_up(client, spec, local_threads: int | None = None) -> None:
+    """Load (or compile) the kernels of ``spec`` on every worker of ``client``: one small map each, so
+    that a timed run measures sampling, not compilation."""
+    import dataclasses
+
+    from urdfkin.workspace.sampling import ChunkPlan
+
+    small = dataclasses.replace(spec, plan=ChunkPlan(WARM_UP_SAMPLES, WARM_UP_SAMPLES, spec.plan.seed))
+    client.run(_warm_worker, small, local_threads)
+
+
+def _warm_worker(spec, threads) -> bool:
+    """On a worker: compute one small map (kernels loaded), then drop this thread's scratch map."""
+    from urdfkin.workspace import compute
+
+    compute.compute_sparse(spec, [0], threads)
+    compute._scratch.__dict__.pop("maps", None)
+    return True
+
+
 def run_on_client(client, spec, chunks, on_part, local_threads: int | None = None) -> int:
     """Compute ``chunks`` (chunk indices) on ``client``; on_part(SparseMap) for each finished task.
 
@@ -84,8 +126,7 @@ def run_on_client(client, spec, chunks, on_part, local_threads: int | None = Non
     from urdfkin.workspace.compute import compute_sparse
 
     slots = max(1, sum(worker_threads(client).values()))
-    per_task = max(1, min(MAX_CHUNKS_PER_TASK, -(-len(chunks) // (TASKS_PER_WORKER * slots))))
-    groups = [list(chunks[i:i + per_task]) for i in range(0, len(chunks), per_task)]
+    groups = task_groups(list(chunks), slots)
     spec_future = client.scatter(spec, broadcast=True, hash=False)
     pending = iter(groups)
     window = distributed.as_completed()
