@@ -180,7 +180,7 @@ def test_lockstep_jacobi_gives_each_matrix_its_own_eigenvalues():
     G[7] = np.diag([3.0, 2.0, 1.0, 1.0, 0.5, 0.25])  # already diagonal: no rotation at all
     soa = np.ascontiguousarray(np.moveaxis(G, 0, -1))
     active, off, diag = np.empty(40, np.bool_), np.empty(40), np.empty(40)
-    K._eigenvalues_soa(soa, 6, 40, active, off, diag)
+    K._eigenvalues_soa(soa, 6, 40, active, off, diag, np.empty((3, 40)))
     together = np.sort(np.diagonal(soa, axis1=0, axis2=1), axis=1)[:, ::-1]
     alone = np.empty((40, 6))
     for b in range(40):

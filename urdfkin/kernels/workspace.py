@@ -149,12 +149,13 @@ def _eigenvalues(G, s, A, out) -> None:
 
 
 @njit(cache=True, error_model="numpy")
-def _eigenvalues_soa(A, s, m, active, off, diag) -> None:
+def _eigenvalues_soa(A, s, m, active, off, diag, R) -> None:
     """:func:`_eigenvalues` (unsorted: left on the diagonals) of the m symmetric matrices A[:s, :s, b],
     b < m, at once, in loops across the matrices: each goes through exactly the sweeps and rotations
     _eigenvalues makes on it alone (a matrix that has met the tolerance, or whose a_pq is 0, is left
-    as it is by selects), so its eigenvalues do not depend on the other matrices of the call."""
-    R = np.empty((3, m))  # per matrix: 1 where it is rotated (else 0), sin and tau of the rotation
+    as it is by selects), so its eigenvalues do not depend on the other matrices of the call.
+    active (≥ m,) bool, off, diag (≥ m,), R (≥ 3, ≥ m): work (R: per matrix 1 where it is rotated, else
+    0, then the sine and tau of the rotation)."""
     for b in range(m):
         active[b] = True
     for _ in range(JACOBI_SWEEPS):
@@ -375,7 +376,7 @@ def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best
         for c in range(s):
             for j in range(need):
                 G[a, c, j] = G[a, c, idx[j]]
-    _eigenvalues_soa(G, s, need, ok, low, high)
+    _eigenvalues_soa(G, s, need, ok, low, high, x)  # x: free once the bounds are known
     for j in range(need):  # rank = s here: κ⁻¹ = √(λ_min / λ_max), the eigenvalues on the diagonal
         top = G[0, 0, j]
         bottom = G[0, 0, j]
@@ -386,24 +387,20 @@ def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best
 
 
 @njit(cache=True)
+def measure_work(n):
+    """The work arrays of :func:`block_measures` for chains of n joints (allocate once, reuse per call)."""
+    return (np.empty((6, n, SOA)), np.empty((6, n, SOA)), np.empty((GRAM_MAX, GRAM_MAX, SOA)),
+            np.zeros((GRAM_MAX, GRAM_MAX, SOA)), np.empty((GRAM_MAX, SOA)), np.empty((GRAM_MAX, SOA)),
+            np.empty((GRAM_MAX, SOA)), np.empty(SOA), np.empty(SOA), np.empty(SOA, dtype=np.bool_),
+            np.empty((GRAM_MAX, GRAM_MAX)), np.empty(GRAM_MAX), np.empty(SOA, np.int64))
+
+
+@njit(cache=True)
 def block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin, inv_voxel, shape,
-                   flat, w, ic) -> None:
+                   flat, w, ic, work) -> None:
     """Voxel, w and κ⁻¹ (or −1) of samples start … start + m − 1 (m ≤ SOA) of T (k, 4, 4), J (k, 6, n) into
-    flat, w, ic (k,), as :func:`sample_values` (its arguments), with work arrays of its own."""
-    n = J.shape[2]
-    R = np.empty((6, n, SOA))
-    P = np.empty((6, n, SOA))
-    G = np.empty((GRAM_MAX, GRAM_MAX, SOA))
-    L = np.zeros((GRAM_MAX, GRAM_MAX, SOA))
-    inv = np.empty((GRAM_MAX, SOA))
-    x = np.empty((GRAM_MAX, SOA))
-    y = np.empty((GRAM_MAX, SOA))
-    low = np.empty(SOA)
-    high = np.empty(SOA)
-    ok = np.empty(SOA, dtype=np.bool_)
-    A = np.empty((GRAM_MAX, GRAM_MAX))
-    ev = np.empty(GRAM_MAX)
-    idx = np.empty(SOA, np.int64)
+    flat, w, ic (k,), as :func:`sample_values` (its arguments); work: from :func:`measure_work`."""
+    R, P, G, L, inv, x, y, low, high, ok, A, ev, idx = work
     _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin,
                     inv_voxel, shape, flat, w, ic, R, P, G, L, inv, x, y, low, high, ok, A, ev, idx)
 
@@ -424,7 +421,7 @@ def sample_values(T, J, origin, inv_voxel, shape, task, basis, inv_scale, w_fact
     for blk in prange(nblocks):
         start = blk * SOA
         block_measures(T, J, start, min(SOA, k - start), task, basis, inv_scale, w_factor, rank, best_ic, origin,
-                       inv_voxel, shape, flat, w, ic)
+                       inv_voxel, shape, flat, w, ic, measure_work(n))
 
 
 @njit(cache=True, parallel=True)

@@ -32,7 +32,7 @@ from urdfkin.kernels.fk import BLOCK, JACOBIAN_WORK_ROWS, WORK_ROWS, _init_block
     jacobian_block_into
 from urdfkin.kernels.jit import FASTMATH, njit, prange
 from urdfkin.kernels.packing import COL_HAT
-from urdfkin.kernels.workspace import SOA, block_measures
+from urdfkin.kernels.workspace import SOA, block_measures, measure_work
 
 __all__ = ["BIN_BITS", "STATS_COLUMNS", "part_bounds", "reach_codes", "measure_codes", "scatter_codes", "reduce_stats"]
 
@@ -125,9 +125,10 @@ def reduce_stats(blocks, stats):
 
 
 @njit(cache=True)
-def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, split):
+def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, split, at):
     """Block-local codes (and w, κ⁻¹ if w has rows) → codes[st0 …] grouped by part (part p: codes in
-    [part_bounds[p], part_bounds[p + 1])), split (parts + 1,) ← the absolute starts of the groups."""
+    [part_bounds[p], part_bounds[p + 1])), split (parts + 1,) ← the absolute starts of the groups;
+    at (≥ parts,) int64: work."""
     parts = part_bounds.shape[0] - 1
     with_jacobian = w.shape[0] > 0
     for p in range(parts + 1):
@@ -141,7 +142,6 @@ def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, split):
     split[0] = st0
     for p in range(parts):
         split[p + 1] += split[p]
-    at = np.empty(parts, np.int64)
     for p in range(parts):
         at[p] = split[p]
     for b in range(cnt):
@@ -159,12 +159,13 @@ def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, split):
 
 @njit(cache=True, parallel=True)
 def reach_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, bands, band_scale, bounds, part_bounds,
-                codes, splits, block_stats) -> int:
+                threads, codes, splits, block_stats) -> int:
     """The codes (k,) int64 of samples first … first + k − 1 of the stream ``key`` (uint64) in the joint
     box [lo, lo + span] (n,), FK block by FK block, each block's grouped by the voxel parts of
     part_bounds (parts + 1,) (code boundaries, increasing, first 0): splits (nblocks, parts + 1) ← where
     each block's groups start in ``codes`` (row blk: splits[blk, p] … splits[blk, p + 1] − 1 for part p);
-    block_stats (nblocks, STATS_COLUMNS) ← each block's tip statistics. nblocks = ceil(k / BLOCK).
+    block_stats (nblocks, STATS_COLUMNS) ← each block's tip statistics. nblocks = ceil(k / BLOCK); the
+    blocks are shared out in ``threads`` equal runs (numba's thread count), each with its work arrays.
     origin (3,) m, inv_voxel 1/m, shape (3,) int64: the grid; axis, bands, band_scale, bounds: the
     orientation bins (see urdfkin.kernels.workspace). Returns the FK blocks holding a non-finite angle."""
     k = codes.shape[0]
@@ -173,38 +174,41 @@ def reach_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, band
     home = coef[m, COL_HAT:COL_HAT + 12].copy()
     nblocks = (k + BLOCK - 1) // BLOCK
     none = np.empty(0)
-    bad = 0
-    for blk in prange(nblocks):
-        st0 = blk * BLOCK
-        cnt = min(BLOCK, k - st0)
+    threads = max(1, min(threads, nblocks))
+    bad = np.zeros(threads, np.int64)
+    for t in prange(threads):  # work arrays once per thread (no allocation per block)
         QT = np.empty((n, BLOCK))
         W = np.empty((WORK_ROWS, BLOCK))
         X = np.empty((7, BLOCK))
         local = np.empty(BLOCK, np.int64)
-        uniform_rows(key, first + st0, lo, span, QT, cnt)
-        Q = QT.T  # (BLOCK, n) rows read across the block by _load_angles
-        _init_block(W, cnt)
-        finite = True
-        for i in range(m):
-            if not _load_angles(coef, i, Q, 0, cnt, W):
-                finite = False
-                break
-            _multiply_factor(coef, i, W, cnt)
-        st = block_stats[blk]
-        _empty_stats(st)
-        if not finite:
-            bad += 1
-            splits[blk, :] = st0
-            continue
-        _tip_rows(W, home, axis, cnt, X)
-        _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, local, st)
-        _place(local, none, none, cnt, part_bounds, st0, codes, none, none, splits[blk])
-    return bad
+        at = np.empty(part_bounds.shape[0], np.int64)
+        for blk in range(t * nblocks // threads, (t + 1) * nblocks // threads):
+            st0 = blk * BLOCK
+            cnt = min(BLOCK, k - st0)
+            uniform_rows(key, first + st0, lo, span, QT, cnt)
+            Q = QT.T  # (BLOCK, n) rows read across the block by _load_angles
+            _init_block(W, cnt)
+            finite = True
+            for i in range(m):
+                if not _load_angles(coef, i, Q, 0, cnt, W):
+                    finite = False
+                    break
+                _multiply_factor(coef, i, W, cnt)
+            st = block_stats[blk]
+            _empty_stats(st)
+            if not finite:
+                bad[t] += 1
+                splits[blk, :] = st0
+                continue
+            _tip_rows(W, home, axis, cnt, X)
+            _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, local, st)
+            _place(local, none, none, cnt, part_bounds, st0, codes, none, none, splits[blk], at)
+    return bad.sum()
 
 
 @njit(cache=True, parallel=True)
 def measure_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, bands, band_scale, bounds, part_bounds,
-                  task, basis, inv_scale, w_factor, rank, best_ic, codes, w, ic, splits, block_stats) -> int:
+                  threads, task, basis, inv_scale, w_factor, rank, best_ic, codes, w, ic, splits, block_stats) -> int:
     """:func:`reach_codes` with the Jacobian measures: also w and ic (k,), placed as the codes, of each
     sample, as urdfkin.kernels.workspace.sample_values computes them from its tip pose and space
     Jacobian (task, basis (r, d) or (0, 0), inv_scale, w_factor, rank: the task space; best_ic (V,): the
@@ -213,11 +217,9 @@ def measure_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, ba
     k = codes.shape[0]
     n = lo.shape[0]
     nblocks = (k + BLOCK - 1) // BLOCK
-    no_tips = np.empty((0, 4, 4))
-    bad = 0
-    for blk in prange(nblocks):
-        st0 = blk * BLOCK
-        cnt = min(BLOCK, k - st0)
+    threads = max(1, min(threads, nblocks))
+    bad = np.zeros(threads, np.int64)
+    for t in prange(threads):  # work arrays once per thread (no allocation per block)
         QT = np.empty((n, BLOCK))
         W = np.empty((JACOBIAN_WORK_ROWS, BLOCK))
         Jb = np.empty((6 * n, BLOCK))
@@ -228,23 +230,28 @@ def measure_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, ba
         flat = np.empty(BLOCK, np.int64)
         wl = np.empty(BLOCK)
         icl = np.empty(BLOCK)
-        uniform_rows(key, first + st0, lo, span, QT, cnt)
-        st = block_stats[blk]
-        _empty_stats(st)
-        if jacobian_block_into(coef, QT.T, 0, cnt, 0, Jt, Tt, W, Jb) != 0:
-            bad += 1
-            splits[blk, :] = st0
-            continue
-        for s0 in range(0, cnt, SOA):
-            block_measures(Tt, Jt, s0, min(SOA, cnt - s0), task, basis, inv_scale, w_factor, rank, best_ic, origin,
-                           inv_voxel, shape, flat, wl, icl)
-        for r in range(3):
-            for b in range(cnt):
-                X[r, b] = Tt[b, r, 3]
-                X[3 + r, b] = Tt[b, r, axis]
-        _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, local, st)
-        _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, splits[blk])
-    return bad
+        at = np.empty(part_bounds.shape[0], np.int64)
+        work = measure_work(n)
+        for blk in range(t * nblocks // threads, (t + 1) * nblocks // threads):
+            st0 = blk * BLOCK
+            cnt = min(BLOCK, k - st0)
+            uniform_rows(key, first + st0, lo, span, QT, cnt)
+            st = block_stats[blk]
+            _empty_stats(st)
+            if jacobian_block_into(coef, QT.T, 0, cnt, 0, Jt, Tt, W, Jb) != 0:
+                bad[t] += 1
+                splits[blk, :] = st0
+                continue
+            for s0 in range(0, cnt, SOA):
+                block_measures(Tt, Jt, s0, min(SOA, cnt - s0), task, basis, inv_scale, w_factor, rank, best_ic,
+                               origin, inv_voxel, shape, flat, wl, icl, work)
+            for r in range(3):
+                for b in range(cnt):
+                    X[r, b] = Tt[b, r, 3]
+                    X[3 + r, b] = Tt[b, r, axis]
+            _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, local, st)
+            _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, splits[blk], at)
+    return bad.sum()
 
 
 @njit(cache=True, parallel=True)

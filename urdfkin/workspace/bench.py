@@ -7,8 +7,9 @@ Rows (same keys as :func:`urdfkin.bench.run_bench`'s):
   Jacobians (manipulability, inverse condition number); mode ``single process`` or
   ``LocalCluster, W workers`` (its share of the single-process rate in the mode text);
 - median_s: sampling time of one run of N (no output files, no singularity search), throughput_per_s = N / median_s;
-- peak_memory_mb: tracemalloc peak above the starting level during that run (numpy arrays: the map,
-  the blocks of configurations, poses and Jacobians; the Dask rows: this process only), with an
+- peak_memory_mb: tracemalloc peak above the starting level during that run (numpy arrays and numba's
+  allocations: the map, one block's codes and measures, the kernels' per-thread work arrays; the Dask
+  rows: this process only), with an
   extra untimed single-process row at MEMORY_SMALL_N so that the two sizes can be compared.
 
 Kernels are compiled (or loaded from numba's cache) by an untimed warm-up run first, in this process

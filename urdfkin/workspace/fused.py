@@ -56,12 +56,12 @@ class FusedRunner:
             nb = -(-k // self.fk_block)
             codes, stats, splits = self.codes[:k], self.stats[:nb], self.splits[:nb]
             if spec.space is None:
-                bad = F.reach_codes(self.coef, key, first, self.lo, self.span, *self.bins_args, self.bounds, codes,
-                                    splits, stats)
+                bad = F.reach_codes(self.coef, key, first, self.lo, self.span, *self.bins_args, self.bounds, parts,
+                                    codes, splits, stats)
                 w = ic = self.w
             else:
                 w, ic = self.w[:k], self.ic[:k]
-                bad = F.measure_codes(self.coef, key, first, self.lo, self.span, *self.bins_args, self.bounds,
+                bad = F.measure_codes(self.coef, key, first, self.lo, self.span, *self.bins_args, self.bounds, parts,
                                       *self.space_args, vmap.best_ic, codes, w, ic, splits, stats)
             if bad:
                 raise InvalidInputError("q: a joint angle multiplier · q + offset is not finite")

@@ -22,7 +22,8 @@ from urdfkin.errors import InvalidInputError
 CHUNK_SAMPLES = 1 << 20
 """Samples per chunk (seeds, Dask tasks, checkpoints): ~0.1 s of work for one core at 10⁷ samples/s."""
 BLOCK_SAMPLES = 1 << 16
-"""Configurations in memory at once: 65536 × (n + 16 + 6n + 36) doubles, ~30 MB for 7 joints."""
+"""Samples per block: the compiled path keeps 8 bytes per sample (24 with Jacobians) of a block, ~0.5 MB
+(:mod:`urdfkin.workspace.fused`); the numpy reference 65536 × (n + 16 + 6n + 36) doubles, ~30 MB for 7 joints."""
 
 
 @dataclass(frozen=True)
