@@ -7,8 +7,9 @@ Rows (same keys as :func:`urdfkin.bench.run_bench`'s):
   Jacobians (manipulability, inverse condition number); mode ``single process`` or
   ``LocalCluster, W workers`` (its share of the single-process rate in the mode text);
 - median_s: sampling time of one run of N (no output files, no singularity search), throughput_per_s = N / median_s;
-- peak_memory_mb: tracemalloc peak above the starting level during that run (numpy arrays: the map,
-  the blocks of configurations, poses and Jacobians; the Dask rows: this process only), with an
+- peak_memory_mb: tracemalloc peak above the starting level during that run (numpy arrays and numba's
+  allocations: the map, one block's codes and measures, the kernels' per-thread work arrays; the Dask
+  rows: this process only), with an
   extra untimed single-process row at MEMORY_SMALL_N so that the two sizes can be compared.
 
 Kernels are compiled (or loaded from numba's cache) by an untimed warm-up run first, in this process
@@ -61,7 +62,7 @@ def _row(what, mode, N, seconds, peak, goal, note=""):
 def bench_workspace(chain, samples: int = DEFAULT_SAMPLES, voxel: float = DEFAULT_VOXEL,
                     workers: int = DEFAULT_WORKERS, progress=None) -> list[dict]:
     """Rows of the workspace benchmark on ``chain`` (see the module docstring)."""
-    from urdfkin.workspace.dask_driver import default_local_threads, local_client
+    from urdfkin.workspace.dask_driver import default_local_threads, local_client, warm_up
     from urdfkin.workspace.run import workspace_map
 
     say = progress or (lambda message: None)
@@ -82,8 +83,9 @@ def bench_workspace(chain, samples: int = DEFAULT_SAMPLES, voxel: float = DEFAUL
         start_s = time.perf_counter() - t
         for what, manipulability in (("fk-only", False), ("manipulability", True)):
             say(f"workspace {what} on the cluster: warm-up, then {samples:.3g} samples")
-            workspace_map(chain, WARMUP_SAMPLES, voxel, manipulability=manipulability, singularity_starts=0,
-                          client=client, local_threads=threads)
+            warm = workspace_map(chain, WARMUP_SAMPLES, voxel, manipulability=manipulability, singularity_starts=0,
+                                 client=client, local_threads=threads)
+            warm_up(client, warm.spec, threads)  # every worker, not only the one the warm-up map ran on
             seconds, peak = _timed(chain, samples, voxel, manipulability, client, threads)
             share = samples / seconds / single[what]
             rows.append(_row(what, f"LocalCluster, {workers} workers ({100 * share:.0f} % of single process)",
