@@ -476,3 +476,23 @@ def test_too_many_degrees_of_freedom_is_refused_before_pinocchio():
     assert len(parse_urdf(star(DEFAULT_MAX_DOFS)).joints) == DEFAULT_MAX_DOFS
     with pytest.raises(TooManyDofsError, match="max_dofs"):
         parse_urdf(star(DEFAULT_MAX_DOFS + 1))
+
+
+@pytest.mark.parametrize("jtype", ["revolute", "continuous", "prismatic"])
+@pytest.mark.parametrize("attr", ["effort", "velocity"])
+def test_negative_effort_or_velocity_of_a_moving_joint_is_refused(jtype, attr):
+    """Pinocchio turns effort and velocity into ranges [−x, x] and raises a bare ValueError on x < 0
+    (found by the fuzz test): intake names the file, the joint and the attribute instead."""
+    limit = {"lower": "-1", "upper": "1", "effort": "1", "velocity": "1", attr: "-1"}
+    attrs = " ".join(f'{k}="{v}"' for k, v in limit.items())
+    urdf = (f'<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="{jtype}">'
+            f'<parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit {attrs}/></joint></robot>')
+    with pytest.raises(E.BadNumberError, match=rf"^neg\.urdf.*joint 'j'.*{attr}=-1: must not be negative"):
+        parse_urdf(urdf, source="neg.urdf")
+
+
+def test_negative_effort_of_a_fixed_joint_is_still_read():
+    """Pinocchio ignores a fixed joint's <limit>, so intake does not refuse the file for it."""
+    urdf = ('<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="fixed">'
+            '<parent link="a"/><child link="b"/><limit effort="-1" velocity="-1"/></joint></robot>')
+    assert len(parse_urdf(urdf, source="fixed.urdf").joints) == 1

@@ -98,7 +98,7 @@ def theta_minus_sin(x, s):
 IDENTITY_ROWS = (1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0)
 
 
-@njit(cache=True, fastmath=FASTMATH, inline="always")
+@njit(cache=True, fastmath=FASTMATH)
 def _sin_versine(x):
     """(sin x, 1 − cos x) by fdlibm's reduction and polynomials, for |x| ≤ FAST_SINCOS_LIMIT (branch-free,
     so loops over it vectorise). The versine near 0 comes from its own series (no cancellation)."""
@@ -137,7 +137,7 @@ def _pitch(coef, i):
     return coef[i, COL_PITCH], coef[i, COL_PITCH + 1], coef[i, COL_PITCH + 2]
 
 
-@njit(cache=True, fastmath=FASTMATH, inline="always")
+@njit(cache=True, fastmath=FASTMATH)
 def _times_exp(A, B, K, P, a, v, g):
     """P · exp(ξ^ θ) = P + P[:, :3] D, D = α ξ^ + β (ξ^)² + γ K (rows 0..2), for P the 3×4 rows
     (12-tuple), A = ξ^ and B = (ξ^)² rows (12-tuples), K the pitch column (3-tuple) and (α, β, γ) =
@@ -162,7 +162,7 @@ def _times_exp(A, B, K, P, a, v, g):
     )
 
 
-@njit(cache=True, fastmath=FASTMATH, inline="always")
+@njit(cache=True, fastmath=FASTMATH)
 def _times_rows(P, M):
     """P · M as 3×4 rows (12-tuple), for P and M 3×4 rows of rigid transforms (12-tuples)."""
     p00, p01, p02, p03, p10, p11, p12, p13, p20, p21, p22, p23 = P
@@ -177,7 +177,7 @@ def _times_rows(P, M):
     )
 
 
-@njit(cache=True, fastmath=FASTMATH, inline="always")
+@njit(cache=True, fastmath=FASTMATH)
 def _space_column(xi, P):
     """Ad_P ξ = (R ω, t × Rω + R v) (App. C) for the twist ξ = (ω, v) (6-tuple) and P = (R, t) the
     product before its factor (12-tuple)."""
@@ -192,7 +192,7 @@ def _space_column(xi, P):
             tx * ay - ty * ax + r20 * v0 + r21 * v1 + r22 * v2)
 
 
-@njit(cache=True, fastmath=FASTMATH, inline="always")
+@njit(cache=True, fastmath=FASTMATH)
 def _column_in_frame(frame, wx, wy, wz, vx, vy, vz, tip):
     """A space Jacobian column (ω, v) in ``frame`` (FRAME_CODES) for the tip pose ``tip`` (12-tuple):
     world-aligned (ω, v − t × ω), body (Rᵀ ω, Rᵀ (v − t × ω)); space unchanged."""
@@ -241,14 +241,14 @@ def _set_rows(W, base, b, P):
     W[base + 8, b], W[base + 9, b], W[base + 10, b], W[base + 11, b] = P[8], P[9], P[10], P[11]
 
 
-@njit(cache=True, fastmath=FASTMATH, inline="always")
+@njit(cache=True, fastmath=FASTMATH)
 def _init_block(W, cnt):
     """P ← I for the cnt configurations of the block."""
     for b in range(cnt):
         _set_rows(W, 0, b, IDENTITY_ROWS)
 
 
-@njit(cache=True, fastmath=FASTMATH, inline="always")
+@njit(cache=True, fastmath=FASTMATH)
 def _load_angles(coef, i, Q, st, cnt, W):
     """θ, α, β of factor i for configurations st … st + cnt − 1 of Q (N, n) into W's rows.
 
@@ -280,7 +280,7 @@ def _load_angles(coef, i, Q, st, cnt, W):
     return True
 
 
-@njit(cache=True, fastmath=FASTMATH, inline="always")
+@njit(cache=True, fastmath=FASTMATH)
 def _multiply_factor(coef, i, W, cnt):
     """P ← P · exp(ξ^_i θ_i) for every configuration of the block (:func:`_times_exp`)."""
     A, B, K = _rows(coef, i, COL_HAT), _rows(coef, i, COL_HAT2), _pitch(coef, i)
@@ -294,14 +294,14 @@ def _multiply_factor(coef, i, W, cnt):
             _set_rows(W, 0, b, _times_exp(A, B, K, _rows_at(W, 0, b), W[ROW_ALPHA, b], W[ROW_BETA, b], 0.0))
 
 
-@njit(cache=True, fastmath=FASTMATH, inline="always")
+@njit(cache=True, fastmath=FASTMATH)
 def _store_pose(W, M, out, st, cnt):
     """out[st + b] (4, 4) ← P_b · M for the block, M the 3×4 rows of a rigid transform (12-tuple)."""
     for b in range(cnt):
         _store_rows(out, st + b, _times_rows(_rows_at(W, 0, b), M))
 
 
-@njit(cache=True, fastmath=FASTMATH, inline="always")
+@njit(cache=True, fastmath=FASTMATH)
 def _add_space_column(coef, i, W, Jb, cnt):
     """Jb[:, k] += g · Ad_P ξ_i (:func:`_space_column`) for P the product before factor i, k = variable
     of factor i, g its multiplier (chain rule of the coupling). Jb is (6 n, block), row r·n + k."""
@@ -319,7 +319,7 @@ def _add_space_column(coef, i, W, Jb, cnt):
         Jb[5 * n + k, b] += g * c[5]
 
 
-@njit(cache=True, fastmath=FASTMATH, inline="always")
+@njit(cache=True, fastmath=FASTMATH)
 def _store_jacobian(W, coef, Jb, frame, out, st, cnt):
     """out[st + b] (6, n) ← the Jacobian in ``frame`` from the block's space columns Jb and products P_b
     (:func:`_column_in_frame` with the tip pose P_b · M; W needs JACOBIAN_WORK_ROWS rows)."""

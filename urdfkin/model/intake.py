@@ -407,8 +407,11 @@ class _Builder:
         if limit is not None:
             where = _at(owner, limit)
             lo, hi = self.scalar(where, limit, "lower", 0.0), self.scalar(where, limit, "upper", 0.0)
-            self.scalar(where, limit, "effort", required=True)
-            self.scalar(where, limit, "velocity", required=True)
+            for attr in ("effort", "velocity"):
+                bound = self.scalar(where, limit, attr, required=True)
+                if bound < 0 and jtype in ONE_DOF_TYPES:  # Pinocchio makes the range [−bound, bound] and refuses it
+                    raise E.BadNumberError(self.src, where, f"<limit> {attr}={bound:g}: must not be negative "
+                                                            f"(it bounds |{attr}| of a {jtype} joint)")
             if jtype in LIMITED_TYPES:
                 lower, upper = lo, hi
                 if lo > hi:  # Pinocchio and yourdfpy keep the inverted numbers; PyBullet reads "no limit"
