@@ -347,9 +347,10 @@ class Chain:
 
     # ------------------------------------------------------------------ dispatch to numpy or kernels
     def _one_compiled(self, q, backend) -> bool:
-        """q is one configuration the kernels read as it is, and this call runs compiled."""
-        return self._is_one_configuration(q) and (
-            self._backend_single if backend is None else self.backend_for(1, backend)) == backends.COMPILED
+        """q is one configuration the kernels read as it is (:meth:`_is_one_configuration`, written out:
+        a nested call costs ~0.15 µs of a ~3 µs call), and this call runs compiled."""
+        return (type(q) is np.ndarray and q.dtype is _F64 and q.shape == self._q_shape and q.flags.c_contiguous
+                and (self._backend_single if backend is None else self.backend_for(1, backend)) == backends.COMPILED)
 
     def _is_one_configuration(self, q) -> bool:
         """q is one configuration the kernels can read as it is: a C-contiguous float64 (n,) array."""
