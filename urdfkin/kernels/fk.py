@@ -93,8 +93,13 @@ def theta_minus_sin(x, s):
 # Each formula is written once, on scalars: P (the product's 3×4 rows) is a 12-tuple, a Jacobian column a
 # 6-tuple, a factor's constants a tuple read from the packed chain before any loop (inside a loop the
 # compiler could not keep them in registers: it cannot tell the packed array from the work array). The
-# block path applies the formulas per configuration inside loops over the block (they are inlined, so
-# those loops vectorise); one configuration keeps P in registers and needs no work arrays.
+# block path applies the formulas per configuration inside loops over the block (the compiler inlines
+# them, so those loops vectorise); one configuration keeps P in registers and needs no work arrays.
+# Functions that compute are compiled on their own, with FASTMATH, so their bits do not depend on the
+# flags of whoever calls them (inlined at numba's level, a formula would take its caller's flags and
+# round differently); only array accessors (loads and stores, no arithmetic) and the one-configuration
+# steps of this file are inlined at numba's level (inline="always"), because an array passed in a call
+# costs a reference-count update, too dear inside a loop over a block.
 IDENTITY_ROWS = (1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0)
 
 

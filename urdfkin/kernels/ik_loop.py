@@ -330,8 +330,8 @@ def _ik_one(bi, coef, lo, hi, cont, sample_lo, sample_hi, kind, method, prm, max
     sample_hi] drawn by restart_uniform(seed, index[bi], a, j) (index: the targets' global numbers);
     keep the first converged attempt, else the one with the lowest error. Writes row bi of *_out."""
     n = Q0.shape[1]
-    wk = (np.empty((4, 4)), np.empty((6, n)), np.empty((3, 3)), np.empty((6, n)), np.empty((6, n)), np.empty(6), np.empty(6), np.empty((n, n)),
-          np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n, dtype=np.bool_))
+    wk = (np.empty((4, 4)), np.empty((6, n)), np.empty((3, 3)), np.empty((6, n)), np.empty((6, n)), np.empty(6),
+          np.empty(6), np.empty((n, n)), np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n, dtype=np.bool_))
     q = np.empty(n)
     hist = np.empty(max_iter + 1)
     best = np.inf
