@@ -15,6 +15,7 @@ import urdfkin
 from urdfkin.chain import Chain
 from urdfkin.cli import main
 from urdfkin.workspace import outputs, workspace_map
+from urdfkin.workspace import compute
 from urdfkin.workspace.compute import compute_chunks, compute_sparse
 from urdfkin.workspace.run import prepare
 from urdfkin.workspace.voxelmap import VoxelMap
@@ -108,6 +109,33 @@ def test_merging_chunks_in_any_grouping_and_order_is_exact():
     np.testing.assert_array_equal(merged.cells, sequential.cells)
     np.testing.assert_array_equal(merged.stats, sequential.stats)
     assert np.count_nonzero(sequential.best_ic) > 100
+
+
+def test_tasks_pruning_against_the_merged_map_give_its_bits_with_fewer_solves():
+    """A Dask task given the merged map's κ⁻¹ floor (as run_on_client sends it) prunes more Jacobi
+    solves than one starting from an empty map, and the merged map is the same bits as the map
+    accumulated chunk after chunk (UR5)."""
+    chain = urdfkin.load("ur5", tip="tool0")
+    spec = prepare(chain, 60_000, 0.1, chunk_samples=6000, seed=7)
+    sequential = VoxelMap.empty(spec.grid, spec.bins)
+    compute_chunks(spec, range(spec.plan.chunks), sequential)
+    groups = [[0, 1], [2, 3, 4], [5, 6], [7, 8, 9]]
+    with_floor, plain = VoxelMap.empty(spec.grid, spec.bins), VoxelMap.empty(spec.grid, spec.bins)
+    solves_with_floor = solves_plain = 0
+    for group in groups:
+        floor = with_floor.prune_floor()
+        assert np.all(floor.ic.astype(float) <= with_floor.best_ic[floor.index])
+        part = compute_sparse(spec, group, floor=floor)
+        scratch, = compute._scratch.maps.values()
+        assert not np.any(scratch.cells), "the floor is left in the task's scratch map"
+        with_floor.merge_sparse(part)
+        solves_with_floor += part.solves
+        part = compute_sparse(spec, group)
+        plain.merge_sparse(part)
+        solves_plain += part.solves
+    np.testing.assert_array_equal(with_floor.cells, sequential.cells)
+    np.testing.assert_array_equal(plain.cells, sequential.cells)
+    assert solves_with_floor < 0.8 * solves_plain
 
 
 def test_an_interrupted_run_resumes_to_the_uninterrupted_map(tmp_path):

@@ -12,7 +12,7 @@ import numpy as np
 from urdfkin.workspace.grid import VoxelGrid
 from urdfkin.workspace.measures import OrientationBins, TaskSpace, accumulate
 from urdfkin.workspace.sampling import BLOCK_SAMPLES, ChunkPlan, chunk_configurations
-from urdfkin.workspace.voxelmap import SparseMap, VoxelMap
+from urdfkin.workspace.voxelmap import PruneFloor, SparseMap, VoxelMap
 
 FORMAT_VERSION = 1
 
@@ -98,8 +98,12 @@ _kernel_lock = threading.Lock()
 core, and its default threading layer does not take launches from two threads at once."""
 
 
-def compute_sparse(spec: MapSpec, chunks, threads: int | None = None) -> SparseMap:
-    """One Dask task: the chunks' map in sparse form (occupied voxels only), from a per-thread scratch map."""
+def compute_sparse(spec: MapSpec, chunks, threads: int | None = None, floor: PruneFloor | None = None) -> SparseMap:
+    """One Dask task: the chunks' map in sparse form (occupied voxels only), from a per-thread scratch map.
+
+    floor: lower bounds of the merged map's best κ⁻¹ (:meth:`VoxelMap.prune_floor` of the driver's map),
+    to prune against. The part's best κ⁻¹ is then max(floor, the chunks' own), which merges into a map
+    holding at least the floor exactly as the chunks' own would: the merged map is the same bits."""
     if threads is not None and spec.compiled:
         import numba
 
@@ -110,10 +114,14 @@ def compute_sparse(spec: MapSpec, chunks, threads: int | None = None) -> SparseM
         vmap = VoxelMap.empty(spec.grid, spec.bins)
         _scratch.maps = {key: vmap}  # one grid at a time per thread
     try:
+        if floor is not None:
+            vmap.raise_ic(floor)
         with _kernel_lock:
             solves = compute_chunks(spec, chunks, vmap)
         part = vmap.to_sparse()
         vmap.clear(part.index)
+        if floor is not None:
+            vmap.clear(floor.index)  # voxels the chunks did not reach hold the floor
     except BaseException:
         vmap.clear()
         raise

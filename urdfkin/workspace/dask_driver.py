@@ -2,7 +2,9 @@
 
 Chunks are grouped into tasks (a few per worker, at most MAX_CHUNKS_PER_TASK chunks each); each task
 returns the sparse map of its chunks (:func:`urdfkin.workspace.compute.compute_sparse`), and the driver
-merges the parts as they complete — in any order, since merging is exact. At most
+merges the parts as they complete — in any order, since merging is exact. Each task is sent the merged
+map's best κ⁻¹ so far (a :class:`~urdfkin.workspace.voxelmap.PruneFloor`) to prune its Jacobi solves
+against, as the single process prunes against its own map; the result does not depend on it. At most
 IN_FLIGHT_PER_WORKER tasks per worker are queued at once, so results never pile up in memory.
 
 Only this module imports dask, and only when called: the single-process path needs none of it.
@@ -118,10 +120,13 @@ def _warm_worker(spec, threads) -> bool:
     return True
 
 
-def run_on_client(client, spec, chunks, on_part, local_threads: int | None = None) -> int:
+def run_on_client(client, spec, chunks, on_part, local_threads: int | None = None, floor=None) -> int:
     """Compute ``chunks`` (chunk indices) on ``client``; on_part(SparseMap) for each finished task.
 
-    local_threads: numba threads per task (None: the workers' default). Returns the Jacobi solves."""
+    local_threads: numba threads per task (None: the workers' default). floor: None, or called at each
+    submission for the :class:`~urdfkin.workspace.voxelmap.PruneFloor` the task prunes its κ⁻¹ solves
+    against (the merged map so far; without it every task would start from an empty map and solve
+    what the single process prunes). Returns the Jacobi solves."""
     distributed = _distributed()
     from urdfkin.workspace.compute import compute_sparse
 
@@ -136,7 +141,12 @@ def run_on_client(client, spec, chunks, on_part, local_threads: int | None = Non
         group = next(pending, None)
         if group is None:
             return False
-        future = client.submit(compute_sparse, spec_future, group, local_threads, pure=False)
+        bounds = floor() if floor is not None else None
+        if bounds is not None and len(bounds.index):
+            bounds = client.scatter(bounds, hash=False)
+        else:
+            bounds = None
+        future = client.submit(compute_sparse, spec_future, group, local_threads, bounds, pure=False)
         live.add(future)
         window.add(future)
         return True

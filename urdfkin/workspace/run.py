@@ -158,7 +158,8 @@ def workspace_map(chain, samples: int, voxel: float, *, out_dir=None, client=Non
             vmap.merge_sparse(part)
             run.chunk_done(part.chunks, sum(spec.plan.size(c) for c in part.chunks))
 
-        solves = run_on_client(client, spec, remaining, on_part, local_threads)
+        floor = vmap.prune_floor if spec.space is not None else None
+        solves = run_on_client(client, spec, remaining, on_part, local_threads, floor)
     seconds = time.perf_counter() - t0
     if progress is not None and not remaining:
         progress(run.samples_done, spec.plan.samples)

@@ -71,6 +71,16 @@ class SparseMap:
 
 
 @dataclass
+class PruneFloor:
+    """Lower bounds of a map's best κ⁻¹, sent to a Dask task so that it prunes the Jacobi solves that
+    cannot raise the merged map (as the single process prunes against its own map): flat indices (k,)
+    (int32 below 2³¹ voxels) of the voxels with a best κ⁻¹ > 0 and, for each, a value (k,) float32 no larger than it."""
+
+    index: np.ndarray
+    ic: np.ndarray
+
+
+@dataclass
 class VoxelMap:
     """grid, bins, cells (V, 3 + W) uint64 (see CELL_*; read through ``counts``, ``best_w``,
     ``best_ic`` and ``bits``), stats (7,)."""
@@ -117,6 +127,21 @@ class VoxelMap:
         _merge_cells(rows, part.cells)
         self.cells[part.index] = rows
         merge_stats(self.stats, part.stats)
+
+    def prune_floor(self) -> PruneFloor:
+        """The voxels' best κ⁻¹ > 0 as a :class:`PruneFloor` (float32 rounded down: 8 bytes per voxel)."""
+        best = self.best_ic
+        i = np.flatnonzero(best > 0.0)
+        exact = best[i]
+        low = exact.astype(np.float32)
+        above = low.astype(np.float64) > exact
+        low[above] = np.nextafter(low[above], np.float32(-np.inf))
+        return PruneFloor(i.astype(np.int32 if len(best) < 2 ** 31 else np.int64), low)
+
+    def raise_ic(self, floor: PruneFloor) -> None:
+        """best κ⁻¹ ← max(best κ⁻¹, floor) on the floor's voxels."""
+        best = self.best_ic
+        best[floor.index] = np.maximum(best[floor.index], floor.ic.astype(np.float64))
 
     def to_sparse(self) -> SparseMap:
         i = np.flatnonzero(self.counts)
