@@ -158,3 +158,53 @@ def test_a_near_rotation_is_solved_against_its_projection_as_documented(ur5):
     angle_to_projection = np.arccos(np.clip((np.trace(Rq.T @ R_hat) - 1) / 2, -1, 1))
     assert res.rotation_error <= 1e-6 and abs(res.rotation_error - angle_to_projection) < 1e-7
     assert np.max(np.abs(T[:3, :3] - R_hat)) > 1e-6  # the matrix as given is farther than the tolerance
+
+
+def test_a_single_pose_with_a_bad_last_row_is_named(ur5):
+    T = _pose(ur5)
+    T[3, 2] = 0.5
+    with pytest.raises(InvalidInputError, match="last row of target 0"):
+        ik.solve(ur5, T)
+
+
+def _same_result(one, batch):
+    """Every field of a one-target result equals row 0 of the batch-of-one result."""
+    assert one.success == bool(batch.success[0]) and one.within_limits == bool(batch.within_limits[0])
+    assert one.message == str(batch.message[0])
+    np.testing.assert_array_equal(one.q, batch.q[0])
+    for name in ("position_error", "rotation_error", "iterations", "attempts"):
+        np.testing.assert_array_equal(getattr(one, name), getattr(batch, name)[0], err_msg=name)
+    h = batch.history[0]
+    np.testing.assert_array_equal(one.history, h[np.isfinite(h)])
+    if batch.solutions is None:
+        assert one.solutions is None and one.n_solutions is None
+        return
+    valid = np.isfinite(batch.solutions[0]).all(axis=1)
+    assert one.n_solutions == int(batch.n_solutions[0]) == valid.sum()
+    np.testing.assert_array_equal(one.solutions, batch.solutions[0][valid])
+    np.testing.assert_array_equal(one.solutions_within_limits, batch.solutions_within_limits[0][valid])
+
+
+@pytest.mark.parametrize("method", ["lm", "dls", "analytic"])
+def test_one_target_gives_row_0_of_a_batch_of_one(ur5, method):
+    """The one-target path (scalar checks and assembly) gives what the batch path gives: a reachable
+    pose, a pose 1e-7 from orthonormal (projected), an unreachable one; and kind "position"."""
+    T = _pose(ur5)
+    tilted = T.copy()
+    tilted[:3, :3] += 1e-7 * np.arange(9).reshape(3, 3)
+    far = T.copy()
+    far[:3, 3] = (3.0, 0.0, 0.0)
+    for target in (T, tilted, far):
+        _same_result(ik.solve(ur5, target, method=method), ik.solve(ur5, target[None], method=method))
+    if method != "analytic":
+        p = T[:3, 3]
+        _same_result(ik.solve(ur5, p, kind="position", method=method),
+                     ik.solve(ur5, p[None], kind="position", method=method))
+
+
+def test_one_planar_target_gives_row_0_of_a_batch_of_one():
+    chain = urdfkin.load("planar_3r")
+    target = np.array([1.0, 0.5, 0.3])
+    for method in ("closed_form", "analytic"):
+        _same_result(ik.solve(chain, target, kind="planar", method=method),
+                     ik.solve(chain, target[None], kind="planar", method=method))

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from urdfkin import backends
@@ -267,6 +269,8 @@ def _messages(kind, out, success, unreachable, reach) -> list:
 
 
 def _assemble(chain, kind, method, out, single, unreachable, reach, backend: str) -> IKResult:
+    if single:
+        return _assemble_one(chain, kind, method, out, unreachable, reach, backend)
     q = out["q"]
     within = np.all((q >= chain.lower) & (q <= chain.upper), axis=-1)  # q is the solver's: no check_q
     success = out["converged"] & within & ~unreachable
@@ -283,21 +287,43 @@ def _assemble(chain, kind, method, out, single, unreachable, reach, backend: str
         valid = np.all(np.isfinite(sols), axis=-1)
         count = np.sum(valid, axis=1)
         within_sols = valid & np.all((sols >= chain.lower) & (sols <= chain.upper), axis=-1)
-    if single:
-        h = hist[0]
-        k = int(np.sum(np.isfinite(h)))
-        return IKResult(
-            q=q[0], success=bool(success[0]), position_error=float(out["position_error"][0]),
-            rotation_error=float(rot[0]), iterations=int(out["iterations"][0]), attempts=int(out["attempts"][0]),
-            within_limits=bool(within[0]), method=method, kind=kind, history=h[:k], message=str(messages[0]),
-            solutions=None if sols is None else sols[0][valid[0]],
-            n_solutions=None if sols is None else int(count[0]),
-            solutions_within_limits=None if sols is None else within_sols[0][valid[0]],
-            path=None if path is None else path[0][:k], backend=backend,
-        )
     return IKResult(
         q=q, success=success, position_error=out["position_error"], rotation_error=rot,
         iterations=out["iterations"], attempts=out["attempts"], within_limits=within, method=method, kind=kind,
         history=hist, message=messages, solutions=sols, path=path, n_solutions=count,
         solutions_within_limits=within_sols, backend=backend,
+    )
+
+
+def _assemble_one(chain, kind, method, out, unreachable, reach, backend: str) -> IKResult:
+    """:func:`_assemble` for one target (the rows 0 of ``out``), on Python scalars: on arrays of one row
+    the batch form's ~25 numpy calls cost more than the compiled solve."""
+    q = out["q"][0]
+    within = bool(((q >= chain.lower) & (q <= chain.upper)).all())  # q is the solver's: no check_q
+    success = bool(out["converged"][0]) and within and not unreachable[0]
+    if "reason" in out:
+        message = str(out["reason"][0])
+    else:
+        message = _messages(kind, out, np.array([success]), unreachable, reach)[0]
+    h = out["history"][0]
+    k = int(np.isfinite(h).sum())
+    path = out.get("path")
+    sols = out.get("solutions")
+    count = within_sols = None
+    if sols is not None:
+        sols = sols[0]
+        if "n_solutions" in out:  # solutions first: the first n_solutions rows are valid
+            count = int(out["n_solutions"][0])
+            sols, within_sols = sols[:count], out["solutions_within_limits"][0][:count]
+        else:
+            valid = np.isfinite(sols).all(axis=-1)
+            sols = sols[valid]
+            count = len(sols)
+            within_sols = ((sols >= chain.lower) & (sols <= chain.upper)).all(axis=-1)
+    return IKResult(
+        q=q, success=success, position_error=float(out["position_error"][0]),
+        rotation_error=math.nan if kind in POSITION_ONLY_KINDS else float(out["rotation_error"][0]),
+        iterations=int(out["iterations"][0]), attempts=int(out["attempts"][0]), within_limits=within,
+        method=method, kind=kind, history=h[:k], message=message, solutions=sols, n_solutions=count,
+        solutions_within_limits=within_sols, path=None if path is None else path[0][:k], backend=backend,
     )

@@ -84,6 +84,29 @@ def _orthonormality_gap(R) -> np.ndarray:
     return np.max(np.abs(np.stack(gaps)), axis=0)
 
 
+def _checked_pose(batch) -> np.ndarray:
+    """check_targets's pose checks and projection for one pose (1, 4, 4), the same formulas on its 16
+    entries as Python floats: on arrays of one pose, the ~30 numpy calls of the batch form cost ~100 µs."""
+    (r00, r01, r02, _, r10, r11, r12, _, r20, r21, r22, _, l0, l1, l2, l3) = batch.ravel().tolist()
+    dev = max(abs(r00 * r00 + r01 * r01 + r02 * r02 - 1.0), abs(r10 * r10 + r11 * r11 + r12 * r12 - 1.0),
+              abs(r20 * r20 + r21 * r21 + r22 * r22 - 1.0), abs(r00 * r10 + r01 * r11 + r02 * r12),
+              abs(r00 * r20 + r01 * r21 + r02 * r22), abs(r10 * r20 + r11 * r21 + r12 * r22))
+    det = (r00 * (r11 * r22 - r12 * r21) - r01 * (r10 * r22 - r12 * r20) + r02 * (r10 * r21 - r11 * r20))
+    if dev > RIGID_TOLERANCE or abs(det - 1.0) > RIGID_TOLERANCE:
+        raise InvalidInputError(
+            f"target: rotation block of target 0 is not a rotation (orthonormal, det +1): "
+            f"max |R Rᵀ − I| = {dev:.3g}, det = {np.linalg.det(batch[0, :3, :3]):.6g}"
+        )
+    if max(abs(l0), abs(l1), abs(l2), abs(l3 - 1.0)) > RIGID_TOLERANCE:
+        raise InvalidInputError("target: last row of target 0 is not (0, 0, 0, 1)")
+    batch = np.array(batch)
+    if dev > EXACT_ROTATION:
+        U, _, Vt = np.linalg.svd(batch[0, :3, :3])
+        batch[0, :3, :3] = U @ Vt
+    batch[0, 3, :] = (0.0, 0.0, 0.0, 1.0)
+    return batch
+
+
 def check_kind(kind) -> str:
     if kind not in KINDS:
         raise InvalidInputError(f"kind: must be one of {', '.join(KINDS)}, got {kind!r}")
@@ -116,7 +139,9 @@ def check_targets(chain, target, kind: str) -> tuple[np.ndarray, bool]:
     if not np.isfinite(batch).all():  # the whole batch at once; the culprit's index only on failure
         finite = np.all(np.isfinite(batch.reshape(batch.shape[0], -1)), axis=1)
         raise InvalidInputError(f"target: contains NaN or inf (target {int(np.flatnonzero(~finite)[0])})")
-    if kind == "pose":
+    if kind == "pose" and len(batch) == 1:
+        batch = _checked_pose(batch)
+    elif kind == "pose":
         R = batch[:, :3, :3]
         dev = _orthonormality_gap(R)
         bad = (dev > RIGID_TOLERANCE) | (np.abs(_det3(R) - 1.0) > RIGID_TOLERANCE)
@@ -146,15 +171,16 @@ def check_targets(chain, target, kind: str) -> tuple[np.ndarray, bool]:
 def check_q0(chain, q0, count: int, name: str = "q0") -> np.ndarray:
     """q0 given as None, (n,) or (count, n) → (count, n). None: the middle of the limits (0 where unbounded)."""
     if q0 is None:
-        bounded = np.isfinite(chain.lower) & np.isfinite(chain.upper)
-        mid = np.where(bounded, 0.5 * (np.where(bounded, chain.lower, 0.0) + np.where(bounded, chain.upper, 0.0)), 0.0)
-        return np.broadcast_to(mid, (count, chain.n)).copy()
+        mid = np.zeros(chain.n)
+        np.add(chain.lower, chain.upper, out=mid, where=np.isfinite(chain.lower) & np.isfinite(chain.upper))
+        mid *= 0.5
+        return mid[None].repeat(count, 0)  # a copy per row (np.broadcast_to(...).copy() costs ~6× more)
     try:
         q = chain.check_q(q0)
     except InvalidInputError as exc:
         raise InvalidInputError(str(exc).replace("q:", f"{name}:", 1)) from None
     if q.ndim == 1:
-        return np.broadcast_to(q, (count, chain.n)).copy()
+        return q[None].repeat(count, 0)
     if q.shape != (count, chain.n):
         raise InvalidInputError(f"{name}: expected ({chain.n},) or ({count}, {chain.n}), got {q.shape}")
     return np.array(q)
