@@ -67,3 +67,11 @@ def test_no_library_module_imports_the_cli():
             continue
         for name in _urdfkin_imports(path):
             assert not name.startswith(FORBIDDEN_BELOW_CLI), f"{path.relative_to(PACKAGE)} imports {name}"
+
+
+@pytest.mark.parametrize("module", ["urdfkin", "urdfkin.cli"])
+def test_python_dash_m_runs_the_command(module):
+    """``python -m urdfkin`` and ``python -m urdfkin.cli`` both run the urdfkin command."""
+    out = subprocess.run([sys.executable, "-m", module, "info", "planar_2r"], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0 and "chain: base_link -> tool, 2 joints, RR" in out.stdout, out.stderr[-2000:]
