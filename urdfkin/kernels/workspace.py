@@ -46,8 +46,11 @@ __all__ = ["AVAILABLE", "sample_values", "scatter", "inverse_condition", "TASK_P
 TASK_POSE, TASK_POSITION = 0, 1
 GRAM_MAX = 6
 """Largest Gram matrix: min(task rows, n) ≤ 6."""
-SOA = 64
-"""Samples per structure-of-arrays block of :func:`sample_values` (its work arrays stay in L1/L2)."""
+SOA = 128
+"""Samples per structure-of-arrays block of :func:`block_measures` (one FK block of the fused pipeline; the
+work arrays stay in L2). Its loops make one pass over the block per matrix entry, and the Jacobi solves
+run in lockstep over the block's ~30 % unpruned samples: 64 left them at ~20 matrices, where the
+passes' fixed cost shows (~2.6 µs a solve against ~1.8 µs over 64 or more)."""
 POWER_STEPS, INVERSE_STEPS = 2, 2
 """Iterations behind the Rayleigh-quotient bound of κ⁻¹ (more: a tighter bound, fewer Jacobi solves)."""
 JACOBI_SWEEPS = 40
@@ -234,13 +237,12 @@ def _rayleigh_soa(G, s, x, m, out) -> None:
 
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
-def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin, inv_voxel, shape,
-                    flat, w, ic, R, P, G, L, inv, x, y, low, high, ok, A, ev, idx) -> None:
-    """The manipulability and κ⁻¹ of samples start … start + m − 1 (structure of arrays, see module)."""
+def _task_rows(T, J, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R) -> None:
+    """flat[start + b] ← the voxel of sample start + b, R[row, joint, b] ← its world-aligned, scaled task
+    rows (ω; (v − t × ω) / L) or (v − t × ω) / L, for b < m."""
     n = J.shape[2]
     r0 = 3 if task == TASK_POSE else 0
-    r = r0 + 3
-    for b in range(m):  # gather: world-aligned, scaled task rows R[row, joint, sample]
+    for b in range(m):
         i = start + b
         t0, t1, t2 = T[i, 0, 3], T[i, 1, 3], T[i, 2, 3]
         flat[i] = _voxel(t0, t1, t2, origin, inv_voxel, shape)
@@ -253,21 +255,26 @@ def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best
             R[r0, j, b] = (J[i, 3, j] - (t1 * w2 - t2 * w1)) * inv_scale
             R[r0 + 1, j, b] = (J[i, 4, j] - (t2 * w0 - t0 * w2)) * inv_scale
             R[r0 + 2, j, b] = (J[i, 5, j] - (t0 * w1 - t1 * w0)) * inv_scale
-    d = r
-    rows = R
-    if basis.shape[0] > 0:  # project on the directions the arm moves in
-        d = basis.shape[1]
-        for a in range(d):
-            for j in range(n):
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _project(basis, R, r, n, m, P) -> None:
+    """P[a, j, b] ← Σ_c basis[c, a] R[c, j, b] for the r task rows R: the rows on the basis (r, d)."""
+    for a in range(basis.shape[1]):
+        for j in range(n):
+            for b in range(m):
+                P[a, j, b] = 0.0
+            for c in range(r):
+                coef = basis[c, a]
                 for b in range(m):
-                    P[a, j, b] = 0.0
-                for c in range(r):
-                    coef = basis[c, a]
-                    for b in range(m):
-                        P[a, j, b] += coef * R[c, j, b]
-        rows = P
+                    P[a, j, b] += coef * R[c, j, b]
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _gram(rows, d, n, m, G) -> None:
+    """G[:s, :s, b] ← J̃ J̃ᵀ (d ≤ n) or J̃ᵀ J̃ of the d × n matrices rows[:d, :n, b], s = min(d, n)."""
     s = min(d, n)
-    for a in range(s):  # Gram matrix G = J̃ J̃ᵀ (d ≤ n) or J̃ᵀ J̃
+    for a in range(s):
         for c in range(a, s):
             for b in range(m):
                 G[a, c, b] = 0.0
@@ -281,21 +288,31 @@ def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best
                         G[a, c, b] += rows[k, a, b] * rows[k, c, b]
             for b in range(m):
                 G[c, a, b] = G[a, c, b]
-    if rank < s:  # a chain whose generic rank is below s: eigenvalues for both measures, sample by sample
-        for b in range(m):
-            for a in range(s):
-                for c in range(s):
-                    A[a, c] = G[a, c, b]
-            _eigenvalues(A, s, A, ev)
-            prod = 1.0
-            for a in range(rank):
-                prod *= max(ev[a], 0.0)
-            w[start + b] = math.sqrt(prod) * w_factor
-            ic[start + b] = math.sqrt(max(ev[rank - 1], 0.0) / ev[0]) if ev[0] > 0.0 else 0.0
-        return
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _eigen_measures(G, s, rank, m, w_factor, start, w, ic, A, ev) -> None:
+    """w and κ⁻¹ of the m Gram matrices G[:s, :s, b] from their eigenvalues, sample by sample (a chain
+    whose generic rank is below s)."""
+    for b in range(m):
+        for a in range(s):
+            for c in range(s):
+                A[a, c] = G[a, c, b]
+        _eigenvalues(A, s, A, ev)
+        prod = 1.0
+        for a in range(rank):
+            prod *= max(ev[a], 0.0)
+        w[start + b] = math.sqrt(prod) * w_factor
+        ic[start + b] = math.sqrt(max(ev[rank - 1], 0.0) / ev[0]) if ev[0] > 0.0 else 0.0
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _cholesky(G, s, m, L, inv, low, high, ok) -> None:
+    """G[:s, :s, b] = L Lᵀ for b < m; inv[j, b] ← 1 / L[j, j, b]; ok[b] ← every pivot positive (else the
+    pivot is taken as 1). low, high (≥ m,): work."""
     for b in range(m):
         ok[b] = True
-    for jj in range(s):  # Cholesky G = L Lᵀ; inv holds the reciprocal pivots
+    for jj in range(s):
         for b in range(m):
             low[b] = G[jj, jj, b]
         for kk in range(jj):
@@ -313,21 +330,32 @@ def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best
                     high[b] -= L[ii, kk, b] * L[jj, kk, b]
             for b in range(m):
                 L[ii, jj, b] = high[b] * inv[jj, b]
-    for b in range(m):  # w = √det G · w_factor = ∏ L_jj · w_factor
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _determinant_measure(L, s, m, ok, w_factor, start, w, low) -> None:
+    """w[start + b] ← √det G · w_factor = ∏ L_jj · w_factor (0 where the Cholesky failed); low: work."""
+    for b in range(m):
         low[b] = 1.0
     for jj in range(s):
         for b in range(m):
             low[b] *= L[jj, jj, b]
     for b in range(m):
         w[start + b] = low[b] * w_factor if ok[b] else 0.0
-    for b in range(m):  # inverse iteration from the unit vector of the smallest diagonal entry
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _inverse_iteration(G, L, inv, s, m, x) -> None:
+    """x[:s, b] ← G_b⁻² e (INVERSE_STEPS solves L z = x, Lᵀ x = z, in place; no normalising needed), e
+    the unit vector of G_b's smallest diagonal entry."""
+    for b in range(m):
         best = 0
         for a in range(1, s):
             if G[a, a, b] < G[best, best, b]:
                 best = a
         for a in range(s):
             x[a, b] = 1.0 if a == best else 0.0
-    for _ in range(INVERSE_STEPS):  # x ← G⁻¹ x: L z = x, then Lᵀ x = z (in place; no normalising needed)
+    for _ in range(INVERSE_STEPS):
         for a in range(s):
             for kk in range(a):
                 for b in range(m):
@@ -340,8 +368,12 @@ def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best
                     x[a, b] -= L[kk, a, b] * x[kk, b]
             for b in range(m):
                 x[a, b] *= inv[a, b]
-    _rayleigh_soa(G, s, x, m, low)  # ≥ λ_min
-    for b in range(m):  # power iteration from the column of the largest diagonal entry
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _power_iteration(G, s, m, x, y) -> None:
+    """y[:s, b] ← G_b^POWER_STEPS times G_b's column of its largest diagonal entry; x: work."""
+    for b in range(m):
         top = 0
         for a in range(1, s):
             if G[a, a, b] > G[top, top, b]:
@@ -358,32 +390,74 @@ def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best
         for a in range(s):
             for b in range(m):
                 y[a, b] = x[a, b]
-    _rayleigh_soa(G, s, y, m, high)  # ≤ λ_max
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _to_solve(flat, start, m, ok, low, high, best_ic, idx) -> int:
+    """The samples whose κ⁻¹ can beat their voxel's best (see module): their b into idx, their number
+    returned. low ≥ λ_min, high ≤ λ_max: the Rayleigh quotients; ok: the Cholesky succeeded (else the
+    sample is numerically singular, κ⁻¹ ≲ 1e-8: w and κ⁻¹ count as 0, which never raises a best).
+
+    Branch-free (every b is written to idx, the count advances only for the kept ones): best_ic is
+    read at random voxels of a map far larger than the caches, and a branch on the value read would
+    wait for each miss in turn."""
     need = 0
     for b in range(m):
-        i = start + b
-        ic[i] = -1.0
-        if not ok[b]:  # numerically singular (κ⁻¹ ≲ 1e-8): w and κ⁻¹ count as 0, which never raises a best
-            continue
-        best = best_ic[flat[i]]
+        best = best_ic[flat[start + b]]
         bound = min(math.sqrt(max(low[b], 0.0) / high[b]), 1.0) if high[b] > 0.0 else 1.0
-        if best < PRUNE_FLOOR or bound + PRUNE_MARGIN >= best:
-            idx[need] = b
-            need += 1
-    if need == 0:
-        return
-    for a in range(s):  # the Gram matrices to solve, moved to the front of G (idx[j] ≥ j: in place)
+        keep = ok[b] & ((best < PRUNE_FLOOR) | (bound + PRUNE_MARGIN >= best))
+        idx[need] = b
+        need += 1 if keep else 0
+    return need
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _solve_selected(G, s, need, idx, start, ic, ok, low, high, x) -> None:
+    """ic[start + idx[j]] ← κ⁻¹ = √(λ_min / λ_max) of the Gram matrices idx[:need], by the lockstep Jacobi
+    (rank = s); they are first moved to the front of G (idx[j] ≥ j: in place). ok, low, high, x: work."""
+    for a in range(s):
         for c in range(s):
             for j in range(need):
                 G[a, c, j] = G[a, c, idx[j]]
-    _eigenvalues_soa(G, s, need, ok, low, high, x)  # x: free once the bounds are known
-    for j in range(need):  # rank = s here: κ⁻¹ = √(λ_min / λ_max), the eigenvalues on the diagonal
+    _eigenvalues_soa(G, s, need, ok, low, high, x)
+    for j in range(need):  # the eigenvalues on the diagonal
         top = G[0, 0, j]
         bottom = G[0, 0, j]
         for a in range(1, s):
             top = max(top, G[a, a, j])
             bottom = min(bottom, G[a, a, j])
         ic[start + idx[j]] = math.sqrt(max(bottom, 0.0) / top) if top > 0.0 else 0.0
+
+
+@njit(cache=True)
+def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin, inv_voxel, shape,
+                    flat, w, ic, R, P, G, L, inv, x, y, low, high, ok, A, ev, idx) -> None:
+    """The manipulability and κ⁻¹ of samples start … start + m − 1 (structure of arrays, see module)."""
+    n = J.shape[2]
+    r = 6 if task == TASK_POSE else 3
+    _task_rows(T, J, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R)
+    d = r
+    rows = R
+    if basis.shape[0] > 0:  # project on the directions the arm moves in
+        d = basis.shape[1]
+        _project(basis, R, r, n, m, P)
+        rows = P
+    s = min(d, n)
+    _gram(rows, d, n, m, G)
+    if rank < s:
+        _eigen_measures(G, s, rank, m, w_factor, start, w, ic, A, ev)
+        return
+    _cholesky(G, s, m, L, inv, low, high, ok)
+    _determinant_measure(L, s, m, ok, w_factor, start, w, low)
+    _inverse_iteration(G, L, inv, s, m, x)
+    _rayleigh_soa(G, s, x, m, low)  # ≥ λ_min
+    _power_iteration(G, s, m, x, y)
+    _rayleigh_soa(G, s, y, m, high)  # ≤ λ_max
+    for b in range(m):
+        ic[start + b] = -1.0
+    need = _to_solve(flat, start, m, ok, low, high, best_ic, idx)
+    if need > 0:
+        _solve_selected(G, s, need, idx, start, ic, ok, low, high, x)
 
 
 @njit(cache=True)
