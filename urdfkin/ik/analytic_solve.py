@@ -164,8 +164,10 @@ def select(chain, kind, T_d, Q, free, T, Q0, position_tolerance, rotation_tolera
 
 
 def messages(dec, kind, count, any_inside, singular, pe, re) -> np.ndarray:
-    """One message per target (N,) object array: "analytic (family): K solutions[, none within the joint
-    limits][; singular ...]" or "out of reach: ..." with the least-squares answer's errors."""
+    """One message per target (N,) str array: "analytic (family): K solutions[, none within the joint
+    limits][; singular ...]" or "out of reach: ..." with the least-squares answer's errors. Built by
+    indexing a table of the (K + 1) × 2 × 2 possible messages (made once per decomposition) as a str
+    array, so that IKResult's str messages need no per-target conversion."""
     K = dec.max_solutions
     if "messages" not in dec.cache:
         table = np.empty((K + 1, 2, 2), dtype=object)
@@ -175,15 +177,19 @@ def messages(dec, kind, count, any_inside, singular, pe, re) -> np.ndarray:
                     table[c, a, s] = (f"analytic ({dec.description}): {c} solution{'s' if c != 1 else ''}"
                                       + ("" if a else ", none within the joint limits")
                                       + (f"; {SINGULAR_MESSAGE}" if s else ""))
-        dec.cache["messages"] = table
+        dec.cache["messages"] = table.astype(str)
     table = dec.cache["messages"]
+    far = np.flatnonzero(count == 0)
+    lost = [f"out of reach: no exact solution (analytic, {dec.description}); q is the least-squares answer: "
+            f"position error {pe[i]:.3g} m" + ("" if kind == "position" else f", rotation error {re[i]:.3g} rad")
+            for i in far]
+    if lost:  # a str array's entries are cut to its width: widen the table for the longer ones
+        table = table.astype(f"<U{max(table.dtype.itemsize // 4, max(map(len, lost)))}")
     if len(count) == 1:  # one target: no fancy indexing
-        out = np.array([table[min(int(count[0]), K), int(any_inside[0]), int(singular[0])]], dtype=object)
+        out = np.array([table[min(int(count[0]), K), int(any_inside[0]), int(singular[0])]], dtype=table.dtype)
     else:
         out = table[np.minimum(count, K), any_inside.astype(int), singular.astype(int)]
-    for i in np.flatnonzero(count == 0):
-        out[i] = (f"out of reach: no exact solution (analytic, {dec.description}); q is the least-squares answer: "
-                  f"position error {pe[i]:.3g} m" + ("" if kind == "position" else f", rotation error {re[i]:.3g} rad"))
+    out[far] = lost
     return out
 
 
