@@ -251,3 +251,32 @@ def test_kernel_atan2_is_within_two_ulp_of_the_c_library():
     nan = np.empty(1)
     run(np.array([np.nan]), np.array([1.0]), nan)
     assert np.isnan(nan[0])
+
+
+def test_deferred_arc_tangents_have_the_bits_of_atan2():
+    """urdfkin.kernels.arctan.resolve_deferred (the vectorised pass over the analytic IK's angles) gives
+    each DEFERRED slot exactly atan2(y, x) and leaves given angles alone, with irregular pairs ((0, 0),
+    infinities, NaN) among them or not."""
+    import numba
+
+    from urdfkin.kernels.arctan import DEFERRED, atan2, resolve_deferred
+
+    @numba.njit
+    def scalar(y, x, out):
+        for i in range(y.shape[0]):
+            out[i] = atan2(y[i], x[i])
+
+    rng = np.random.default_rng(4)
+    M = 203  # not a multiple of the vector width
+    for irregular in (False, True):
+        t = np.empty((3, M))
+        t[1], t[2] = rng.normal(size=M), rng.normal(size=M)
+        if irregular:
+            t[1, :4], t[2, :4] = [0.0, -0.0, np.inf, np.nan], [0.0, -1.0, 1.0, 2.0]
+        given = rng.random(M) < 0.3
+        t[0] = np.where(given, rng.normal(size=M), DEFERRED)
+        ref = np.empty(M)
+        scalar(t[1].copy(), t[2].copy(), ref)
+        ref = np.where(given, t[0], ref)
+        resolve_deferred(t)
+        assert np.array_equal(t[0].view(np.int64), ref.view(np.int64))

@@ -2,8 +2,10 @@
 
 The numpy modules are the reference: same subproblems (:mod:`urdfkin.ik.subproblems`), same families and
 branch order (:mod:`urdfkin.ik.analytic`), same tolerances (passed in through ``geo``). Vectors are
-tuples of three floats, so nothing is allocated per target; an angle travels as (θ, cos θ, sin θ) so
-that rotations reuse its cosine and sine. :func:`branches_one` is what :mod:`urdfkin.kernels.analytic_ik`
+tuples of three floats, so nothing is allocated per target; an angle travels as (θ, cos θ, sin θ, y, x)
+so that rotations reuse its cosine and sine, where θ is either given or DEFERRED: atan2(y, x), computed
+for all of a target's branches at once at the end of the family (:func:`urdfkin.kernels.arctan.resolve_deferred`,
+one vectorised loop instead of ~30 scalar calls in the middle of the subproblems). :func:`branches_one` is what :mod:`urdfkin.kernels.analytic_ik`
 (the solve: FK check and selection) calls per target.
 
 Arguments shared by the kernels (``geometry`` packs the decomposition, :func:`pack`):
@@ -20,7 +22,7 @@ import math
 
 import numpy as np
 
-from urdfkin.kernels.arctan import atan2
+from urdfkin.kernels.arctan import DEFERRED, resolve_deferred
 from urdfkin.kernels.jit import njit
 
 FAMILY_CODES = {"spherical_wrist": 0, "three_parallel": 1, "pincher": 2}
@@ -74,16 +76,33 @@ def _norm(a):
 
 @njit(cache=True)
 def _angle(t):
-    """An angle as (θ, cos θ, sin θ): rotations reuse its cosine and sine."""
-    return (t, math.cos(t), math.sin(t))
+    """A given angle θ as (θ, cos θ, sin θ, 0, 1)."""
+    return (t, math.cos(t), math.sin(t), 0.0, 1.0)
+
+
+@njit(cache=True)
+def _deferred(y, x, c, s):
+    """The angle atan2(y, x) (computed later, :func:`_resolve`) with cosine c and sine s."""
+    return (DEFERRED, c, s, y, x)
+
+
+@njit(cache=True)
+def _signed(a, sign):
+    """The angle sign · θ (sign ±1) of the angle a: atan2 is odd in y, so a deferred θ stays deferred
+    with y negated (the same bits as negating the arc tangent)."""
+    if a[0] == DEFERRED:
+        return (DEFERRED, a[1], sign * a[2], sign * a[3], a[4])
+    return (sign * a[0], a[1], sign * a[2], a[3], a[4])
 
 
 @njit(cache=True)
 def _neg(a):
+    """(−θ, cos θ, −sin θ): the inverse rotation's angle, for :func:`_rot` only."""
     return (-a[0], a[1], -a[2])
 
 
-NO_ANGLE = (NAN, NAN, NAN)
+NO_ANGLE = (NAN, NAN, NAN, NAN, NAN)
+ZERO_ANGLE = (0.0, 1.0, 0.0, 0.0, 1.0)
 
 
 @njit(cache=True)
@@ -128,7 +147,7 @@ def _round_half_even(x):
 def _from_cs(c, s):
     """The angle with cosine ∝ c and sine ∝ s (not both 0)."""
     n = math.sqrt(c * c + s * s)
-    return (atan2(s, c), c / n, s / n)
+    return _deferred(s, c, c / n, s / n)
 
 
 @njit(cache=True)
@@ -140,7 +159,7 @@ def _sp1(p1, p2, k, free_tol):
     xc = -_dot(_cross(k, kxp), p2)
     free = _dot(kxp, kxp) <= free_tol * free_tol * max(_dot(p1, p1), _dot(p2, p2), TINY)
     if free or (xs == 0.0 and xc == 0.0):
-        return (0.0, 1.0, 0.0), free
+        return ZERO_ANGLE, free
     return _from_cs(xc, xs), False
 
 
@@ -155,16 +174,16 @@ def _sp4(h, p, k, d, free_tol, tangent_tol):
     b = d - hk * kp
     r2 = xs * xs + xc * xc
     if r2 <= free_tol * free_tol * max(_dot(h, h) * _dot(p, p), d * d, TINY):
-        return (0.0, 1.0, 0.0), NO_ANGLE, True
+        return ZERO_ANGLE, NO_ANGLE, True
     r = math.sqrt(r2)
     ratio = min(1.0, max(-1.0, b / r))
     cp, sp = xc / r, xs / r
     sh = math.sqrt(max(0.0, 1.0 - ratio * ratio))
     ca, sa = cp * ratio - sp * sh, sp * ratio + cp * sh  # φ + h
-    a = (atan2(sa, ca), ca, sa)
+    a = _deferred(sa, ca, ca, sa)
     if 1.0 - ratio * ratio > tangent_tol and abs(b) < r:
         cb, sb = cp * ratio + sp * sh, sp * ratio - cp * sh  # φ − h
-        return a, (atan2(sb, cb), cb, sb), False
+        return a, _deferred(sb, cb, cb, sb), False
     return a, NO_ANGLE, False
 
 
@@ -186,7 +205,7 @@ def _sp2(p1, p2, k1, k2, free_tol, tangent_tol):
     nn = _dot(n, n)
     if nn <= free_tol * free_tol:
         t, _ = _sp1(u1, u2, k1, free_tol)
-        return t, (0.0, 1.0, 0.0), NO_ANGLE, NO_ANGLE, True, True
+        return t, ZERO_ANGLE, NO_ANGLE, NO_ANGLE, True, True
     alpha = (a1 - c * a2) / nn
     beta = (a2 - c * a1) / nn
     x0 = _add(_mul(k1, alpha), _mul(k2, beta))
@@ -224,7 +243,7 @@ def _planar_2r(ka, oa, kb, ob, x, y, qa, qb, free_tol, tangent_tol):
     c = 0.5 * (tt_ - bb - uu)
     r2 = P * P + Q * Q
     if r2 <= free_tol * free_tol * max(bb * uu, c * c, TINY):  # u on axis b: θb is free
-        phis = ((qb * sb, math.cos(qb * sb), math.sin(qb * sb)), NO_ANGLE)
+        phis = (_angle(qb * sb), NO_ANGLE)
         fb = True
     else:
         r = math.sqrt(r2)
@@ -234,19 +253,18 @@ def _planar_2r(ka, oa, kb, ob, x, y, qa, qb, free_tol, tangent_tol):
         # roots φ0 ± h; SP3 in 3D (about kb, from ob towards oa) lists φ0 − (ka·kb) h first
         sh = sh * sb
         ca, sa = cp * ratio + sp * sh, sp * ratio - cp * sh  # φ0 − sb h
-        first = (atan2(sa, ca), ca, sa)
+        first = _deferred(sa, ca, ca, sa)
         if 1.0 - ratio * ratio > tangent_tol and abs(c) < r:
             cb, sb_ = cp * ratio - sp * sh, sp * ratio + cp * sh  # φ0 + sb h
-            phis = (first, (atan2(sb_, cb), cb, sb_))
+            phis = (first, _deferred(sb_, cb, cb, sb_))
         else:
             phis = (first, NO_ANGLE)
         fb = False
     a0, f0 = _planar_elbow(phis[0], b1, b2, u1, u2, t1, t2, tt_, qa, free_tol)
     if phis[1][0] != phis[1][0]:
-        return a0, (sb * phis[0][0], phis[0][1], sb * phis[0][2]), f0 or fb, NO_ANGLE, NO_ANGLE, False
+        return a0, _signed(phis[0], sb), f0 or fb, NO_ANGLE, NO_ANGLE, False
     a1, f1 = _planar_elbow(phis[1], b1, b2, u1, u2, t1, t2, tt_, qa, free_tol)
-    return (a0, (sb * phis[0][0], phis[0][1], sb * phis[0][2]), f0 or fb,
-            a1, (sb * phis[1][0], phis[1][1], sb * phis[1][2]), f1 or fb)
+    return a0, _signed(phis[0], sb), f0 or fb, a1, _signed(phis[1], sb), f1 or fb
 
 
 @njit(cache=True)
@@ -259,7 +277,7 @@ def _planar_elbow(ph, b1, b2, u1, u2, t1, t2, tt_, qa, free_tol):
     if zz <= free_tol * free_tol * max(zz, tt_, TINY):
         return _angle(qa), True
     if xs == 0.0 and xc == 0.0:
-        return (0.0, 1.0, 0.0), False
+        return ZERO_ANGLE, False
     return _from_cs(xc, xs), False
 
 
@@ -334,15 +352,40 @@ def _first_angle(case, geo, w, p, qf, ft, tt):
 
 
 @njit(cache=True)
-def _put(th, fr, row, values, free):
-    for c in range(len(values)):
-        th[row, c] = values[c]
+def _put(th, fr, row, angles, free):
+    """Row ``row`` of th (3, K, k) ← the angles (k 5-tuples): θ (or DEFERRED), y, x; fr[row] ← free."""
+    for c in range(len(angles)):
+        a = angles[c]
+        th[0, row, c], th[1, row, c], th[2, row, c] = a[0], a[3], a[4]
     fr[row] = free
 
 
 @njit(cache=True)
+def _clear(th):
+    """Every row of th (3, K, k) without a root (θ NaN) and with the regular pair (y, x) = (0, 1)."""
+    for r in range(th.shape[1]):
+        for c in range(th.shape[2]):
+            th[0, r, c], th[1, r, c], th[2, r, c] = NAN, 0.0, 1.0
+
+
+@njit(cache=True)
+def _resolve(th):
+    """The DEFERRED angles of th (3, K, k) computed (:func:`urdfkin.kernels.arctan.resolve_deferred`)."""
+    resolve_deferred(th.reshape((3, th.shape[1] * th.shape[2])))
+
+
+@njit(cache=True)
+def _fourth_from_total(th, s3, s4):
+    """Column 3 of th's θ plane ← s4 (total − θ2 − s3 θ3), column 3 holding the total angle of the three
+    parallel axes (about their common direction) and s3, s4 = ±1 the senses of axes 3 and 4 on it."""
+    for r in range(th.shape[1]):
+        if th[0, r, 0] == th[0, r, 0]:
+            th[0, r, 3] = s4 * (th[0, r, 3] - th[0, r, 1] - s3 * th[0, r, 2])
+
+
+@njit(cache=True)
 def _spherical_wrist(case, geo, G, qf, th, fr, ft, tt):
-    """Rows 2j, 2j + 1 of th (8, 6): position branch j = 2i + e (first angle i, second e), wrist flip."""
+    """Rows 2j, 2j + 1 of th (3, 8, 6): position branch j = 2i + e (first angle i, second e), wrist flip."""
     k1, k2, k3, k4, k5, k6 = _ax(geo, 0), _ax(geo, 1), _ax(geo, 2), _ax(geo, 3), _ax(geo, 4), _ax(geo, 5)
     w = _ax(geo, 6)  # the centre
     p = _add(_mat(G, w), (G[0, 3], G[1, 3], G[2, 3]))
@@ -350,8 +393,7 @@ def _spherical_wrist(case, geo, G, qf, th, fr, ft, tt):
     v = _mul(v, 1.0 / _norm(v))
     Gk6, Gv = _mat(G, k6), _mat(G, v)
     mk4 = _minus(k4)
-    for r in range(8):
-        th[r, 0] = NAN
+    _clear(th)
     A0, A1, fa = _first_angle(case, geo, w, p, qf, ft, tt)
     for i in range(2):
         A = A0 if i == 0 else A1
@@ -376,12 +418,13 @@ def _spherical_wrist(case, geo, G, qf, th, fr, ft, tt):
                 t6, f6 = _sp1(v, _rot(k5, _neg(t5), _rot(k4, _neg(t4), b)), k6, ft)
                 if f6:
                     t6 = _angle(qf[5])
-                _put(th, fr, 4 * i + 2 * e + f, (t1[0], t2[0], t3[0], t4[0], t5[0], t6[0]), fpos or f4 or f5 or f6)
+                _put(th, fr, 4 * i + 2 * e + f, (t1, t2, t3, t4, t5, t6), fpos or f4 or f5 or f6)
+    _resolve(th)
 
 
 @njit(cache=True)
 def _three_parallel(geo, G, qf, th, fr, ft, tt):
-    """Row 4i + 2j + e of th (8, 6): θ1 root i, θ5 root j, elbow e."""
+    """Row 4i + 2j + e of th (3, 8, 6): θ1 root i, θ5 root j, elbow e."""
     w1, w2, w3, w4, w5, w6 = _ax(geo, 0), _ax(geo, 1), _ax(geo, 2), _ax(geo, 3), _ax(geo, 4), _ax(geo, 5)
     o1, o2, o3, o4, o5, o6 = _pt(geo, 0), _pt(geo, 1), _pt(geo, 2), _pt(geo, 3), _pt(geo, 4), _pt(geo, 5)
     k = w2
@@ -395,8 +438,7 @@ def _three_parallel(geo, G, qf, th, fr, ft, tt):
     vv = _cross(k, w5 if abs(_dot(k, w5)) < 0.9 else w6)
     vv = _mul(vv, 1.0 / _norm(vv))
     s3, s4 = _dot(w3, k), _dot(w4, k)
-    for row in range(8):
-        th[row, 0] = NAN
+    _clear(th)
     for i in range(2):
         t1 = a0 if i == 0 else a1
         if t1[0] != t1[0]:
@@ -426,14 +468,15 @@ def _three_parallel(geo, G, qf, th, fr, ft, tt):
                 t3 = tb0 if e == 0 else tb1
                 if t2[0] != t2[0]:
                     continue
-                t4 = s4 * (total[0] - t2[0] - s3 * t3[0])
-                _put(th, fr, 4 * i + 2 * j + e, (t1[0], t2[0], t3[0], t4, t5[0], t6[0]),
+                _put(th, fr, 4 * i + 2 * j + e, (t1, t2, t3, total, t5, t6),  # total: θ4 below
                      f1 or f5 or f6 or (fe0 if e == 0 else fe1))
+    _resolve(th)
+    _fourth_from_total(th, s3, s4)
 
 
 @njit(cache=True)
 def _pincher(geo, G, qf, th, fr, ft, tt):
-    """Row 2i + e of th (4, 4): θ1 root i, elbow e."""
+    """Row 2i + e of th (3, 4, 4): θ1 root i, elbow e."""
     w1, w2, w3, w4 = _ax(geo, 0), _ax(geo, 1), _ax(geo, 2), _ax(geo, 3)
     o1, o2, o3, o4 = _pt(geo, 0), _pt(geo, 1), _pt(geo, 2), _pt(geo, 3)
     k = w2
@@ -446,8 +489,7 @@ def _pincher(geo, G, qf, th, fr, ft, tt):
     vv = _mul(vv, 1.0 / _norm(vv))
     Gv = _mat(G, vv)
     s3, s4 = _dot(w3, k), _dot(w4, k)
-    for row in range(4):
-        th[row, 0] = NAN
+    _clear(th)
     for i in range(2):
         t1 = a0 if i == 0 else a1
         if t1[0] != t1[0]:
@@ -462,8 +504,9 @@ def _pincher(geo, G, qf, th, fr, ft, tt):
             t3 = tb0 if e == 0 else tb1
             if t2[0] != t2[0]:
                 continue
-            _put(th, fr, 2 * i + e, (t1[0], t2[0], t3[0], s4 * (total[0] - t2[0] - s3 * t3[0])),
-                 f1 or (fe0 if e == 0 else fe1))
+            _put(th, fr, 2 * i + e, (t1, t2, t3, total), f1 or (fe0 if e == 0 else fe1))  # total: θ4 below
+    _resolve(th)
+    _fourth_from_total(th, s3, s4)
 
 
 # ------------------------------------------------------------------ stage A: the branches of one target
@@ -472,7 +515,7 @@ def branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_va
                  G, qf, th, Q, free):
     """Every branch of one target T_d (4, 4) [base frame, m] into Q (K, n) [rad, the chain's joint order]
     and free (K,) (a free angle: singular), with q0 (n,) deciding the 2π shifts into the limits and the
-    free angles. Rows without a root are NaN. G (4, 4), qf (k,) and th (K, k) are work arrays
+    free angles. Rows without a root are NaN. G (4, 4), qf (k,) and th (3, K, k) are work arrays
     (G = T_d M⁻¹, inverted when reverse)."""
     k = solved.shape[0]
     K = Q.shape[0]
@@ -502,9 +545,9 @@ def branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_va
     else:
         _pincher(geo, G, qf, th, free, ft, tt)
     for r in range(K):
-        valid = th[r, 0] == th[r, 0]  # the families leave rows without a root at NaN in column 0
+        valid = th[0, r, 0] == th[0, r, 0]  # the families leave rows without a root at NaN in column 0
         for j in range(k):
-            v = -th[r, k - 1 - j] if reverse else th[r, j]
+            v = -th[0, r, k - 1 - j] if reverse else th[0, r, j]
             i = solved[j]
             if valid:  # into the limits by multiples of 2π, nearest q0 (closed_form.into_limits of the wrapped v)
                 m = _round_half_even((q0[i] - v) / TWO_PI)

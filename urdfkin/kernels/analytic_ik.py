@@ -145,7 +145,7 @@ def _solve_block(family, case, reverse, geo, Minv, solved, fixed_index, fixed_va
     R = cnt * K
     return _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef,
                              Td, Q0, st, cnt, ptol, rtol, same, scale, sols, inside, q, info, np.empty((4, 4)),
-                             np.empty(k), np.empty((K, k)), np.empty((R, n)), np.empty(R, dtype=np.bool_),
+                             np.empty(k), np.empty((3, K, k)), np.empty((R, n)), np.empty(R, dtype=np.bool_),
                              np.empty(cnt, dtype=np.bool_), np.empty((R, n)), np.empty((R, 4, 4)),
                              np.empty(K, dtype=np.bool_), np.empty(K, dtype=np.int64))
 
@@ -154,7 +154,7 @@ def _solve_block(family, case, reverse, geo, Minv, solved, fixed_index, fixed_va
 def _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef, Td,
                       Q0, st, cnt, ptol, rtol, same, scale, sols, inside, q, info, G, qf, th, Q, free, skip, Qfk, T,
                       exact, order):
-    """:func:`_solve_block` with its work arrays given: G (4, 4), qf (k,), th (K, k); the block's branches
+    """:func:`_solve_block` with its work arrays given: G (4, 4), qf (k,), th (3, K, k); the block's branches
     Q (R, n), free (R,), Qfk (R, n) and poses T (R, 4, 4) for R ≥ cnt K rows; skip (≥ cnt,); exact, order (K,)."""
     K, n = sols.shape[1], sols.shape[2]
     R = cnt * K
@@ -222,7 +222,7 @@ def one_layout(k: int, f: int, n: int, K: int, coef_size: int) -> dict:
     """Offsets in ``data`` of :func:`pack_one`: name → (start, stop)."""
     sizes = [("consts", CONSTANTS), ("geo", (k + 2) * 6), ("Minv", 16), ("fixed_value", f), ("lower", n),
              ("upper", n), ("coef", coef_size), ("q0", n), ("sols", K * n), ("q", n), ("info", 5), ("G", 16),
-             ("qf", k), ("th", K * k), ("Q", K * n), ("Qfk", K * n), ("T", K * 16)]
+             ("qf", k), ("th", 3 * K * k), ("Q", K * n), ("Qfk", K * n), ("T", K * 16)]
     out, o = {}, 0
     for name, size in sizes:
         out[name] = (o, o + size)
@@ -281,8 +281,8 @@ def solve_one(codes, data, flags, Td):
     o += 16
     qf = data[o:o + k]
     o += k
-    th = data[o:o + K * k].reshape((K, k))
-    o += K * k
+    th = data[o:o + 3 * K * k].reshape((3, K, k))
+    o += 3 * K * k
     Q = data[o:o + K * n].reshape((K, n))
     o += K * n
     Qfk = data[o:o + K * n].reshape((K, n))

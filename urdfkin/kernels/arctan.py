@@ -45,9 +45,23 @@ def atan2(y, x):
     in [0, 1]; above tan(π/8) atan t = π/4 + atan((t − 1) / (t + 1)) (|argument| ≤ tan(π/8) < 7/16, the
     polynomial's range); then π/2 − a when |y| > |x|, π − a when x < 0, the sign of y. Selects rather than
     branches, so the data do not mispredict."""
-    ax, ay = abs(x), abs(y)
-    if not (ax < math.inf and ay < math.inf) or (ax == 0.0 and ay == 0.0):
+    if not _regular(y, x):
         return math.atan2(y, x)  # inf, NaN, (±0, ±0)
+    return _atan2_regular(y, x)
+
+
+@njit(cache=True)
+def _regular(y, x):
+    """Whether (x, y) is finite and not (±0, ±0): the arguments :func:`_atan2_regular` takes."""
+    ax, ay = abs(x), abs(y)
+    return ax < math.inf and ay < math.inf and not (ax == 0.0 and ay == 0.0)
+
+
+@njit(cache=True, error_model="numpy")
+def _atan2_regular(y, x):
+    """:func:`atan2` for a regular (x, y) (:func:`_regular`), without a branch, so a loop over it vectorises
+    (error_model "numpy": no zero-divisor test, whose branch would stop that; the divisors are ≥ |x|, |y| > 0)."""
+    ax, ay = abs(x), abs(y)
     swap = ay > ax
     t = (ax if swap else ay) / (ay if swap else ax)
     big = t > TAN_PI_8
@@ -57,3 +71,28 @@ def atan2(y, x):
     a = (ATAN_HI[3] - a) + ATAN_LO[3] if swap else a
     a = (PI - a) + PI_LO if math.copysign(1.0, x) < 0.0 else a
     return -a if math.copysign(1.0, y) < 0.0 else a
+
+
+DEFERRED = math.inf
+"""An angle slot holding this is atan2(y, x) of its (y, x), computed later by :func:`resolve_deferred`."""
+
+
+@njit(cache=True)
+def resolve_deferred(t):
+    """t (3, M): t[0, m] ← atan2(t[1, m], t[2, m]) where t[0, m] is DEFERRED; other entries stay.
+
+    The kernels compute with an angle's cosine and sine and need most angles only as output: collecting
+    their arc tangents into this one loop lets it run vectorised (one call per angle in the middle of
+    scalar code costs its whole latency, ~40 ns). Same bits as :func:`atan2` on each pair."""
+    M = t.shape[1]
+    irregular = False
+    for m in range(M):
+        irregular |= t[0, m] == DEFERRED and not _regular(t[1, m], t[2, m])
+    if irregular:
+        for m in range(M):
+            if t[0, m] == DEFERRED:
+                t[0, m] = atan2(t[1, m], t[2, m])
+        return
+    for m in range(M):
+        a = _atan2_regular(t[1, m], t[2, m])
+        t[0, m] = a if t[0, m] == DEFERRED else t[0, m]
