@@ -352,12 +352,12 @@ def _first_angle(case, geo, w, p, qf, ft, tt):
 
 
 @njit(cache=True)
-def _put(th, fr, row, angles, free):
-    """Row ``row`` of th (3, K, k) ← the angles (k 5-tuples): θ (or DEFERRED), y, x; fr[row] ← free."""
+def _put(th, fr, fr0, row, angles, free):
+    """Row ``row`` of th (3, K, k) ← the angles (k 5-tuples): θ (or DEFERRED), y, x; fr[fr0 + row] ← free."""
     for c in range(len(angles)):
         a = angles[c]
         th[0, row, c], th[1, row, c], th[2, row, c] = a[0], a[3], a[4]
-    fr[row] = free
+    fr[fr0 + row] = free
 
 
 @njit(cache=True)
@@ -384,8 +384,9 @@ def _fourth_from_total(th, s3, s4):
 
 
 @njit(cache=True)
-def _spherical_wrist(case, geo, G, qf, th, fr, ft, tt):
-    """Rows 2j, 2j + 1 of th (3, 8, 6): position branch j = 2i + e (first angle i, second e), wrist flip."""
+def _spherical_wrist(case, geo, G, qf, th, fr, fr0, ft, tt):
+    """Rows 2j, 2j + 1 of th (3, 8, 6) (and fr from fr0): position branch j = 2i + e (first angle i, second e),
+    wrist flip."""
     k1, k2, k3, k4, k5, k6 = _ax(geo, 0), _ax(geo, 1), _ax(geo, 2), _ax(geo, 3), _ax(geo, 4), _ax(geo, 5)
     w = _ax(geo, 6)  # the centre
     p = _add(_mat(G, w), (G[0, 3], G[1, 3], G[2, 3]))
@@ -418,13 +419,13 @@ def _spherical_wrist(case, geo, G, qf, th, fr, ft, tt):
                 t6, f6 = _sp1(v, _rot(k5, _neg(t5), _rot(k4, _neg(t4), b)), k6, ft)
                 if f6:
                     t6 = _angle(qf[5])
-                _put(th, fr, 4 * i + 2 * e + f, (t1, t2, t3, t4, t5, t6), fpos or f4 or f5 or f6)
+                _put(th, fr, fr0, 4 * i + 2 * e + f, (t1, t2, t3, t4, t5, t6), fpos or f4 or f5 or f6)
     _resolve(th)
 
 
 @njit(cache=True)
-def _three_parallel(geo, G, qf, th, fr, ft, tt):
-    """Row 4i + 2j + e of th (3, 8, 6): θ1 root i, θ5 root j, elbow e."""
+def _three_parallel(geo, G, qf, th, fr, fr0, ft, tt):
+    """Row 4i + 2j + e of th (3, 8, 6) (and fr from fr0): θ1 root i, θ5 root j, elbow e."""
     w1, w2, w3, w4, w5, w6 = _ax(geo, 0), _ax(geo, 1), _ax(geo, 2), _ax(geo, 3), _ax(geo, 4), _ax(geo, 5)
     o1, o2, o3, o4, o5, o6 = _pt(geo, 0), _pt(geo, 1), _pt(geo, 2), _pt(geo, 3), _pt(geo, 4), _pt(geo, 5)
     k = w2
@@ -468,15 +469,15 @@ def _three_parallel(geo, G, qf, th, fr, ft, tt):
                 t3 = tb0 if e == 0 else tb1
                 if t2[0] != t2[0]:
                     continue
-                _put(th, fr, 4 * i + 2 * j + e, (t1, t2, t3, total, t5, t6),  # total: θ4 below
+                _put(th, fr, fr0, 4 * i + 2 * j + e, (t1, t2, t3, total, t5, t6),  # total: θ4 below
                      f1 or f5 or f6 or (fe0 if e == 0 else fe1))
     _resolve(th)
     _fourth_from_total(th, s3, s4)
 
 
 @njit(cache=True)
-def _pincher(geo, G, qf, th, fr, ft, tt):
-    """Row 2i + e of th (3, 4, 4): θ1 root i, elbow e."""
+def _pincher(geo, G, qf, th, fr, fr0, ft, tt):
+    """Row 2i + e of th (3, 4, 4) (and fr from fr0): θ1 root i, elbow e."""
     w1, w2, w3, w4 = _ax(geo, 0), _ax(geo, 1), _ax(geo, 2), _ax(geo, 3)
     o1, o2, o3, o4 = _pt(geo, 0), _pt(geo, 1), _pt(geo, 2), _pt(geo, 3)
     k = w2
@@ -504,26 +505,28 @@ def _pincher(geo, G, qf, th, fr, ft, tt):
             t3 = tb0 if e == 0 else tb1
             if t2[0] != t2[0]:
                 continue
-            _put(th, fr, 2 * i + e, (t1, t2, t3, total), f1 or (fe0 if e == 0 else fe1))  # total: θ4 below
+            _put(th, fr, fr0, 2 * i + e, (t1, t2, t3, total), f1 or (fe0 if e == 0 else fe1))  # total: θ4 below
     _resolve(th)
     _fourth_from_total(th, s3, s4)
 
 
 # ------------------------------------------------------------------ stage A: the branches of one target
 @njit(cache=True)
-def branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td, q0,
-                 G, qf, th, Q, free):
-    """Every branch of one target T_d (4, 4) [base frame, m] into Q (K, n) [rad, the chain's joint order]
-    and free (K,) (a free angle: singular), with q0 (n,) deciding the 2π shifts into the limits and the
-    free angles. Rows without a root are NaN. G (4, 4), qf (k,) and th (3, K, k) are work arrays
-    (G = T_d M⁻¹, inverted when reverse)."""
+def branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td, Q0, i,
+                 G, qf, th, Q, free, row):
+    """Every branch of target i, T_d = Td[i] (4, 4) [base frame, m], into rows row … row + K − 1 of Q
+    [rad, the chain's joint order] and free (a free angle: singular), with q0 = Q0[i] (n,) deciding the 2π
+    shifts into the limits and the free angles. Rows without a root are NaN. G (4, 4), qf (k,) and
+    th (3, K, k) are work arrays (G = T_d M⁻¹, inverted when reverse); K = th.shape[1]. The arrays are
+    indexed, not sliced: a view per target costs two atomic reference-count updates, on a cache line
+    the threads share."""
     k = solved.shape[0]
-    K = Q.shape[0]
+    K = th.shape[1]
     for r in range(3):
         for c in range(4):
             s = 0.0
             for m in range(4):
-                s += Td[r, m] * Minv[m, c]
+                s += Td[i, r, m] * Minv[m, c]
             G[r, c] = s
     if reverse:  # G⁻¹ = [Rᵀ, −Rᵀ t]
         t0, t1, t2 = G[0, 3], G[1, 3], G[2, 3]
@@ -534,31 +537,31 @@ def branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_va
         G[1, 3] = -(G[1, 0] * t0 + G[1, 1] * t1 + G[1, 2] * t2)
         G[2, 3] = -(G[2, 0] * t0 + G[2, 1] * t1 + G[2, 2] * t2)
     for j in range(k):
-        qf[j] = -q0[solved[k - 1 - j]] if reverse else q0[solved[j]]
+        qf[j] = -Q0[i, solved[k - 1 - j]] if reverse else Q0[i, solved[j]]
     for r in range(K):
-        free[r] = False
+        free[row + r] = False
     ft, tt = geo[k + 1, 0, 0], geo[k + 1, 0, 1]
     if family == 0:
-        _spherical_wrist(case, geo, G, qf, th, free, ft, tt)
+        _spherical_wrist(case, geo, G, qf, th, free, row, ft, tt)
     elif family == 1:
-        _three_parallel(geo, G, qf, th, free, ft, tt)
+        _three_parallel(geo, G, qf, th, free, row, ft, tt)
     else:
-        _pincher(geo, G, qf, th, free, ft, tt)
+        _pincher(geo, G, qf, th, free, row, ft, tt)
     for r in range(K):
         valid = th[0, r, 0] == th[0, r, 0]  # the families leave rows without a root at NaN in column 0
         for j in range(k):
             v = -th[0, r, k - 1 - j] if reverse else th[0, r, j]
-            i = solved[j]
+            c = solved[j]
             if valid:  # into the limits by multiples of 2π, nearest q0 (closed_form.into_limits of the wrapped v)
-                m = _round_half_even((q0[i] - v) / TWO_PI)
+                m = _round_half_even((Q0[i, c] - v) / TWO_PI)
                 best = v + TWO_PI * m
-                if not (best >= lower[i] and best <= upper[i]):
+                if not (best >= lower[c] and best <= upper[c]):
                     for shift in (-1.0, 1.0, -2.0, 2.0):
                         cand = v + TWO_PI * (m + shift)
-                        if cand >= lower[i] and cand <= upper[i]:
+                        if cand >= lower[c] and cand <= upper[c]:
                             best = cand
                             break
                 v = best
-            Q[r, i] = v if valid else NAN
+            Q[row + r, c] = v if valid else NAN
         for f in range(fixed_index.shape[0]):
-            Q[r, fixed_index[f]] = fixed_value[f] if valid else NAN
+            Q[row + r, fixed_index[f]] = fixed_value[f] if valid else NAN

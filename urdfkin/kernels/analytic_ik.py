@@ -35,47 +35,50 @@ PARALLEL_MIN = 256
 
 # ------------------------------------------------------------------ stage C: errors, duplicates, order, q
 @njit(cache=True)
-def _errors(T, Td):
-    """Position error [m] and rotation error [rad] (the angle of R(q)ᵀ R_d by atan2) of one pose T."""
-    dx, dy, dz = Td[0, 3] - T[0, 3], Td[1, 3] - T[1, 3], Td[2, 3] - T[2, 3]
+def _errors(T, r, Td, t):
+    """Position error [m] and rotation error [rad] (the angle of R(q)ᵀ R_d by atan2) of the pose T[r]
+    against the target Td[t]."""
+    dx, dy, dz = Td[t, 0, 3] - T[r, 0, 3], Td[t, 1, 3] - T[r, 1, 3], Td[t, 2, 3] - T[r, 2, 3]
     tr = 0.0
     for i in range(3):
         for j in range(3):
-            tr += T[j, i] * Td[j, i]
+            tr += T[r, j, i] * Td[t, j, i]
     m01 = m10 = m02 = m20 = m12 = m21 = 0.0
     for j in range(3):  # M = R(q)ᵀ R_d
-        m01 += T[j, 0] * Td[j, 1]
-        m10 += T[j, 1] * Td[j, 0]
-        m02 += T[j, 0] * Td[j, 2]
-        m20 += T[j, 2] * Td[j, 0]
-        m12 += T[j, 1] * Td[j, 2]
-        m21 += T[j, 2] * Td[j, 1]
+        m01 += T[r, j, 0] * Td[t, j, 1]
+        m10 += T[r, j, 1] * Td[t, j, 0]
+        m02 += T[r, j, 0] * Td[t, j, 2]
+        m20 += T[r, j, 2] * Td[t, j, 0]
+        m12 += T[r, j, 1] * Td[t, j, 2]
+        m21 += T[r, j, 2] * Td[t, j, 1]
     s = 0.5 * math.sqrt((m21 - m12) ** 2 + (m02 - m20) ** 2 + (m10 - m01) ** 2)
     return math.sqrt(dx * dx + dy * dy + dz * dz), atan2(s, 0.5 * (tr - 1.0))
 
 
 @njit(cache=True)
-def _select_one(Q, free, T, Td, q0, lower, upper, ptol, rtol, same, scale, sols, inside, exact, order, qout):
-    """Stage C of one target T_d (4, 4) from its branches Q (K, n) [rad], free (K,) and their poses T (K, 4, 4):
-    solutions first (sols (K, n), NaN-padded), inside (K,), the chosen q (n,); exact, order (K,) are work
-    arrays. Returns (count, position error [m] and rotation error [rad] of q, any inside, singular).
+def _select_one(Q, free, T, o, K, Td, Q0, i, lower, upper, ptol, rtol, same, scale, sols, inside, exact, order, q):
+    """Stage C of target i, T_d = Td[i] (4, 4), from its K branches: rows o … o + K − 1 of Q [rad], free
+    and their poses T (·, 4, 4): solutions first (sols[i] (K, n), NaN-padded), inside[i] (K,), the chosen
+    q[i] (n,), with q0 = Q0[i]; exact, order (K,) are work arrays (indexed, not sliced, as in
+    :func:`urdfkin.kernels.analytic_branches.branches_one`). Returns (count, position error [m] and
+    rotation error [rad] of q, any inside, singular).
 
     A row is exact when ‖Δp‖² ≤ ptol² and ‖R(q) − R_d‖²_F = 8 sin²(θ/2) ≤ 8 sin²(rtol/2) (no square root
     or arc tangent per row); the errors themselves are computed for q, and for every row when none is exact."""
-    K, n = Q.shape[0], Q.shape[1]
+    n = Q.shape[1]
     p2, f2 = ptol * ptol, 8.0 * math.sin(0.5 * min(rtol, math.pi)) ** 2
     count = 0
     for r in range(K):
         exact[r] = False
-        if Q[r, 0] != Q[r, 0]:
+        if Q[o + r, 0] != Q[o + r, 0]:
             continue
-        dx, dy, dz = Td[0, 3] - T[r, 0, 3], Td[1, 3] - T[r, 1, 3], Td[2, 3] - T[r, 2, 3]
+        dx, dy, dz = Td[i, 0, 3] - T[o + r, 0, 3], Td[i, 1, 3] - T[o + r, 1, 3], Td[i, 2, 3] - T[o + r, 2, 3]
         if dx * dx + dy * dy + dz * dz > p2:
             continue
         f = 0.0
-        for i in range(3):
-            for j in range(3):
-                f += (T[r, i, j] - Td[i, j]) ** 2
+        for a in range(3):
+            for b in range(3):
+                f += (T[o + r, a, b] - Td[i, a, b]) ** 2
         exact[r] = f <= f2
     for r in range(K):  # solutions, without duplicates, in branch order
         if not exact[r]:
@@ -85,7 +88,7 @@ def _select_one(Q, free, T, Td, q0, lower, upper, ptol, rtol, same, scale, sols,
             if exact[j]:
                 dup = True
                 for c in range(n):
-                    if abs(_wrap(Q[r, c] - Q[j, c])) > same:
+                    if _angle_differs(Q[o + r, c] - Q[o + j, c], same):
                         dup = False
                         break
                 if dup:
@@ -95,19 +98,20 @@ def _select_one(Q, free, T, Td, q0, lower, upper, ptol, rtol, same, scale, sols,
             count += 1
     best, best_d, any_inside, singular = -1, math.inf, False, False
     for s_ in range(K):
-        inside[s_] = False
+        inside[i, s_] = False
         for c in range(n):
-            sols[s_, c] = NAN
+            sols[i, s_, c] = NAN
     for s_ in range(count):
         r = order[s_]
         ok = True
         d = 0.0
         for c in range(n):
-            sols[s_, c] = Q[r, c]
-            ok = ok and lower[c] <= Q[r, c] <= upper[c]
-            d += (Q[r, c] - q0[c]) ** 2
-        inside[s_] = ok
-        singular = singular or free[r]
+            v = Q[o + r, c]
+            sols[i, s_, c] = v
+            ok = ok and lower[c] <= v <= upper[c]
+            d += (v - Q0[i, c]) ** 2
+        inside[i, s_] = ok
+        singular = singular or free[o + r]
         if ok:
             any_inside = True
             if d < best_d:
@@ -117,19 +121,27 @@ def _select_one(Q, free, T, Td, q0, lower, upper, ptol, rtol, same, scale, sols,
     if best < 0:  # least squares: the smallest √(pe² + (L re)²)
         ls = math.inf
         for r in range(K):
-            if Q[r, 0] == Q[r, 0]:
-                e1, e2 = _errors(T[r], Td)
+            if Q[o + r, 0] == Q[o + r, 0]:
+                e1, e2 = _errors(T, o + r, Td, i)
                 e = math.hypot(e1, scale * e2)
                 if e < ls:
                     best, ls = r, e
     if best < 0:
         for c in range(n):
-            qout[c] = q0[c]
+            q[i, c] = Q0[i, c]
         return count, NAN, NAN, any_inside, singular
     for c in range(n):
-        qout[c] = Q[best, c]
-    e1, e2 = _errors(T[best], Td)
+        q[i, c] = Q[o + best, c]
+    e1, e2 = _errors(T, o + best, Td, i)
     return count, e1, e2, any_inside, singular
+
+
+@njit(cache=True)
+def _angle_differs(d, same):
+    """|wrap(d)| > same, for |d| < 3 rad (where wrap(d) = d exactly) without wrap's division and floor."""
+    if abs(d) < 3.0:
+        return abs(d) > same
+    return abs(_wrap(d)) > same
 
 
 # ------------------------------------------------------------------ stages A–C for a block of targets
@@ -166,10 +178,12 @@ def _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fix
                 finite = finite and math.isfinite(Td[i, a, b])
         skip[t] = not finite
         if finite:
-            branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td[i],
-                         Q0[i], G, qf, th, Q[t * K:(t + 1) * K], free[t * K:(t + 1) * K])
+            branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td, Q0, i,
+                         G, qf, th, Q, free, t * K)
         else:
-            Q[t * K:(t + 1) * K] = NAN
+            for r in range(t * K, (t + 1) * K):
+                for c in range(n):
+                    Q[r, c] = NAN
             info[i, 0] = -1.0
     for r in range(R):  # rows without a root: FK at 0 (never used), since the FK refuses NaN
         for c in range(n):
@@ -180,9 +194,8 @@ def _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fix
         if skip[t]:
             continue
         i = st + t
-        c, e1, e2, a, s = _select_one(Q[t * K:(t + 1) * K], free[t * K:(t + 1) * K], T[t * K:(t + 1) * K], Td[i],
-                                      Q0[i], lower, upper, ptol, rtol, same, scale, sols[i], inside[i], exact, order,
-                                      q[i])
+        c, e1, e2, a, s = _select_one(Q, free, T, t * K, K, Td, Q0, i, lower, upper, ptol, rtol, same, scale, sols,
+                                      inside, exact, order, q)
         info[i, 0], info[i, 1], info[i, 2], info[i, 3], info[i, 4] = c, e1, e2, a, s
     return bad
 
