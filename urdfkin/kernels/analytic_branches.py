@@ -5,7 +5,7 @@ branch order (:mod:`urdfkin.ik.analytic`), same tolerances (passed in through ``
 tuples of three floats, so nothing is allocated per target; an angle travels as (θ, cos θ, sin θ, y, x)
 so that rotations reuse its cosine and sine, where θ is either given or DEFERRED: atan2(y, x), computed
 for all of a target's branches at once at the end of the family (:func:`urdfkin.kernels.arctan.resolve_deferred`,
-one vectorised loop instead of ~30 scalar calls in the middle of the subproblems). :func:`branches_one` is what :mod:`urdfkin.kernels.analytic_ik`
+one vectorised loop instead of ~30 scalar calls in the middle of the subproblems). :func:`branches_block` is what :mod:`urdfkin.kernels.analytic_ik`
 (the solve: FK check and selection) calls per target.
 
 Arguments shared by the kernels (``geometry`` packs the decomposition, :func:`pack`):
@@ -512,14 +512,41 @@ def _pincher(geo, G, qf, th, fr, fr0, ft, tt):
 
 # ------------------------------------------------------------------ stage A: the branches of one target
 @njit(cache=True)
-def branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td, Q0, i,
-                 G, qf, th, Q, free, row):
-    """Every branch of target i, T_d = Td[i] (4, 4) [base frame, m], into rows row … row + K − 1 of Q
-    [rad, the chain's joint order] and free (a free angle: singular), with q0 = Q0[i] (n,) deciding the 2π
-    shifts into the limits and the free angles. Rows without a root are NaN. G (4, 4), qf (k,) and
-    th (3, K, k) are work arrays (G = T_d M⁻¹, inverted when reverse); K = th.shape[1]. The arrays are
-    indexed, not sliced: a view per target costs two atomic reference-count updates, on a cache line
-    the threads share."""
+def branches_block(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td, Q0, st, cnt,
+                   G, qf, th, Q, free, skip):
+    """Every branch of targets i = st … st + cnt − 1, T_d = Td[i] (4, 4) [base frame, m]: target st + t
+    into rows t K … t K + K − 1 of Q [rad, the chain's joint order] and free (a free angle: singular),
+    with q0 = Q0[i] (n,) deciding the 2π shifts into the limits and the free angles. Rows without a root
+    are NaN; skip[t] ← whether Td[st + t] has a non-finite entry (its rows are NaN then). G (4, 4), qf (k,)
+    and th (3, K, k) are work arrays (G = T_d M⁻¹, inverted when reverse); K = th.shape[1].
+
+    One call per block, arrays indexed rather than sliced: numba updates the reference count of every
+    array argument of a call and of every view (atomic, on cache lines the threads share), which per
+    target cost ~10% of the solve."""
+    n = Q.shape[1]
+    K = th.shape[1]
+    for t in range(cnt):
+        i = st + t
+        row = t * K
+        finite = True
+        for a in range(4):
+            for b in range(4):
+                finite = finite and math.isfinite(Td[i, a, b])
+        skip[t] = not finite
+        if not finite:
+            for r in range(row, row + K):
+                for c in range(n):
+                    Q[r, c] = NAN
+            continue
+        _branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td, Q0, i,
+                      G, qf, th, Q, free, row)
+
+
+@njit(cache=True, inline="always")
+def _branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td, Q0, i,
+                  G, qf, th, Q, free, row):
+    """Target i of :func:`branches_block` (rows row … row + K − 1); inlined at numba's level into that
+    loop (the same flags: none), so that its array arguments are not reference-counted per target."""
     k = solved.shape[0]
     K = th.shape[1]
     for r in range(3):

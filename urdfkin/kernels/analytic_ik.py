@@ -2,10 +2,10 @@
 stage of a target in one compiled call, batched (``prange`` over blocks of targets).
 
 Per block of :data:`TARGETS_PER_BLOCK` targets: (A) every branch of each target
-(:func:`urdfkin.kernels.analytic_branches.branches_one`, the Paden–Kahan subproblems), (B) the poses of
+(:func:`urdfkin.kernels.analytic_branches.branches_block`, the Paden–Kahan subproblems), (B) the poses of
 all the block's branches through the one compiled FK (:func:`urdfkin.kernels.fk._fk_block` on the chain
 packed by :func:`urdfkin.kernels.packing.pack`, ``Chain.packed``: one FK block of K × 16 configurations),
-(C) pose errors, duplicates, order and the chosen q (:func:`_select_one`). The numpy modules are the
+(C) pose errors, duplicates, order and the chosen q (:func:`_select_block`). The numpy modules are the
 reference (same branch order, tolerances, selection rule); the kernels' arguments are described in
 :mod:`urdfkin.kernels.analytic_branches`. Other kernel modules are imported freely: numba's cache is keyed
 on the whole folder (:mod:`urdfkin.kernels.cache`).
@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from urdfkin.kernels.analytic_branches import NAN, _wrap, branches_one
+from urdfkin.kernels.analytic_branches import NAN, _wrap, branches_block
 from urdfkin.kernels.arctan import atan2
 from urdfkin.kernels.fk import _fk_block
 from urdfkin.kernels.jit import njit, prange, serial_and_parallel
@@ -56,11 +56,26 @@ def _errors(T, r, Td, t):
 
 
 @njit(cache=True)
+def _select_block(Q, free, T, K, Td, Q0, st, cnt, skip, lower, upper, ptol, rtol, same, scale, sols, inside, exact,
+                  order, q, info):
+    """Stage C of targets i = st + t (t < cnt, not skip[t]) from their K branches, rows t K … of Q, free
+    and T (:func:`_select_one`): info[i] ← (count, position and rotation errors of q, any inside,
+    singular). One call per block, like :func:`urdfkin.kernels.analytic_branches.branches_block`."""
+    for t in range(cnt):
+        if skip[t]:
+            continue
+        i = st + t
+        c, e1, e2, a, s = _select_one(Q, free, T, t * K, K, Td, Q0, i, lower, upper, ptol, rtol, same, scale, sols,
+                                      inside, exact, order, q)
+        info[i, 0], info[i, 1], info[i, 2], info[i, 3], info[i, 4] = c, e1, e2, a, s
+
+
+@njit(cache=True, inline="always")
 def _select_one(Q, free, T, o, K, Td, Q0, i, lower, upper, ptol, rtol, same, scale, sols, inside, exact, order, q):
     """Stage C of target i, T_d = Td[i] (4, 4), from its K branches: rows o … o + K − 1 of Q [rad], free
     and their poses T (·, 4, 4): solutions first (sols[i] (K, n), NaN-padded), inside[i] (K,), the chosen
-    q[i] (n,), with q0 = Q0[i]; exact, order (K,) are work arrays (indexed, not sliced, as in
-    :func:`urdfkin.kernels.analytic_branches.branches_one`). Returns (count, position error [m] and
+    q[i] (n,), with q0 = Q0[i]; exact, order (K,) are work arrays; inlined at numba's level into
+    :func:`_select_block`'s loop (the same flags: none), so that its arrays are not reference-counted per target. Returns (count, position error [m] and
     rotation error [rad] of q, any inside, singular).
 
     A row is exact when ‖Δp‖² ≤ ptol² and ‖R(q) − R_d‖²_F = 8 sin²(θ/2) ≤ 8 sin²(rtol/2) (no square root
@@ -170,33 +185,18 @@ def _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fix
     Q (R, n), free (R,), Qfk (R, n) and poses T (R, 4, 4) for R ≥ cnt K rows; skip (≥ cnt,); exact, order (K,)."""
     K, n = sols.shape[1], sols.shape[2]
     R = cnt * K
+    branches_block(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td, Q0, st, cnt,
+                   G, qf, th, Q, free, skip)
     for t in range(cnt):
-        i = st + t
-        finite = True
-        for a in range(4):
-            for b in range(4):
-                finite = finite and math.isfinite(Td[i, a, b])
-        skip[t] = not finite
-        if finite:
-            branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td, Q0, i,
-                         G, qf, th, Q, free, t * K)
-        else:
-            for r in range(t * K, (t + 1) * K):
-                for c in range(n):
-                    Q[r, c] = NAN
-            info[i, 0] = -1.0
+        if skip[t]:
+            info[st + t, 0] = -1.0
     for r in range(R):  # rows without a root: FK at 0 (never used), since the FK refuses NaN
         for c in range(n):
             v = Q[r, c]
             Qfk[r, c] = v if v == v else 0.0
     bad = _fk_block(coef, Qfk, 0, R, T, np.empty((0, coef.shape[0] - 1, 4, 4)))  # the chain's one FK
-    for t in range(cnt):
-        if skip[t]:
-            continue
-        i = st + t
-        c, e1, e2, a, s = _select_one(Q, free, T, t * K, K, Td, Q0, i, lower, upper, ptol, rtol, same, scale, sols,
-                                      inside, exact, order, q)
-        info[i, 0], info[i, 1], info[i, 2], info[i, 3], info[i, 4] = c, e1, e2, a, s
+    _select_block(Q, free, T, K, Td, Q0, st, cnt, skip, lower, upper, ptol, rtol, same, scale, sols, inside, exact,
+                  order, q, info)
     return bad
 
 
