@@ -2,10 +2,10 @@
 stage of a target in one compiled call, batched (``prange`` over blocks of targets).
 
 Per block of :data:`TARGETS_PER_BLOCK` targets: (A) every branch of each target
-(:func:`urdfkin.kernels.analytic_branches.branches_one`, the Paden–Kahan subproblems), (B) the poses of
+(:func:`urdfkin.kernels.analytic_branches.branches_block`, the Paden–Kahan subproblems), (B) the poses of
 all the block's branches through the one compiled FK (:func:`urdfkin.kernels.fk._fk_block` on the chain
 packed by :func:`urdfkin.kernels.packing.pack`, ``Chain.packed``: one FK block of K × 16 configurations),
-(C) pose errors, duplicates, order and the chosen q (:func:`_select_one`). The numpy modules are the
+(C) pose errors, duplicates, order and the chosen q (:func:`_select_block`). The numpy modules are the
 reference (same branch order, tolerances, selection rule); the kernels' arguments are described in
 :mod:`urdfkin.kernels.analytic_branches`. Other kernel modules are imported freely: numba's cache is keyed
 on the whole folder (:mod:`urdfkin.kernels.cache`).
@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from urdfkin.kernels.analytic_branches import NAN, _wrap, branches_one
+from urdfkin.kernels.analytic_branches import NAN, _wrap, branches_block
 from urdfkin.kernels.arctan import atan2
 from urdfkin.kernels.fk import _fk_block
 from urdfkin.kernels.jit import njit, prange, serial_and_parallel
@@ -35,47 +35,65 @@ PARALLEL_MIN = 256
 
 # ------------------------------------------------------------------ stage C: errors, duplicates, order, q
 @njit(cache=True)
-def _errors(T, Td):
-    """Position error [m] and rotation error [rad] (the angle of R(q)ᵀ R_d by atan2) of one pose T."""
-    dx, dy, dz = Td[0, 3] - T[0, 3], Td[1, 3] - T[1, 3], Td[2, 3] - T[2, 3]
+def _errors(T, r, Td, t):
+    """Position error [m] and rotation error [rad] (the angle of R(q)ᵀ R_d by atan2) of the pose T[r]
+    against the target Td[t]."""
+    dx, dy, dz = Td[t, 0, 3] - T[r, 0, 3], Td[t, 1, 3] - T[r, 1, 3], Td[t, 2, 3] - T[r, 2, 3]
     tr = 0.0
     for i in range(3):
         for j in range(3):
-            tr += T[j, i] * Td[j, i]
+            tr += T[r, j, i] * Td[t, j, i]
     m01 = m10 = m02 = m20 = m12 = m21 = 0.0
     for j in range(3):  # M = R(q)ᵀ R_d
-        m01 += T[j, 0] * Td[j, 1]
-        m10 += T[j, 1] * Td[j, 0]
-        m02 += T[j, 0] * Td[j, 2]
-        m20 += T[j, 2] * Td[j, 0]
-        m12 += T[j, 1] * Td[j, 2]
-        m21 += T[j, 2] * Td[j, 1]
+        m01 += T[r, j, 0] * Td[t, j, 1]
+        m10 += T[r, j, 1] * Td[t, j, 0]
+        m02 += T[r, j, 0] * Td[t, j, 2]
+        m20 += T[r, j, 2] * Td[t, j, 0]
+        m12 += T[r, j, 1] * Td[t, j, 2]
+        m21 += T[r, j, 2] * Td[t, j, 1]
     s = 0.5 * math.sqrt((m21 - m12) ** 2 + (m02 - m20) ** 2 + (m10 - m01) ** 2)
     return math.sqrt(dx * dx + dy * dy + dz * dz), atan2(s, 0.5 * (tr - 1.0))
 
 
 @njit(cache=True)
-def _select_one(Q, free, T, Td, q0, lower, upper, ptol, rtol, same, scale, sols, inside, exact, order, qout):
-    """Stage C of one target T_d (4, 4) from its branches Q (K, n) [rad], free (K,) and their poses T (K, 4, 4):
-    solutions first (sols (K, n), NaN-padded), inside (K,), the chosen q (n,); exact, order (K,) are work
-    arrays. Returns (count, position error [m] and rotation error [rad] of q, any inside, singular).
+def _select_block(Q, free, T, K, Td, Q0, st, cnt, skip, lower, upper, ptol, rtol, same, scale, sols, inside, exact,
+                  order, q, info):
+    """Stage C of targets i = st + t (t < cnt, not skip[t]) from their K branches, rows t K … of Q, free
+    and T (:func:`_select_one`): info[i] ← (count, position and rotation errors of q, any inside,
+    singular). One call per block, like :func:`urdfkin.kernels.analytic_branches.branches_block`."""
+    for t in range(cnt):
+        if skip[t]:
+            continue
+        i = st + t
+        c, e1, e2, a, s = _select_one(Q, free, T, t * K, K, Td, Q0, i, lower, upper, ptol, rtol, same, scale, sols,
+                                      inside, exact, order, q)
+        info[i, 0], info[i, 1], info[i, 2], info[i, 3], info[i, 4] = c, e1, e2, a, s
+
+
+@njit(cache=True, inline="always")
+def _select_one(Q, free, T, o, K, Td, Q0, i, lower, upper, ptol, rtol, same, scale, sols, inside, exact, order, q):
+    """Stage C of target i, T_d = Td[i] (4, 4), from its K branches: rows o … o + K − 1 of Q [rad], free
+    and their poses T (·, 4, 4): solutions first (sols[i] (K, n), NaN-padded), inside[i] (K,), the chosen
+    q[i] (n,), with q0 = Q0[i]; exact, order (K,) are work arrays; inlined at numba's level into
+    :func:`_select_block`'s loop (the same flags: none), so that its arrays are not reference-counted per target. Returns (count, position error [m] and
+    rotation error [rad] of q, any inside, singular).
 
     A row is exact when ‖Δp‖² ≤ ptol² and ‖R(q) − R_d‖²_F = 8 sin²(θ/2) ≤ 8 sin²(rtol/2) (no square root
     or arc tangent per row); the errors themselves are computed for q, and for every row when none is exact."""
-    K, n = Q.shape[0], Q.shape[1]
+    n = Q.shape[1]
     p2, f2 = ptol * ptol, 8.0 * math.sin(0.5 * min(rtol, math.pi)) ** 2
     count = 0
     for r in range(K):
         exact[r] = False
-        if Q[r, 0] != Q[r, 0]:
+        if Q[o + r, 0] != Q[o + r, 0]:
             continue
-        dx, dy, dz = Td[0, 3] - T[r, 0, 3], Td[1, 3] - T[r, 1, 3], Td[2, 3] - T[r, 2, 3]
+        dx, dy, dz = Td[i, 0, 3] - T[o + r, 0, 3], Td[i, 1, 3] - T[o + r, 1, 3], Td[i, 2, 3] - T[o + r, 2, 3]
         if dx * dx + dy * dy + dz * dz > p2:
             continue
         f = 0.0
-        for i in range(3):
-            for j in range(3):
-                f += (T[r, i, j] - Td[i, j]) ** 2
+        for a in range(3):
+            for b in range(3):
+                f += (T[o + r, a, b] - Td[i, a, b]) ** 2
         exact[r] = f <= f2
     for r in range(K):  # solutions, without duplicates, in branch order
         if not exact[r]:
@@ -85,7 +103,7 @@ def _select_one(Q, free, T, Td, q0, lower, upper, ptol, rtol, same, scale, sols,
             if exact[j]:
                 dup = True
                 for c in range(n):
-                    if abs(_wrap(Q[r, c] - Q[j, c])) > same:
+                    if _angle_differs(Q[o + r, c] - Q[o + j, c], same):
                         dup = False
                         break
                 if dup:
@@ -95,19 +113,20 @@ def _select_one(Q, free, T, Td, q0, lower, upper, ptol, rtol, same, scale, sols,
             count += 1
     best, best_d, any_inside, singular = -1, math.inf, False, False
     for s_ in range(K):
-        inside[s_] = False
+        inside[i, s_] = False
         for c in range(n):
-            sols[s_, c] = NAN
+            sols[i, s_, c] = NAN
     for s_ in range(count):
         r = order[s_]
         ok = True
         d = 0.0
         for c in range(n):
-            sols[s_, c] = Q[r, c]
-            ok = ok and lower[c] <= Q[r, c] <= upper[c]
-            d += (Q[r, c] - q0[c]) ** 2
-        inside[s_] = ok
-        singular = singular or free[r]
+            v = Q[o + r, c]
+            sols[i, s_, c] = v
+            ok = ok and lower[c] <= v <= upper[c]
+            d += (v - Q0[i, c]) ** 2
+        inside[i, s_] = ok
+        singular = singular or free[o + r]
         if ok:
             any_inside = True
             if d < best_d:
@@ -117,19 +136,27 @@ def _select_one(Q, free, T, Td, q0, lower, upper, ptol, rtol, same, scale, sols,
     if best < 0:  # least squares: the smallest √(pe² + (L re)²)
         ls = math.inf
         for r in range(K):
-            if Q[r, 0] == Q[r, 0]:
-                e1, e2 = _errors(T[r], Td)
+            if Q[o + r, 0] == Q[o + r, 0]:
+                e1, e2 = _errors(T, o + r, Td, i)
                 e = math.hypot(e1, scale * e2)
                 if e < ls:
                     best, ls = r, e
     if best < 0:
         for c in range(n):
-            qout[c] = q0[c]
+            q[i, c] = Q0[i, c]
         return count, NAN, NAN, any_inside, singular
     for c in range(n):
-        qout[c] = Q[best, c]
-    e1, e2 = _errors(T[best], Td)
+        q[i, c] = Q[o + best, c]
+    e1, e2 = _errors(T, o + best, Td, i)
     return count, e1, e2, any_inside, singular
+
+
+@njit(cache=True)
+def _angle_differs(d, same):
+    """|wrap(d)| > same, for |d| < 3 rad (where wrap(d) = d exactly) without wrap's division and floor."""
+    if abs(d) < 3.0:
+        return abs(d) > same
+    return abs(_wrap(d)) > same
 
 
 # ------------------------------------------------------------------ stages A–C for a block of targets
@@ -145,7 +172,7 @@ def _solve_block(family, case, reverse, geo, Minv, solved, fixed_index, fixed_va
     R = cnt * K
     return _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef,
                              Td, Q0, st, cnt, ptol, rtol, same, scale, sols, inside, q, info, np.empty((4, 4)),
-                             np.empty(k), np.empty((K, k)), np.empty((R, n)), np.empty(R, dtype=np.bool_),
+                             np.empty(k), np.empty((3, K, k)), np.empty((R, n)), np.empty(R, dtype=np.bool_),
                              np.empty(cnt, dtype=np.bool_), np.empty((R, n)), np.empty((R, 4, 4)),
                              np.empty(K, dtype=np.bool_), np.empty(K, dtype=np.int64))
 
@@ -154,36 +181,22 @@ def _solve_block(family, case, reverse, geo, Minv, solved, fixed_index, fixed_va
 def _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef, Td,
                       Q0, st, cnt, ptol, rtol, same, scale, sols, inside, q, info, G, qf, th, Q, free, skip, Qfk, T,
                       exact, order):
-    """:func:`_solve_block` with its work arrays given: G (4, 4), qf (k,), th (K, k); the block's branches
+    """:func:`_solve_block` with its work arrays given: G (4, 4), qf (k,), th (3, K, k); the block's branches
     Q (R, n), free (R,), Qfk (R, n) and poses T (R, 4, 4) for R ≥ cnt K rows; skip (≥ cnt,); exact, order (K,)."""
     K, n = sols.shape[1], sols.shape[2]
     R = cnt * K
+    branches_block(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td, Q0, st, cnt,
+                   G, qf, th, Q, free, skip)
     for t in range(cnt):
-        i = st + t
-        finite = True
-        for a in range(4):
-            for b in range(4):
-                finite = finite and math.isfinite(Td[i, a, b])
-        skip[t] = not finite
-        if finite:
-            branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td[i],
-                         Q0[i], G, qf, th, Q[t * K:(t + 1) * K], free[t * K:(t + 1) * K])
-        else:
-            Q[t * K:(t + 1) * K] = NAN
-            info[i, 0] = -1.0
+        if skip[t]:
+            info[st + t, 0] = -1.0
     for r in range(R):  # rows without a root: FK at 0 (never used), since the FK refuses NaN
         for c in range(n):
             v = Q[r, c]
             Qfk[r, c] = v if v == v else 0.0
     bad = _fk_block(coef, Qfk, 0, R, T, np.empty((0, coef.shape[0] - 1, 4, 4)))  # the chain's one FK
-    for t in range(cnt):
-        if skip[t]:
-            continue
-        i = st + t
-        c, e1, e2, a, s = _select_one(Q[t * K:(t + 1) * K], free[t * K:(t + 1) * K], T[t * K:(t + 1) * K], Td[i],
-                                      Q0[i], lower, upper, ptol, rtol, same, scale, sols[i], inside[i], exact, order,
-                                      q[i])
-        info[i, 0], info[i, 1], info[i, 2], info[i, 3], info[i, 4] = c, e1, e2, a, s
+    _select_block(Q, free, T, K, Td, Q0, st, cnt, skip, lower, upper, ptol, rtol, same, scale, sols, inside, exact,
+                  order, q, info)
     return bad
 
 
@@ -222,7 +235,7 @@ def one_layout(k: int, f: int, n: int, K: int, coef_size: int) -> dict:
     """Offsets in ``data`` of :func:`pack_one`: name → (start, stop)."""
     sizes = [("consts", CONSTANTS), ("geo", (k + 2) * 6), ("Minv", 16), ("fixed_value", f), ("lower", n),
              ("upper", n), ("coef", coef_size), ("q0", n), ("sols", K * n), ("q", n), ("info", 5), ("G", 16),
-             ("qf", k), ("th", K * k), ("Q", K * n), ("Qfk", K * n), ("T", K * 16)]
+             ("qf", k), ("th", 3 * K * k), ("Q", K * n), ("Qfk", K * n), ("T", K * 16)]
     out, o = {}, 0
     for name, size in sizes:
         out[name] = (o, o + size)
@@ -281,8 +294,8 @@ def solve_one(codes, data, flags, Td):
     o += 16
     qf = data[o:o + k]
     o += k
-    th = data[o:o + K * k].reshape((K, k))
-    o += K * k
+    th = data[o:o + 3 * K * k].reshape((3, K, k))
+    o += 3 * K * k
     Q = data[o:o + K * n].reshape((K, n))
     o += K * n
     Qfk = data[o:o + K * n].reshape((K, n))
