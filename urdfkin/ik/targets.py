@@ -65,23 +65,29 @@ def embed(kind: str, values) -> np.ndarray:
     return se3.from_rotation_translation(R, np.concatenate([v[..., :2], np.zeros(v.shape[:-1] + (1,))], axis=-1))
 
 
-def _det3(R) -> np.ndarray:
-    """det of 3×3 matrices (N, 3, 3) by cofactors (np.linalg.det pays a LAPACK call per matrix)."""
-    return (R[:, 0, 0] * (R[:, 1, 1] * R[:, 2, 2] - R[:, 1, 2] * R[:, 2, 1])
-            - R[:, 0, 1] * (R[:, 1, 0] * R[:, 2, 2] - R[:, 1, 2] * R[:, 2, 0])
-            + R[:, 0, 2] * (R[:, 1, 0] * R[:, 2, 1] - R[:, 1, 1] * R[:, 2, 0]))
+def _entries(batch) -> np.ndarray:
+    """The 16 entries of poses (N, 4, 4) as rows (16, N) of a view (row-major: entry 4 i + j is
+    T[:, i, j]); a contiguous copy would cost more than the checks below save by it."""
+    return batch.reshape(len(batch), 16).T
 
 
-def _orthonormality_gap(R) -> np.ndarray:
-    """max |R Rᵀ − I| of rotations (N, 3, 3) → (N,): the six distinct entries of R Rᵀ as row dot products
-    (R Rᵀ is symmetric; a stacked matmul of 3×3 blocks costs ~6× more in numpy)."""
-    r0, r1, r2 = R[:, 0], R[:, 1], R[:, 2]
+def _det3(e) -> np.ndarray:
+    """det R (N,) of the rotation blocks of poses given as entries e (16, N), by cofactors (np.linalg.det
+    pays a LAPACK call per matrix)."""
+    return (e[0] * (e[5] * e[10] - e[6] * e[9]) - e[1] * (e[4] * e[10] - e[6] * e[8])
+            + e[2] * (e[4] * e[9] - e[5] * e[8]))
 
+
+def _orthonormality_gap(e) -> np.ndarray:
+    """max |R Rᵀ − I| (N,) of the rotation blocks of poses given as entries e (16, N): the six distinct
+    entries of R Rᵀ as row dot products (R Rᵀ is symmetric)."""
     def dot(a, b):
-        return a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1] + a[:, 2] * b[:, 2]
+        return e[a] * e[b] + e[a + 1] * e[b + 1] + e[a + 2] * e[b + 2]
 
-    gaps = (dot(r0, r0) - 1.0, dot(r1, r1) - 1.0, dot(r2, r2) - 1.0, dot(r0, r1), dot(r0, r2), dot(r1, r2))
-    return np.max(np.abs(np.stack(gaps)), axis=0)
+    gap = np.abs(dot(0, 0) - 1.0)
+    for g in (dot(4, 4) - 1.0, dot(8, 8) - 1.0, dot(0, 4), dot(0, 8), dot(4, 8)):
+        np.maximum(gap, np.abs(g), out=gap)
+    return gap
 
 
 def _checked_pose(batch) -> np.ndarray:
@@ -143,17 +149,19 @@ def check_targets(chain, target, kind: str) -> tuple[np.ndarray, bool]:
         batch = _checked_pose(batch)
     elif kind == "pose":
         R = batch[:, :3, :3]
-        dev = _orthonormality_gap(R)
-        bad = (dev > RIGID_TOLERANCE) | (np.abs(_det3(R) - 1.0) > RIGID_TOLERANCE)
+        e = _entries(batch)
+        dev = _orthonormality_gap(e)
+        bad = (dev > RIGID_TOLERANCE) | (np.abs(_det3(e) - 1.0) > RIGID_TOLERANCE)
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
             raise InvalidInputError(
                 f"target: rotation block of target {i} is not a rotation (orthonormal, det +1): "
                 f"max |R Rᵀ − I| = {dev[i]:.3g}, det = {np.linalg.det(R[i]):.6g}"
             )
-        last = np.max(np.abs(batch[:, 3, :] - _LAST_ROW), axis=1) > RIGID_TOLERANCE
+        last = np.abs(e[12:] - _LAST_ROW[:, None]) > RIGID_TOLERANCE  # (4, N)
         if last.any():
-            raise InvalidInputError(f"target: last row of target {int(np.flatnonzero(last)[0])} is not (0, 0, 0, 1)")
+            raise InvalidInputError(f"target: last row of target {int(np.flatnonzero(last.any(axis=0))[0])} "
+                                    "is not (0, 0, 0, 1)")
         batch = np.array(batch)
         fix = dev > EXACT_ROTATION
         if fix.any():
