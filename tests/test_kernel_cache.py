@@ -1,6 +1,7 @@
 """numba's on-disk cache stays correct across the kernel folder's files (urdfkin.kernels.cache): a kernel
 whose callee in *another* file changed must not load its stale compiled version."""
 
+import os
 import subprocess
 import sys
 import textwrap
@@ -37,8 +38,11 @@ RUN = "import sys; sys.path.insert(0, sys.argv[2]); import caller; print(caller.
 
 
 def _run(folder: Path, mode: str) -> int:
+    """caller(1) in a fresh process, numba caching beside the sources (in folder/__pycache__, where the
+    test looks), whatever NUMBA_CACHE_DIR the test run itself has."""
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
     out = subprocess.run([sys.executable, "-c", RUN, mode, str(folder)], capture_output=True, text=True,
-                         timeout=240, cwd=folder)
+                         timeout=240, cwd=folder, env=env)
     assert out.returncode == 0, out.stderr[-2000:]
     return int(out.stdout.split()[-1])
 
