@@ -81,6 +81,16 @@ def _angle(t):
 
 
 @njit(cache=True)
+def _held_when_free(a, b, free, value):
+    """The two roots (a, b) of a subproblem's angle or, when the subproblem is free (any angle solves it),
+    the held angle ``value`` (rad) for both; b stays NO_ANGLE where the subproblem had one root."""
+    if not free:
+        return a, b
+    held = _angle(value)
+    return held, (held if b[0] == b[0] else NO_ANGLE)
+
+
+@njit(cache=True)
 def _deferred(y, x, c, s):
     """The angle atan2(y, x) (computed later, :func:`_resolve`) with cosine c and sine s."""
     return (DEFERRED, c, s, y, x)
@@ -315,19 +325,15 @@ def _position_branch(case, geo, w, p, qf, A, B, fa, ft, tt):
     if case == 2:  # A = θ3; SP2 R1ᵀ (p − c) = R2 (e3 w − c)
         x = _add(o3, _rot(k3, A, _sub(w, o3)))
         s1a, s2a, s1b, s2b, g1, g2 = _sp2(_sub(p, meet), _sub(x, meet), _minus(k1), k2, ft, tt)
-        if g1:
-            s1a, s1b = _angle(qf[0]), (_angle(qf[0]) if s1b[0] == s1b[0] else NO_ANGLE)
-        if g2:
-            s2a, s2b = _angle(qf[1]), (_angle(qf[1]) if s2b[0] == s2b[0] else NO_ANGLE)
+        s1a, s1b = _held_when_free(s1a, s1b, g1, qf[0])
+        s2a, s2b = _held_when_free(s2a, s2b, g2, qf[1])
         f = fa or g1 or g2
         return (s1a, s2a, A, f), (s1b, s2b, A, f)
     # case 3: A = θ1; SP2 R3 (w − c) = R2ᵀ (e1⁻¹ p − c)
     q = _add(o1, _rot(k1, _neg(A), _sub(p, o1)))
     s3a, s2a, s3b, s2b, g3, g2 = _sp2(_sub(w, meet), _sub(q, meet), k3, _minus(k2), ft, tt)
-    if g3:
-        s3a, s3b = _angle(qf[2]), (_angle(qf[2]) if s3b[0] == s3b[0] else NO_ANGLE)
-    if g2:
-        s2a, s2b = _angle(qf[1]), (_angle(qf[1]) if s2b[0] == s2b[0] else NO_ANGLE)
+    s3a, s3b = _held_when_free(s3a, s3b, g3, qf[2])
+    s2a, s2b = _held_when_free(s2a, s2b, g2, qf[1])
     f = fa or g2 or g3
     return (A, s2a, s3a, f), (A, s2b, s3b, f)
 
@@ -408,9 +414,7 @@ def _spherical_wrist(case, geo, G, qf, th, fr, fr0, ft, tt):
             a = _rot(k3, _neg(t3), _rot(k2, _neg(t2), _rot(k1, _neg(t1), Gk6)))  # Rw ω6
             b = _rot(k3, _neg(t3), _rot(k2, _neg(t2), _rot(k1, _neg(t1), Gv)))  # Rw v
             t5a, t4a, t5b, t4b, f5, f4 = _sp2(k6, a, k5, mk4, ft, tt)
-            if f4:
-                t4a = _angle(qf[3])
-                t4b = _angle(qf[3]) if t4b[0] == t4b[0] else NO_ANGLE
+            t4a, t4b = _held_when_free(t4a, t4b, f4, qf[3])
             for f in range(2):
                 t5 = t5a if f == 0 else t5b
                 t4 = t4a if f == 0 else t4b
