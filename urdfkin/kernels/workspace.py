@@ -498,6 +498,25 @@ def sample_values(T, J, origin, inv_voxel, shape, task, basis, inv_scale, w_fact
                        inv_voxel, shape, flat, w, ic, measure_work(n))
 
 
+@njit(cache=True, inline="always")
+def add_sample(v, b, i, w, ic, with_jacobian, counts, best_w, best_ic, bits) -> int:
+    """Voxel v of the map ← sample i, in orientation bin b: counts[v] += 1, bits[v] |= the bin's bit and,
+    with Jacobians, best_w[v] / best_ic[v] = max with w[i] / ic[i] (ic < 0: pruned, not used). Exact
+    operations only (inlined at numba's level: no rounding to depend on the caller's flags). Returns 1
+    when the sample's κ⁻¹ was used, else 0."""
+    counts[v] += 1
+    bits[v, b >> 6] |= np.uint64(1) << np.uint64(b & 63)
+    if not with_jacobian:
+        return 0
+    if w[i] > best_w[v]:
+        best_w[v] = w[i]
+    if ic[i] < 0.0:
+        return 0
+    if ic[i] > best_ic[v]:
+        best_ic[v] = ic[i]
+    return 1
+
+
 @njit(cache=True, parallel=True)
 def scatter(T, flat, origin, inv_voxel, shape, axis, bands, band_scale, bounds, w, ic, parts,
             counts, best_w, best_ic, bits, stats) -> int:
@@ -515,7 +534,6 @@ def scatter(T, flat, origin, inv_voxel, shape, axis, bands, band_scale, bounds, 
     with_jacobian = w.shape[0] > 0
     partial = np.empty((parts, 8))  # one 64-byte row per part
     solved = np.zeros((parts, 8), dtype=np.int64)
-    one = np.uint64(1)
     for part in prange(parts):
         first = part * V // parts
         last = (part + 1) * V // parts
@@ -526,19 +544,11 @@ def scatter(T, flat, origin, inv_voxel, shape, axis, bands, band_scale, bounds, 
             v = flat[i] if have_flat else _voxel(p0, p1, p2, origin, inv_voxel, shape)
             if v < first or v >= last:
                 continue
-            counts[v] += 1
             b = _orientation(T[i, 0, axis], T[i, 1, axis], T[i, 2, axis], bands, band_scale, bounds)
-            bits[v, b >> 6] |= one << np.uint64(b & 63)
+            used += add_sample(v, b, i, w, ic, with_jacobian, counts, best_w, best_ic, bits)
             reach = max(reach, p0 * p0 + p1 * p1 + p2 * p2)
             x0, y0, z0 = min(x0, p0), min(y0, p1), min(z0, p2)
             x1, y1, z1 = max(x1, p0), max(y1, p1), max(z1, p2)
-            if with_jacobian:
-                if w[i] > best_w[v]:
-                    best_w[v] = w[i]
-                if ic[i] >= 0.0:
-                    used += 1
-                    if ic[i] > best_ic[v]:
-                        best_ic[v] = ic[i]
         partial[part, 0] = math.sqrt(reach)
         partial[part, 1], partial[part, 2], partial[part, 3] = x0, y0, z0
         partial[part, 4], partial[part, 5], partial[part, 6] = x1, y1, z1

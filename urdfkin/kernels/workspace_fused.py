@@ -32,7 +32,7 @@ from urdfkin.kernels.fk import BLOCK, JACOBIAN_WORK_ROWS, WORK_ROWS, _init_block
     _rows, _rows_at, _times_rows, jacobian_block_into
 from urdfkin.kernels.jit import FASTMATH, njit, prange
 from urdfkin.kernels.packing import COL_HAT
-from urdfkin.kernels.workspace import SOA, block_measures, measure_work
+from urdfkin.kernels.workspace import SOA, add_sample, block_measures, measure_work
 
 __all__ = ["BIN_BITS", "STATS_COLUMNS", "part_bounds", "reach_codes", "measure_codes", "scatter_codes", "reduce_stats"]
 
@@ -265,22 +265,12 @@ def scatter_codes(codes, w, ic, splits, counts, best_w, best_ic, bits) -> int:
     parts = splits.shape[1] - 1
     with_jacobian = w.shape[0] > 0
     solved = np.zeros((parts, 8), dtype=np.int64)  # one 64-byte row per part
-    one = np.uint64(1)
     for part in prange(parts):
         used = 0
         for blk in range(nblocks):
             for i in range(splits[blk, part], splits[blk, part + 1]):
                 c = codes[i]
-                v = c >> BIN_BITS
-                b = c & BIN_MASK
-                counts[v] += 1
-                bits[v, b >> 6] |= one << np.uint64(b & 63)
-                if with_jacobian:
-                    if w[i] > best_w[v]:
-                        best_w[v] = w[i]
-                    if ic[i] >= 0.0:
-                        used += 1
-                        if ic[i] > best_ic[v]:
-                            best_ic[v] = ic[i]
+                used += add_sample(c >> BIN_BITS, c & BIN_MASK, i, w, ic, with_jacobian, counts, best_w, best_ic,
+                                   bits)
         solved[part, 0] = used
     return solved[:, 0].sum()
