@@ -51,6 +51,50 @@ def test_bad_rows_in_a_batch_are_named(ur5):
         ik.solve(ur5, T)
 
 
+def _noisy_poses(ur5, count, seed=0):
+    """FK poses with rotations perturbed by up to ~3e-5 (some within, some beyond RIGID_TOLERANCE) and
+    last rows nudged, so that every check has both outcomes."""
+    rng = np.random.default_rng(seed)
+    T = ur5.fk(ur5.sample(count, rng))
+    T[:, :3, :3] += rng.normal(scale=1e-5, size=(count, 3, 3)) * (rng.random((count, 1, 1)) < 0.5)
+    T[:, 3, :] += rng.normal(scale=4e-6, size=(count, 4)) * (rng.random((count, 1)) < 0.3)
+    return T
+
+
+def test_compiled_pose_checks_give_the_numpy_deviations_bit_for_bit(ur5):
+    from urdfkin.ik import targets
+
+    T = _noisy_poses(ur5, 5000)
+    T[7, 1, 2] = np.nan
+    finite = np.isfinite(T.reshape(len(T), -1)).all(axis=1)
+    ours = targets._deviations(T, compiled=True)
+    ref = targets._deviations(T[finite], compiled=False)
+    for a, b in zip(ours, ref):
+        assert np.isnan(a[~finite]).all()
+        np.testing.assert_array_equal(a[finite], b)
+    assert (ref[0] > targets.RIGID_TOLERANCE).any() and (ref[0] <= targets.RIGID_TOLERANCE).any()
+    assert (ref[2] > targets.RIGID_TOLERANCE).any() and (ref[2] <= targets.RIGID_TOLERANCE).any()
+
+
+@pytest.mark.parametrize("backend", ["numpy", "compiled"])
+def test_a_large_batch_is_checked_alike_by_either_backend(ur5, backend):
+    from urdfkin.ik import targets
+
+    T = _noisy_poses(ur5, 200, seed=1)
+    gap, det_error, last = targets._deviations(T, compiled=False)
+    ok = (gap <= targets.RIGID_TOLERANCE) & (det_error <= targets.RIGID_TOLERANCE) & (last <= targets.RIGID_TOLERANCE)
+    good = T[ok]
+    checked, _ = targets.check_targets(ur5, good, "pose", backend)
+    reference, _ = targets.check_targets(ur5, good, "pose", "numpy")
+    np.testing.assert_array_equal(checked, reference)
+    assert not np.shares_memory(checked, good) and (checked[:, 3] == [0, 0, 0, 1]).all()
+    first_bad = int(np.flatnonzero(~ok)[0])
+    what = "not a rotation" if gap[first_bad] > targets.RIGID_TOLERANCE or det_error[first_bad] > targets.RIGID_TOLERANCE \
+        else "last row"
+    with pytest.raises(InvalidInputError, match=f"target {first_bad}"):
+        targets.check_targets(ur5, T[:first_bad + 1] if what == "last row" else T, "pose", backend)
+
+
 def test_bad_position_and_planar_targets(ur5):
     with pytest.raises(InvalidInputError, match=r"expected \(3,\) or \(N, 3\) for kind='position'"):
         ik.solve(ur5, [1.0, 2.0], kind="position")

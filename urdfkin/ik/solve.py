@@ -128,7 +128,7 @@ def solve(
     if method not in METHODS:
         raise InvalidInputError(f"method: must be one of {', '.join(METHODS)}, got {method!r}")
     backends.check(chain.backend if backend is None else backend)
-    T_d, single = check_targets(chain, target, kind)
+    T_d, single = check_targets(chain, target, kind, backend)
     N = len(T_d)
     Q0 = check_q0(chain, q0, N)
     if fixed is not None and method != "analytic":

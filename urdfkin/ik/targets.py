@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from urdfkin import backends
 from urdfkin.lie import se3, so3
 from urdfkin.lie._arrays import as_float_array
 from urdfkin.errors import InvalidInputError
@@ -119,11 +120,55 @@ def check_kind(kind) -> str:
     return kind
 
 
-_LAST_ROW = np.array([0.0, 0.0, 0.0, 1.0])
+COMPILED_CHECKS = 64
+"""Pose batches from this size are checked by the compiled kernel (backend "auto"): below it numpy's ~30
+calls cost less than numba's dispatch and the first load of the kernel."""
 
 
-def check_targets(chain, target, kind: str) -> tuple[np.ndarray, bool]:
+def _deviations(batch, compiled: bool):
+    """(max |R Rᵀ − I|, |det R − 1|, max |last row − (0, 0, 0, 1)|), each (N,), of finite poses (N, 4, 4)."""
+    if compiled:
+        from urdfkin.kernels.pose_checks import pose_deviations
+
+        dev = np.empty((len(batch), 3))
+        pose_deviations(np.ascontiguousarray(batch, dtype=float), dev)
+        return dev[:, 0], dev[:, 1], dev[:, 2]
+    e = _entries(batch)
+    last = np.abs(e[15] - 1.0)
+    for r in (12, 13, 14):
+        np.maximum(last, np.abs(e[r]), out=last)
+    return _orthonormality_gap(e), np.abs(_det3(e) - 1.0), last
+
+
+def _checked_poses(batch, backend, default: str):
+    """check_targets's pose checks and projection for a batch (N, 4, 4) of finite poses: a fresh copy,
+    rotations not exactly orthonormal replaced by the nearest rotation, last rows exactly (0, 0, 0, 1)."""
+    compiled = backends.resolve(backend, default, compiled_pays=len(batch) >= COMPILED_CHECKS) == backends.COMPILED
+    gap, det_error, last = _deviations(batch, compiled)
+    bad = (gap > RIGID_TOLERANCE) | (det_error > RIGID_TOLERANCE)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise InvalidInputError(
+            f"target: rotation block of target {i} is not a rotation (orthonormal, det +1): "
+            f"max |R Rᵀ − I| = {gap[i]:.3g}, det = {np.linalg.det(batch[i, :3, :3]):.6g}"
+        )
+    far = last > RIGID_TOLERANCE
+    if far.any():
+        raise InvalidInputError(f"target: last row of target {int(np.flatnonzero(far)[0])} is not (0, 0, 0, 1)")
+    batch = np.array(batch)
+    fix = gap > EXACT_ROTATION
+    if fix.any():
+        U, _, Vt = np.linalg.svd(batch[fix, :3, :3])
+        batch[fix, :3, :3] = U @ Vt  # the nearest rotation (det stays +1: det R ≈ 1 was checked)
+    batch[:, 3, :] = (0.0, 0.0, 0.0, 1.0)
+    return batch
+
+
+def check_targets(chain, target, kind: str, backend: str | None = None) -> tuple[np.ndarray, bool]:
     """Validate ``target`` for ``kind`` → (T_d (N, 4, 4), single) where single means one target was given.
+
+    backend (None: the chain's; urdfkin.backends): "compiled" or "auto" checks batches of COMPILED_CHECKS
+    poses or more by :func:`urdfkin.kernels.pose_checks.pose_deviations`, the same formulas in one pass.
 
     Raises InvalidInputError (a ValueError) naming the problem: wrong shape, NaN or inf, a rotation that
     is not orthonormal, a planar target for a chain that is not planar.
@@ -148,26 +193,7 @@ def check_targets(chain, target, kind: str) -> tuple[np.ndarray, bool]:
     if kind == "pose" and len(batch) == 1:
         batch = _checked_pose(batch)
     elif kind == "pose":
-        R = batch[:, :3, :3]
-        e = _entries(batch)
-        dev = _orthonormality_gap(e)
-        bad = (dev > RIGID_TOLERANCE) | (np.abs(_det3(e) - 1.0) > RIGID_TOLERANCE)
-        if bad.any():
-            i = int(np.flatnonzero(bad)[0])
-            raise InvalidInputError(
-                f"target: rotation block of target {i} is not a rotation (orthonormal, det +1): "
-                f"max |R Rᵀ − I| = {dev[i]:.3g}, det = {np.linalg.det(R[i]):.6g}"
-            )
-        last = np.abs(e[12:] - _LAST_ROW[:, None]) > RIGID_TOLERANCE  # (4, N)
-        if last.any():
-            raise InvalidInputError(f"target: last row of target {int(np.flatnonzero(last.any(axis=0))[0])} "
-                                    "is not (0, 0, 0, 1)")
-        batch = np.array(batch)
-        fix = dev > EXACT_ROTATION
-        if fix.any():
-            U, _, Vt = np.linalg.svd(R[fix])
-            batch[fix, :3, :3] = U @ Vt  # the nearest rotation (det stays +1: det R ≈ 1 was checked)
-        batch[:, 3, :] = (0.0, 0.0, 0.0, 1.0)
+        batch = _checked_poses(batch, backend, chain.backend)
     if kind in PLANAR_KINDS and not is_planar(chain):
         raise InvalidInputError(
             f"target: kind={kind!r} needs a chain moving in the base xy-plane (joint axes ±z, tool z along +z); "
