@@ -164,32 +164,24 @@ def select(chain, kind, T_d, Q, free, T, Q0, position_tolerance, rotation_tolera
 
 
 def messages(dec, kind, count, any_inside, singular, pe, re) -> np.ndarray:
-    """One message per target (N,) str array: "analytic (family): K solutions[, none within the joint
-    limits][; singular ...]" or "out of reach: ..." with the least-squares answer's errors. Built by
-    indexing a table of the (K + 1) × 2 × 2 possible messages (made once per decomposition) as a str
-    array, so that IKResult's str messages need no per-target conversion."""
+    """One message per target, (N,) object array of str: "analytic (family): K solutions[, none within the
+    joint limits][; singular ...]" or "out of reach: ..." with the least-squares answer's errors. The
+    (K + 1) × 2 × 2 possible messages of a solved target are made once per decomposition; the array holds
+    references to them (a str array would copy each, padded to the longest: ~1 kB per target)."""
     K = dec.max_solutions
     if "messages" not in dec.cache:
-        table = np.empty((K + 1, 2, 2), dtype=object)
+        table = np.empty(4 * (K + 1), dtype=object)
         for c in range(K + 1):
             for a in range(2):
                 for s in range(2):
-                    table[c, a, s] = (f"analytic ({dec.description}): {c} solution{'s' if c != 1 else ''}"
-                                      + ("" if a else ", none within the joint limits")
-                                      + (f"; {SINGULAR_MESSAGE}" if s else ""))
-        dec.cache["messages"] = table.astype(str)
-    table = dec.cache["messages"]
-    far = np.flatnonzero(count == 0)
-    lost = [f"out of reach: no exact solution (analytic, {dec.description}); q is the least-squares answer: "
-            f"position error {pe[i]:.3g} m" + ("" if kind == "position" else f", rotation error {re[i]:.3g} rad")
-            for i in far]
-    if lost:  # a str array's entries are cut to its width: widen the table for the longer ones
-        table = table.astype(f"<U{max(table.dtype.itemsize // 4, max(map(len, lost)))}")
-    if len(count) == 1:  # one target: no fancy indexing
-        out = np.array([table[min(int(count[0]), K), int(any_inside[0]), int(singular[0])]], dtype=table.dtype)
-    else:
-        out = table[np.minimum(count, K), any_inside.astype(int), singular.astype(int)]
-    out[far] = lost
+                    table[4 * c + 2 * a + s] = (f"analytic ({dec.description}): {c} solution{'s' if c != 1 else ''}"
+                                                + ("" if a else ", none within the joint limits")
+                                                + (f"; {SINGULAR_MESSAGE}" if s else ""))
+        dec.cache["messages"] = table
+    out = dec.cache["messages"].take(4 * np.minimum(count, K) + 2 * any_inside + singular)
+    for i in np.flatnonzero(count == 0):
+        out[i] = (f"out of reach: no exact solution (analytic, {dec.description}); q is the least-squares answer: "
+                  f"position error {pe[i]:.3g} m" + ("" if kind == "position" else f", rotation error {re[i]:.3g} rad"))
     return out
 
 

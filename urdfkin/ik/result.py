@@ -29,7 +29,8 @@ class IKResult:
         kind: "pose", "position", "planar" or "planar_position".
         history: residual norm ‖e‖ after each iteration of the attempt that produced q (L,) or (N, L);
             history[0] is the error at the start of that attempt (for plots such as Fig. 9.2).
-        message: "converged", or why not ("out of reach: ...", "no solution within tolerance ...").
+        message: "converged", or why not ("out of reach: ...", "no solution within tolerance ..."); for a
+            batch an (N,) object array of str (``message == "converged"`` compares element by element).
         solutions: "closed_form" and "analytic" only (else None): every solution, (K, n) for one target,
             (N, K_max, n) NaN-padded for N (solutions first; K_max = 2 for planar arms, 4 for the
             Pincher, 8 for the 6R families). Solutions outside the joint limits are kept.

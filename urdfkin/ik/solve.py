@@ -275,7 +275,9 @@ def _assemble(chain, kind, method, out, single, unreachable, reach, backend: str
     within = np.all((q >= chain.lower) & (q <= chain.upper), axis=-1)  # q is the solver's: no check_q
     success = out["converged"] & within & ~unreachable
     rot = np.where(kind in POSITION_ONLY_KINDS, np.nan, out["rotation_error"]).astype(float)
-    messages = np.asarray(out["reason"], dtype=str) if "reason" in out else np.array(_messages(kind, out, success, unreachable, reach))
+    # object arrays of str: a str array pads every message to the longest (4 bytes a character)
+    messages = np.asarray(out["reason"] if "reason" in out else _messages(kind, out, success, unreachable, reach),
+                          dtype=object)
     hist = out["history"]
     path = out.get("path")
     sols = out.get("solutions")
