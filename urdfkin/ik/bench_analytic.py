@@ -8,7 +8,9 @@ EAIK's robot is built from urdfkin's axes (:func:`eaik_robot`): H = the axis dir
 between the points of consecutive axes (the base origin to axis 1, ..., the last axis to the tool), and
 the target rotation is taken relative to the home rotation (EAIK's tool frame is aligned with the base at
 θ = 0). Targets are the FK of configurations drawn within the limits (the ``fixed`` joints held).
-Measured: batched throughput (targets/s, median of ``repeats``), the single-target median latency
+Measured: batched throughput (targets/s, median of ``repeats`` runs, urdfkin's and EAIK's interleaved so that
+both see the same machine; ``ratio_median`` the median over those pairs of EAIK's time / urdfkin's), the
+single-target median latency
 (urdfkin: :class:`urdfkin.ik.AnalyticIK` and :func:`urdfkin.ik.solve`; EAIK: ``IK``), the mean number
 of solutions, and on how many targets the two solution sets agree (:func:`same_solutions`).
 """
@@ -104,6 +106,18 @@ def bench_fixed(chain) -> dict | None:
     return None
 
 
+def _eaik_side(chain, fixed, T):
+    """(EAIK's robot, the targets T (N, 4, 4) as its poses, None), or (None, None, EAIK's family name) when
+    EAIK knows no decomposition for the chain (its IK would abort the process: a C++ exception), or
+    (None, None, None) without eaik."""
+    if not eaik_available():
+        return None, None, None
+    bot = eaik_robot(chain, fixed)
+    if not bot.hasKnownDecomposition():
+        return None, None, bot.getKinematicFamily()
+    return bot, eaik_poses(chain, T), None
+
+
 def _median(fn, calls: int) -> float:
     times = []
     for i in range(calls):
@@ -114,13 +128,14 @@ def _median(fn, calls: int) -> float:
 
 
 def bench_analytic(chain, *, n_targets: int = 10000, n_single: int = 1000, n_check: int = 1000, seed: int = 0,
-                   fixed: dict | None = None, repeats: int = 5, tolerance: float = 1e-9) -> dict:
+                   fixed: dict | None = None, repeats: int = 9, tolerance: float = 1e-9) -> dict:
     """Measure urdfkin's analytic solver and EAIK (if importable) on the same reachable pose targets.
 
     Returns a dict: robot, tip, joints, fixed, family, threads, urdfkin {batched_targets_per_s,
     batched_us_per_target, single_us (AnalyticIK.solutions), solve_single_us (ik.solve), mean_solutions,
     success_rate, first_call_s}, eaik (None when not importable; {refused: True, family} when EAIK knows
-    no decomposition) {batched_targets_per_s, batched_us_per_target, single_us, mean_solutions, family},
+    no decomposition) {batched_targets_per_s, batched_us_per_target, single_us, mean_solutions, family,
+    ratio_median},
     agreement {targets, same} (when EAIK solved them too).
     ``tolerance`` (m and rad) decides which urdfkin branches are solutions (EAIK flags its own).
     """
@@ -137,11 +152,18 @@ def bench_analytic(chain, *, n_targets: int = 10000, n_single: int = 1000, n_che
     t = time.perf_counter()
     solve(chain, T[:300], **kw)  # compile or load the kernels
     first = time.perf_counter() - t
-    runs = []
-    for _ in range(max(1, int(repeats))):
+    bot, E, refused = _eaik_side(chain, fixed, T)
+    if bot is not None:
+        bot.IK_batched(E[:10], threads())
+    runs, eruns, res = [], [], None
+    for _ in range(max(1, int(repeats))):  # interleaved, so that both sides see the same machine
         t = time.perf_counter()
         r = solve(chain, T, **kw)
         runs.append(time.perf_counter() - t)
+        if bot is not None:
+            t = time.perf_counter()
+            res = bot.IK_batched(E, threads())
+            eruns.append(time.perf_counter() - t)
     batch_s = float(np.median(runs))
     fast = AnalyticIK(chain, fixed=fixed, position_tolerance=tolerance, rotation_tolerance=tolerance)
     m = min(n_single, n_targets)
@@ -160,17 +182,9 @@ def bench_analytic(chain, *, n_targets: int = 10000, n_single: int = 1000, n_che
            "family": dec.description, "threads": threads(), "urdfkin": ours, "eaik": None, "agreement": None}
     if not eaik_available():
         return out
-    bot = eaik_robot(chain, fixed)
-    if not bot.hasKnownDecomposition():  # its IK would abort the process (a C++ exception)
-        out["eaik"] = {"refused": True, "family": bot.getKinematicFamily()}
+    if bot is None:
+        out["eaik"] = {"refused": True, "family": refused}
         return out
-    E = eaik_poses(chain, T)
-    bot.IK_batched(E[:10], out["threads"])
-    eruns, res = [], None
-    for _ in range(max(1, int(repeats))):
-        t = time.perf_counter()
-        res = bot.IK_batched(E, out["threads"])
-        eruns.append(time.perf_counter() - t)
     e_s = float(np.median(eruns))
     exact = [eaik_exact(s, chain.n) for s in res]
     out["eaik"] = {
@@ -179,6 +193,7 @@ def bench_analytic(chain, *, n_targets: int = 10000, n_single: int = 1000, n_che
         "single_us": _median(lambda i: bot.IK(E[i % m]), m) * 1e6,
         "mean_solutions": float(np.mean([len(x) for x in exact])),
         "family": bot.getKinematicFamily(),
+        "ratio_median": float(np.median(np.array(eruns) / np.array(runs))),
     }
     k = min(n_check, n_targets)
     same = sum(same_solutions(r.solutions[i][:r.n_solutions[i]], exact[i]) for i in range(k))
@@ -200,6 +215,7 @@ def format_analytic(b: dict) -> str:
         f"{u['targets']} reachable pose targets, {b['threads']} threads",
         f"{'':34}{'urdfkin':>14}{'EAIK':>14}",
         f"{'batched, targets/s':34}{u['batched_targets_per_s']:>14.0f}{cell(e and e['batched_targets_per_s'], '>14.0f'):>14}",
+        f"{'batched, × EAIK (paired runs)':34}{cell(e and e['ratio_median'], '>13.2f'):>13}{'×' if e else ''}",
         f"{'batched, µs per target':34}{u['batched_us_per_target']:>14.2f}{cell(e and e['batched_us_per_target'], '>14.2f'):>14}",
         f"{'single target, median µs':34}{u['single_us']:>14.1f}{cell(e and e['single_us'], '>14.1f'):>14}",
         f"{'  (urdfkin.ik.solve, one target)':34}{u['solve_single_us']:>14.1f}",
