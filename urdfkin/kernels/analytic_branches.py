@@ -233,16 +233,21 @@ def _sp2(p1, p2, k1, k2, free_tol, tangent_tol):
 
 
 @njit(cache=True)
-def _planar_2r(ka, oa, kb, ob, x, y, qa, qb, free_tol, tangent_tol):
-    """urdfkin.ik.analytic.planar_2r for one x, y: (θa, θb, free) for elbow 0 then elbow 1 (angles).
-
-    The same SP3 and SP1, written in the plane perpendicular to the axes (coordinates on e1, e2 with
-    e1 × e2 = ka, origin on axis a): b = ob, u = x − ob, t = y; joint b turns u by φ = (ka·kb) θb, and
-    ‖b + R(φ) u‖ = ‖t‖ is cos φ (b·u) + sin φ (b2 u1 − b1 u2) = (‖t‖² − ‖b‖² − ‖u‖²) / 2; then θa turns
-    z = b + R(φ) u onto t."""
+def _plane_basis(ka):
+    """(e1, e2): an orthonormal basis of the plane perpendicular to the unit axis ka, e1 × e2 = ka."""
     e1 = _cross(ka, (1.0, 0.0, 0.0) if abs(ka[0]) < 0.9 else (0.0, 1.0, 0.0))
     e1 = _mul(e1, 1.0 / _norm(e1))
-    e2 = _cross(ka, e1)
+    return e1, _cross(ka, e1)
+
+
+@njit(cache=True)
+def _planar_2r(ka, e1, e2, oa, kb, ob, x, y, qa, qb, free_tol, tangent_tol):
+    """urdfkin.ik.analytic.planar_2r for one x, y: (θa, θb, free) for elbow 0 then elbow 1 (angles).
+
+    The same SP3 and SP1, written in the plane perpendicular to the axes (coordinates on the basis e1, e2
+    of :func:`_plane_basis` (ka), origin on axis a): b = ob, u = x − ob, t = y; joint b turns u by
+    φ = (ka·kb) θb, and ‖b + R(φ) u‖ = ‖t‖ is cos φ (b·u) + sin φ (b2 u1 − b1 u2) = (‖t‖² − ‖b‖² − ‖u‖²) / 2;
+    then θa turns z = b + R(φ) u onto t."""
     rb, rx, ry = _sub(ob, oa), _sub(x, oa), _sub(y, oa)
     b1, b2 = _dot(rb, e1), _dot(rb, e2)
     u1, u2 = _dot(rx, e1) - b1, _dot(rx, e2) - b2
@@ -316,11 +321,13 @@ def _position_branch(case, geo, w, p, qf, A, B, fa, ft, tt):
     meet = _pt(geo, 6)
     if case == 0:  # A = θ1; the 2R of axes 2 ∥ 3 places w at e1⁻¹ p
         q = _add(o1, _rot(k1, _neg(A), _sub(p, o1)))
-        a0, b0, f0, a1, b1, f1 = _planar_2r(k2, o2, k3, o3, w, q, qf[1], qf[2], ft, tt)
+        e1, e2 = _plane_basis(k2)
+        a0, b0, f0, a1, b1, f1 = _planar_2r(k2, e1, e2, o2, k3, o3, w, q, qf[1], qf[2], ft, tt)
         return (A, a0, b0, fa or f0), (A, a1, b1, fa or f1)
     if case == 1:  # A = θ3; the 2R of axes 1 ∥ 2 places e3 w at p
         x = _add(o3, _rot(k3, A, _sub(w, o3)))
-        a0, b0, f0, a1, b1, f1 = _planar_2r(k1, o1, k2, o2, x, p, qf[0], qf[1], ft, tt)
+        e1, e2 = _plane_basis(k1)
+        a0, b0, f0, a1, b1, f1 = _planar_2r(k1, e1, e2, o1, k2, o2, x, p, qf[0], qf[1], ft, tt)
         return (a0, b0, A, fa or f0), (a1, b1, A, fa or f1)
     if case == 2:  # A = θ3; SP2 R1ᵀ (p − c) = R2 (e3 w − c)
         x = _add(o3, _rot(k3, A, _sub(w, o3)))
@@ -443,6 +450,7 @@ def _three_parallel(geo, G, qf, th, fr, fr0, ft, tt):
     vv = _cross(k, w5 if abs(_dot(k, w5)) < 0.9 else w6)
     vv = _mul(vv, 1.0 / _norm(vv))
     s3, s4 = _dot(w3, k), _dot(w4, k)
+    e1, e2 = _plane_basis(w2)
     _clear(th)
     for i in range(2):
         t1 = a0 if i == 0 else a1
@@ -467,7 +475,7 @@ def _three_parallel(geo, G, qf, th, fr, fr0, ft, tt):
             y = _add(o6, _rot(w6, m6, _sub(y, o6)))
             y = _add(_mat(G, y), t)
             y = _add(o1, _rot(w1, _neg(t1), _sub(y, o1)))
-            ta0, tb0, fe0, ta1, tb1, fe1 = _planar_2r(w2, o2, w3, o3, o4, y, qf[1], qf[2], ft, tt)
+            ta0, tb0, fe0, ta1, tb1, fe1 = _planar_2r(w2, e1, e2, o2, w3, o3, o4, y, qf[1], qf[2], ft, tt)
             for e in range(2):
                 t2 = ta0 if e == 0 else ta1
                 t3 = tb0 if e == 0 else tb1
@@ -494,6 +502,7 @@ def _pincher(geo, G, qf, th, fr, fr0, ft, tt):
     vv = _mul(vv, 1.0 / _norm(vv))
     Gv = _mat(G, vv)
     s3, s4 = _dot(w3, k), _dot(w4, k)
+    e1, e2 = _plane_basis(w2)
     _clear(th)
     for i in range(2):
         t1 = a0 if i == 0 else a1
@@ -503,7 +512,7 @@ def _pincher(geo, G, qf, th, fr, fr0, ft, tt):
         total, _ = _sp1(vv, _rot(w1, m1, Gv), k, ft)
         q = _add(o1, _rot(w1, m1, _sub(pd, o1)))
         q4 = _sub(q, _rot(k, total, _sub(pt, o4)))
-        ta0, tb0, fe0, ta1, tb1, fe1 = _planar_2r(w2, o2, w3, o3, o4, q4, qf[1], qf[2], ft, tt)
+        ta0, tb0, fe0, ta1, tb1, fe1 = _planar_2r(w2, e1, e2, o2, w3, o3, o4, q4, qf[1], qf[2], ft, tt)
         for e in range(2):
             t2 = ta0 if e == 0 else ta1
             t3 = tb0 if e == 0 else tb1

@@ -56,44 +56,46 @@ def _errors(T, r, Td, t):
 
 
 @njit(cache=True)
-def _select_block(Q, free, T, K, Td, Q0, st, cnt, skip, lower, upper, ptol, rtol, same, scale, sols, inside, exact,
-                  order, q, info):
-    """Stage C of targets i = st + t (t < cnt, not skip[t]) from their K branches, rows t K … of Q, free
-    and T (:func:`_select_one`): info[i] ← (count, position and rotation errors of q, any inside,
-    singular). One call per block, like :func:`urdfkin.kernels.analytic_branches.branches_block`."""
+def _select_block(Q, free, T, at, K, Td, Q0, st, cnt, skip, lower, upper, ptol, rtol, same, scale, sols, inside,
+                  exact, order, q, info):
+    """Stage C of targets i = st + t (t < cnt, not skip[t]) from their K branches, rows t K … of Q and free,
+    their poses T[at[row]] (:func:`_select_one`): info[i] ← (count, position and rotation errors of q, any
+    inside, singular). One call per block, like :func:`urdfkin.kernels.analytic_branches.branches_block`."""
+    p2, f2 = ptol * ptol, 8.0 * math.sin(0.5 * min(rtol, math.pi)) ** 2
     for t in range(cnt):
         if skip[t]:
             continue
         i = st + t
-        c, e1, e2, a, s = _select_one(Q, free, T, t * K, K, Td, Q0, i, lower, upper, ptol, rtol, same, scale, sols,
+        c, e1, e2, a, s = _select_one(Q, free, T, at, t * K, K, Td, Q0, i, lower, upper, p2, f2, same, scale, sols,
                                       inside, exact, order, q)
         info[i, 0], info[i, 1], info[i, 2], info[i, 3], info[i, 4] = c, e1, e2, a, s
 
 
 @njit(cache=True, inline="always")
-def _select_one(Q, free, T, o, K, Td, Q0, i, lower, upper, ptol, rtol, same, scale, sols, inside, exact, order, q):
-    """Stage C of target i, T_d = Td[i] (4, 4), from its K branches: rows o … o + K − 1 of Q [rad], free
-    and their poses T (·, 4, 4): solutions first (sols[i] (K, n), NaN-padded), inside[i] (K,), the chosen
+def _select_one(Q, free, T, at, o, K, Td, Q0, i, lower, upper, p2, f2, same, scale, sols, inside, exact, order, q):
+    """Stage C of target i, T_d = Td[i] (4, 4), from its K branches: rows o … o + K − 1 of Q [rad] and free,
+    the pose of row r in T[at[r]] (·, 4, 4) (rows without a root have none): solutions first (sols[i] (K, n), NaN-padded), inside[i] (K,), the chosen
     q[i] (n,), with q0 = Q0[i]; exact, order (K,) are work arrays; inlined at numba's level into
     :func:`_select_block`'s loop (the same flags: none), so that its arrays are not reference-counted per target. Returns (count, position error [m] and
     rotation error [rad] of q, any inside, singular).
 
-    A row is exact when ‖Δp‖² ≤ ptol² and ‖R(q) − R_d‖²_F = 8 sin²(θ/2) ≤ 8 sin²(rtol/2) (no square root
-    or arc tangent per row); the errors themselves are computed for q, and for every row when none is exact."""
+    A row is exact when ‖Δp‖² ≤ p2 = ptol² and ‖R(q) − R_d‖²_F = 8 sin²(θ/2) ≤ f2 = 8 sin²(rtol/2) (no
+    square root or arc tangent per row); the errors themselves are computed for q, and for every row when
+    none is exact."""
     n = Q.shape[1]
-    p2, f2 = ptol * ptol, 8.0 * math.sin(0.5 * min(rtol, math.pi)) ** 2
     count = 0
     for r in range(K):
         exact[r] = False
         if Q[o + r, 0] != Q[o + r, 0]:
             continue
-        dx, dy, dz = Td[i, 0, 3] - T[o + r, 0, 3], Td[i, 1, 3] - T[o + r, 1, 3], Td[i, 2, 3] - T[o + r, 2, 3]
+        tr = at[o + r]
+        dx, dy, dz = Td[i, 0, 3] - T[tr, 0, 3], Td[i, 1, 3] - T[tr, 1, 3], Td[i, 2, 3] - T[tr, 2, 3]
         if dx * dx + dy * dy + dz * dz > p2:
             continue
         f = 0.0
         for a in range(3):
             for b in range(3):
-                f += (T[o + r, a, b] - Td[i, a, b]) ** 2
+                f += (T[tr, a, b] - Td[i, a, b]) ** 2
         exact[r] = f <= f2
     for r in range(K):  # solutions, without duplicates, in branch order
         if not exact[r]:
@@ -137,7 +139,7 @@ def _select_one(Q, free, T, o, K, Td, Q0, i, lower, upper, ptol, rtol, same, sca
         ls = math.inf
         for r in range(K):
             if Q[o + r, 0] == Q[o + r, 0]:
-                e1, e2 = _errors(T, o + r, Td, i)
+                e1, e2 = _errors(T, at[o + r], Td, i)
                 e = math.hypot(e1, scale * e2)
                 if e < ls:
                     best, ls = r, e
@@ -147,7 +149,7 @@ def _select_one(Q, free, T, o, K, Td, Q0, i, lower, upper, ptol, rtol, same, sca
         return count, NAN, NAN, any_inside, singular
     for c in range(n):
         q[i, c] = Q[o + best, c]
-    e1, e2 = _errors(T, o + best, Td, i)
+    e1, e2 = _errors(T, at[o + best], Td, i)
     return count, e1, e2, any_inside, singular
 
 
@@ -161,28 +163,27 @@ def _angle_differs(d, same):
 
 # ------------------------------------------------------------------ stages A–C for a block of targets
 @njit(cache=True)
-def _solve_block(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef, Td, Q0,
-                 st, cnt, ptol, rtol, same, scale, sols, inside, q, info):
-    """Targets st … st + cnt − 1 of Td (N, 4, 4) [base frame, m] with q0 Q0 (N, n): sols (N, K, n) [rad],
-    inside (N, K), q (N, n) and info (N, 5) = (count, position error [m] and rotation error [rad] of q,
-    any inside, singular). A target with a non-finite entry gets info[i, 0] = −1 and nothing else (the
-    caller raises). Returns 1 if the FK refused a joint value (cannot happen for finite inputs), else 0."""
-    K, n = sols.shape[1], sols.shape[2]
-    k = solved.shape[0]
-    R = cnt * K
-    return _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef,
-                             Td, Q0, st, cnt, ptol, rtol, same, scale, sols, inside, q, info, np.empty((4, 4)),
-                             np.empty(k), np.empty((3, K, k)), np.empty((R, n)), np.empty(R, dtype=np.bool_),
-                             np.empty(cnt, dtype=np.bool_), np.empty((R, n)), np.empty((R, 4, 4)),
-                             np.empty(K, dtype=np.bool_), np.empty(K, dtype=np.int64))
+def _block_work(K, n, k):
+    """The work arrays of :func:`_solve_block_into` for one block of TARGETS_PER_BLOCK targets (K branches
+    each, n joints, k solved): G, qf, th, Q, free, skip, Qfk, T, exact, order, at."""
+    R = TARGETS_PER_BLOCK * K
+    return (np.empty((4, 4)), np.empty(k), np.empty((3, K, k)), np.empty((R, n)), np.empty(R, dtype=np.bool_),
+            np.empty(TARGETS_PER_BLOCK, dtype=np.bool_), np.empty((R, n)), np.empty((R, 4, 4)),
+            np.empty(K, dtype=np.bool_), np.empty(K, dtype=np.int64), np.empty(R, dtype=np.int64))
 
 
 @njit(cache=True)
 def _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef, Td,
                       Q0, st, cnt, ptol, rtol, same, scale, sols, inside, q, info, G, qf, th, Q, free, skip, Qfk, T,
-                      exact, order):
-    """:func:`_solve_block` with its work arrays given: G (4, 4), qf (k,), th (3, K, k); the block's branches
-    Q (R, n), free (R,), Qfk (R, n) and poses T (R, 4, 4) for R ≥ cnt K rows; skip (≥ cnt,); exact, order (K,)."""
+                      exact, order, at):
+    """Targets st … st + cnt − 1 of Td (N, 4, 4) [base frame, m] with q0 Q0 (N, n): sols (N, K, n) [rad],
+    inside (N, K), q (N, n) and info (N, 5) = (count, position error [m] and rotation error [rad] of q,
+    any inside, singular). A target with a non-finite entry gets info[i, 0] = −1 and nothing else (the
+    caller raises). Returns 1 if the FK refused a joint value (cannot happen for finite inputs), else 0.
+
+    Work arrays: G (4, 4), qf (k,), th (3, K, k); the block's branches Q (R, n), free (R,), Qfk (R, n) and
+    poses T (R, 4, 4) for R ≥ cnt K rows, at (≥ R,) int64; skip (≥ cnt,); exact, order (K,). Only the
+    branches with a root go through the FK (T[at[r]]: the pose of branch row r)."""
     K, n = sols.shape[1], sols.shape[2]
     R = cnt * K
     branches_block(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td, Q0, st, cnt,
@@ -190,26 +191,39 @@ def _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fix
     for t in range(cnt):
         if skip[t]:
             info[st + t, 0] = -1.0
-    for r in range(R):  # rows without a root: FK at 0 (never used), since the FK refuses NaN
-        for c in range(n):
-            v = Q[r, c]
-            Qfk[r, c] = v if v == v else 0.0
-    bad = _fk_block(coef, Qfk, 0, R, T, np.empty((0, coef.shape[0] - 1, 4, 4)))  # the chain's one FK
-    _select_block(Q, free, T, K, Td, Q0, st, cnt, skip, lower, upper, ptol, rtol, same, scale, sols, inside, exact,
-                  order, q, info)
+    m = 0
+    for r in range(R):  # the rows with a root, packed (a NaN in them → 0: the FK refuses NaN)
+        at[r] = m
+        if Q[r, 0] == Q[r, 0]:
+            for c in range(n):
+                v = Q[r, c]
+                Qfk[m, c] = v if v == v else 0.0
+            m += 1
+    bad = _fk_block(coef, Qfk, 0, m, T, np.empty((0, coef.shape[0] - 1, 4, 4)))  # the chain's one FK
+    _select_block(Q, free, T, at, K, Td, Q0, st, cnt, skip, lower, upper, ptol, rtol, same, scale, sols, inside,
+                  exact, order, q, info)
     return bad
 
 
 def _solve_driver(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef, Td, Q0,
-                  ptol, rtol, same, scale, sols, inside, q, info):
-    """:func:`_solve_block` over all N targets of Td, block by block. Returns the blocks the FK refused."""
+                  ptol, rtol, same, scale, sols, inside, q, info, threads):
+    """:func:`_solve_block_into` over all N targets of Td, block by block, the blocks shared out in
+    ``threads`` equal runs, each with its work arrays (made once per run, not per block). Returns the
+    blocks the FK refused."""
     N = Td.shape[0]
-    bad = 0
-    for b in prange((N + TARGETS_PER_BLOCK - 1) // TARGETS_PER_BLOCK):
-        st = b * TARGETS_PER_BLOCK
-        bad += _solve_block(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef,
-                            Td, Q0, st, min(TARGETS_PER_BLOCK, N - st), ptol, rtol, same, scale, sols, inside, q, info)
-    return bad
+    K, n = sols.shape[1], sols.shape[2]
+    nblocks = (N + TARGETS_PER_BLOCK - 1) // TARGETS_PER_BLOCK
+    threads = max(1, min(threads, nblocks))
+    bad = np.zeros(threads, np.int64)
+    for t in prange(threads):
+        G, qf, th, Q, free, skip, Qfk, T, exact, order, at = _block_work(K, n, solved.shape[0])
+        for b in range(t * nblocks // threads, (t + 1) * nblocks // threads):
+            st = b * TARGETS_PER_BLOCK
+            bad[t] += _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower,
+                                        upper, coef, Td, Q0, st, min(TARGETS_PER_BLOCK, N - st), ptol, rtol, same,
+                                        scale, sols, inside, q, info, G, qf, th, Q, free, skip, Qfk, T, exact, order,
+                                        at)
+    return bad.sum()
 
 
 _solve_serial, _solve_parallel = serial_and_parallel(_solve_driver)
@@ -217,17 +231,21 @@ _solve_serial, _solve_parallel = serial_and_parallel(_solve_driver)
 
 def solve_batch(args, coef, Td, Q0, ptol, rtol, same, scale, sols, inside, q, info) -> int:
     """Stages A–C for targets Td (N, 4, 4) and q0 Q0 (N, n) into sols (N, K, n), inside (N, K), q (N, n),
-    info (N, 5) (see :func:`_solve_block`); ``args`` is the tuple (family, case, reverse, geo, Minv, solved,
+    info (N, 5) (see :func:`_solve_block_into`); ``args`` is the tuple (family, case, reverse, geo, Minv, solved,
     fixed_index, fixed_value, lower, upper), coef the packed chain (``Chain.packed``). Returns the number
     of blocks whose FK refused a joint value (0)."""
-    run = _solve_parallel if len(Td) >= PARALLEL_MIN else _solve_serial
-    return run(*args, coef, Td, Q0, ptol, rtol, same, scale, sols, inside, q, info)
+    if len(Td) >= PARALLEL_MIN:
+        import numba
+
+        return _solve_parallel(*args, coef, Td, Q0, ptol, rtol, same, scale, sols, inside, q, info,
+                               numba.get_num_threads())
+    return _solve_serial(*args, coef, Td, Q0, ptol, rtol, same, scale, sols, inside, q, info, 1)
 
 
 # ------------------------------------------------------------------ one target, four arguments
 # numba's dispatch costs ~0.45 µs per array argument and an allocation ~0.15 µs: the one-target path takes
 # its constants, q0, outputs and work arrays as views of three arrays made once (:func:`pack_one`).
-HEAD = 9  # codes: family, case, reverse, k, f, n, K, rows and columns of coef; then solved (k), fixed_index (f), order work (K)
+HEAD = 9  # codes: family, case, reverse, k, f, n, K, rows and columns of coef; then solved (k), fixed_index (f), order and at work (K each)
 CONSTANTS = 4  # data: ptol, rtol, same, scale; then geo, Minv, fixed_value, lower, upper, coef, q0, the outputs, work
 
 
@@ -252,7 +270,7 @@ def pack_one(args, coef, K, ptol, rtol, same, scale, q0):
     k, f, n = len(solved), len(fixed_index), len(lower)
     coef = np.ascontiguousarray(coef, dtype=np.float64)
     codes = np.array([family, case, int(reverse), k, f, n, K, coef.shape[0], coef.shape[1], *solved, *fixed_index,
-                      *([0] * K)], dtype=np.int64)
+                      *([0] * (2 * K))], dtype=np.int64)
     lay = one_layout(k, f, n, K, coef.size)
     data = np.zeros(lay["T"][1])
     for name, value in (("consts", [ptol, rtol, same, scale]), ("geo", geo), ("Minv", Minv),
@@ -271,6 +289,7 @@ def solve_one(codes, data, flags, Td):
     rows, cols = codes[7], codes[8]
     solved, fixed_index = codes[HEAD:HEAD + k], codes[HEAD + k:HEAD + k + f]
     order = codes[HEAD + k + f:HEAD + k + f + K]
+    at = codes[HEAD + k + f + K:HEAD + k + f + 2 * K]
     o = CONSTANTS
     geo = data[o:o + (k + 2) * 6].reshape((k + 2, 2, 3))
     o += (k + 2) * 6
@@ -304,7 +323,7 @@ def solve_one(codes, data, flags, Td):
     inside = flags[:K].reshape((1, K))
     bad = _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef,
                             Td.reshape((1, 4, 4)), q0, 0, 1, data[0], data[1], data[2], data[3], sols, inside, q, info,
-                            G, qf, th, Q, flags[K:2 * K], flags[3 * K:3 * K + 1], Qfk, T, flags[2 * K:3 * K], order)
+                            G, qf, th, Q, flags[K:2 * K], flags[3 * K:3 * K + 1], Qfk, T, flags[2 * K:3 * K], order, at)
     if bad:
         return -2
     return int(info[0, 0])
