@@ -74,10 +74,11 @@ def _select_block(Q, free, T, at, K, Td, Q0, st, cnt, skip, lower, upper, ptol, 
 @njit(cache=True, inline="always")
 def _select_one(Q, free, T, at, o, K, Td, Q0, i, lower, upper, p2, f2, same, scale, sols, inside, exact, order, q):
     """Stage C of target i, T_d = Td[i] (4, 4), from its K branches: rows o … o + K − 1 of Q [rad] and free,
-    the pose of row r in T[at[r]] (·, 4, 4) (rows without a root have none): solutions first (sols[i] (K, n), NaN-padded), inside[i] (K,), the chosen
-    q[i] (n,), with q0 = Q0[i]; exact, order (K,) are work arrays; inlined at numba's level into
-    :func:`_select_block`'s loop (the same flags: none), so that its arrays are not reference-counted per target. Returns (count, position error [m] and
-    rotation error [rad] of q, any inside, singular).
+    the pose of row r in T[at[r]] (·, 4, 4) (rows without a root have none): solutions first (sols[i] (K, n),
+    NaN-padded), inside[i] (K,), the chosen q[i] (n,), with q0 = Q0[i]; exact, order (K,) are work arrays;
+    inlined at numba's level into :func:`_select_block`'s loop (the same flags: none), so that its arrays
+    are not reference-counted per target. Returns (count, position error [m] and rotation error [rad] of q,
+    any inside, singular).
 
     A row is exact when ‖Δp‖² ≤ p2 = ptol² and ‖R(q) − R_d‖²_F = 8 sin²(θ/2) ≤ f2 = 8 sin²(rtol/2) (no
     square root or arc tangent per row); the errors themselves are computed for q, and for every row when
