@@ -99,7 +99,7 @@ def _orientation(ax, ay, az, bands, band_scale, bounds) -> int:
     return band * (last + 1) + sector
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def _eigenvalues(G, s, A, out) -> None:
     """Eigenvalues of the symmetric G[:s, :s] into out[:s], descending: cyclic Jacobi on the copy A
     (rotation formulas of Numerical Recipes §11.1, updating the symmetric entries only)."""
@@ -151,7 +151,7 @@ def _eigenvalues(G, s, A, out) -> None:
         out[b + 1] = v
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 def _eigenvalues_soa(A, s, m, active, off, diag, R) -> None:
     """:func:`_eigenvalues` (unsorted: left on the diagonals) of the m symmetric matrices A[:s, :s, b],
     b < m, at once, in loops across the matrices: each goes through exactly the sweeps and rotations
@@ -211,7 +211,7 @@ def _eigenvalues_soa(A, s, m, active, off, diag, R) -> None:
                         A[q, k, b] = h2
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def inverse_condition(G, s, rank, A, ev) -> float:
     """κ⁻¹ = √(λ_rank / λ_1) of the Gram matrix G[:s, :s] (0 at a singularity); A (6, 6), ev (6,) work."""
     _eigenvalues(G, s, A, ev)
@@ -412,27 +412,91 @@ def _to_solve(flat, start, m, ok, low, high, best_ic, idx) -> int:
 
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def solve_lockstep(A, s, m, dest, ic, active, off, diag, R) -> None:
+    """ic[dest[j]] ← κ⁻¹ = √(λ_min / λ_max) of the Gram matrices A[:s, :s, j], j < m (rank = s), by the
+    lockstep Jacobi (:func:`_eigenvalues_soa`, which overwrites A; each matrix's value depends on it
+    alone, so any grouping of the matrices gives the same bits). active (≥ m,) bool, off, diag (≥ m,),
+    R (≥ 3, ≥ m): work."""
+    _eigenvalues_soa(A, s, m, active, off, diag, R)
+    for j in range(m):  # the eigenvalues on the diagonal
+        top = A[0, 0, j]
+        bottom = A[0, 0, j]
+        for a in range(1, s):
+            top = max(top, A[a, a, j])
+            bottom = min(bottom, A[a, a, j])
+        ic[dest[j]] = math.sqrt(max(bottom, 0.0) / top) if top > 0.0 else 0.0
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 def _solve_selected(G, s, need, idx, start, ic, ok, low, high, x) -> None:
-    """ic[start + idx[j]] ← κ⁻¹ = √(λ_min / λ_max) of the Gram matrices idx[:need], by the lockstep Jacobi
-    (rank = s); they are first moved to the front of G (idx[j] ≥ j: in place). ok, low, high, x: work."""
+    """ic[start + idx[j]] ← κ⁻¹ of the Gram matrices idx[:need] (:func:`solve_lockstep`); they are first
+    moved to the front of G (idx[j] ≥ j: in place) and idx[j] becomes start + idx[j]. ok, low, high,
+    x: work."""
     for a in range(s):
         for c in range(s):
             for j in range(need):
                 G[a, c, j] = G[a, c, idx[j]]
-    _eigenvalues_soa(G, s, need, ok, low, high, x)
-    for j in range(need):  # the eigenvalues on the diagonal
-        top = G[0, 0, j]
-        bottom = G[0, 0, j]
-        for a in range(1, s):
-            top = max(top, G[a, a, j])
-            bottom = min(bottom, G[a, a, j])
-        ic[start + idx[j]] = math.sqrt(max(bottom, 0.0) / top) if top > 0.0 else 0.0
+    for j in range(need):
+        idx[j] += start
+    solve_lockstep(G, s, need, idx, ic, ok, low, high, x)
+
+
+QUEUE = 2 * SOA
+"""Gram matrices a fused-pipeline thread collects before one lockstep Jacobi solve (:func:`enqueue`):
+the solve's per-pass cost is spread over ≥ QUEUE − SOA matrices, not the ~10–40 of one SOA block
+(1 thread: ~3.3 µs a matrix over 8, ~1.6 µs over 64 or more)."""
+
+
+@njit(cache=True)
+def queue_work():
+    """The work arrays of :func:`enqueue` / :func:`flush`: QG (GRAM_MAX, GRAM_MAX, QUEUE), dest (QUEUE,)
+    int64, and the solve's active (QUEUE,) bool, off, diag (QUEUE,), R (3, QUEUE)."""
+    return (np.zeros((GRAM_MAX, GRAM_MAX, QUEUE)), np.empty(QUEUE, np.int64), np.empty(QUEUE, np.bool_),
+            np.empty(QUEUE), np.empty(QUEUE), np.empty((3, QUEUE)))
+
+
+@njit(cache=True)
+def enqueue(work, s, need, s0, queue, qn) -> int:
+    """Append the Gram matrices that a :func:`block_measures` call (solve=False, on samples s0 …; its
+    work arrays ``work``) left to solve to the queue (from :func:`queue_work`) holding qn, each with its
+    sample s0 + idx[j] as destination; returns the new count."""
+    G, idx = work[2], work[12]
+    QG, dest = queue[0], queue[1]
+    for a in range(s):
+        for c in range(s):
+            for j in range(need):
+                QG[a, c, qn + j] = G[a, c, idx[j]]
+    for j in range(need):
+        dest[qn + j] = s0 + idx[j]
+    return qn + need
+
+
+@njit(cache=True)
+def relocate(queue, q0, qn, where) -> None:
+    """Destinations q0 … qn − 1 of the queue ← where[destination] (the samples' places in the output)."""
+    dest = queue[1]
+    for j in range(q0, qn):
+        dest[j] = where[dest[j]]
+
+
+@njit(cache=True)
+def flush(queue, s, qn, ic) -> None:
+    """ic[dest[j]] ← κ⁻¹ of the qn queued Gram matrices (:func:`solve_lockstep`)."""
+    if qn > 0:
+        solve_lockstep(queue[0], s, qn, queue[1], ic, queue[2], queue[3], queue[4], queue[5])
+
+
+@njit(cache=True)
+def gram_size(task, basis, n) -> int:
+    """s = min(d, n), the Gram matrix size: d = the basis's columns, else 6 (pose) or 3 (position) rows."""
+    return min(basis.shape[1] if basis.shape[0] > 0 else (6 if task == TASK_POSE else 3), n)
 
 
 @njit(cache=True)
 def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin, inv_voxel, shape,
-                    flat, w, ic, R, P, G, L, inv, x, y, low, high, ok, A, ev, idx) -> None:
-    """The manipulability and κ⁻¹ of samples start … start + m − 1 (structure of arrays, see module)."""
+                    flat, w, ic, R, P, G, L, inv, x, y, low, high, ok, A, ev, idx, solve) -> int:
+    """The manipulability and κ⁻¹ of samples start … start + m − 1 (structure of arrays, see module);
+    returns the κ⁻¹ left to solve (solve=False: idx[:need] in G, ic still −1), else 0."""
     n = J.shape[2]
     r = 6 if task == TASK_POSE else 3
     _task_rows(T, J, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R)
@@ -442,11 +506,11 @@ def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best
         d = basis.shape[1]
         _project(basis, R, r, n, m, P)
         rows = P
-    s = min(d, n)
+    s = gram_size(task, basis, n)
     _gram(rows, d, n, m, G)
     if rank < s:
         _eigen_measures(G, s, rank, m, w_factor, start, w, ic, A, ev)
-        return
+        return 0
     _cholesky(G, s, m, L, inv, low, high, ok)
     _determinant_measure(L, s, m, ok, w_factor, start, w, low)
     _inverse_iteration(G, L, inv, s, m, x)
@@ -456,8 +520,11 @@ def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best
     for b in range(m):
         ic[start + b] = -1.0
     need = _to_solve(flat, start, m, ok, low, high, best_ic, idx)
+    if not solve:
+        return need
     if need > 0:
         _solve_selected(G, s, need, idx, start, ic, ok, low, high, x)
+    return 0
 
 
 @njit(cache=True)
@@ -471,12 +538,14 @@ def measure_work(n):
 
 @njit(cache=True)
 def block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin, inv_voxel, shape,
-                   flat, w, ic, work) -> None:
+                   flat, w, ic, work, solve=True) -> int:
     """Voxel, w and κ⁻¹ (or −1) of samples start … start + m − 1 (m ≤ SOA) of T (k, 4, 4), J (k, 6, n) into
-    flat, w, ic (k,), as :func:`sample_values` (its arguments); work: from :func:`measure_work`."""
+    flat, w, ic (k,), as :func:`sample_values` (its arguments); work: from :func:`measure_work`.
+    solve=False: the κ⁻¹ that need the exact solve are left at −1 and their number returned (their
+    Gram matrices in work, for :func:`enqueue`)."""
     R, P, G, L, inv, x, y, low, high, ok, A, ev, idx = work
-    _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin,
-                    inv_voxel, shape, flat, w, ic, R, P, G, L, inv, x, y, low, high, ok, A, ev, idx)
+    return _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin,
+                           inv_voxel, shape, flat, w, ic, R, P, G, L, inv, x, y, low, high, ok, A, ev, idx, solve)
 
 
 @njit(cache=True, parallel=True)

@@ -11,7 +11,9 @@ block at once, while it is in L1, to one int64 **code** per sample,
     code = (flat voxel index << BIN_BITS) | orientation bin      (bins < 2**BIN_BITS = 512),
 
 plus (measure_codes) its manipulability w and κ⁻¹ (or −1: pruned) from
-:func:`urdfkin.kernels.workspace.block_measures`, and the block's tip statistics. :func:`scatter_codes`
+:func:`urdfkin.kernels.workspace.block_measures`, and the block's tip statistics. The κ⁻¹ that need
+the exact Jacobi solve are queued per thread (their Gram matrices and places in the output) and solved
+QUEUE at a time in lockstep, not one SOA block's ~10–40 at a time. :func:`scatter_codes`
 then adds the codes to the map, in parallel over disjoint voxel ranges (exact operations: counts add,
 maxima max, bits OR), so the map is the same whatever the threads, blocks or chunk grouping.
 
@@ -32,7 +34,8 @@ from urdfkin.kernels.fk import BLOCK, JACOBIAN_WORK_ROWS, WORK_ROWS, _init_block
     _rows, _rows_at, _times_rows, jacobian_block_into
 from urdfkin.kernels.jit import FASTMATH, njit, prange
 from urdfkin.kernels.packing import COL_HAT
-from urdfkin.kernels.workspace import SOA, add_sample, block_measures, measure_work
+from urdfkin.kernels.workspace import QUEUE, SOA, add_sample, block_measures, enqueue, flush, gram_size, measure_work, \
+    queue_work, relocate
 
 __all__ = ["BIN_BITS", "STATS_COLUMNS", "part_bounds", "reach_codes", "measure_codes", "scatter_codes", "reduce_stats"]
 
@@ -126,10 +129,10 @@ def reduce_stats(blocks, stats):
 
 
 @njit(cache=True)
-def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, split, at):
+def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, where, split, at):
     """Block-local codes (and w, κ⁻¹ if w has rows) → codes[st0 …] grouped by part (part p: codes in
     [part_bounds[p], part_bounds[p + 1])), split (parts + 1,) ← the absolute starts of the groups;
-    at (≥ parts,) int64: work."""
+    where[b] ← the place of sample b (if w has rows); at (≥ parts,) int64: work."""
     parts = part_bounds.shape[0] - 1
     with_jacobian = w.shape[0] > 0
     for p in range(parts + 1):
@@ -156,6 +159,7 @@ def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, split, at):
         if with_jacobian:
             w[i] = wl[b]
             ic[i] = icl[b]
+            where[b] = i
 
 
 @njit(cache=True, parallel=True)
@@ -203,7 +207,7 @@ def reach_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, band
                 continue
             _tip_rows(W, home, axis, cnt, X)
             _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, local, st)
-            _place(local, none, none, cnt, part_bounds, st0, codes, none, none, splits[blk], at)
+            _place(local, none, none, cnt, part_bounds, st0, codes, none, none, none, splits[blk], at)
     return bad.sum()
 
 
@@ -233,9 +237,16 @@ def measure_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, ba
         icl = np.empty(BLOCK)
         at = np.empty(part_bounds.shape[0], np.int64)
         work = measure_work(n)
+        where = np.empty(BLOCK, np.int64)
+        queue = queue_work()
+        qn = 0
+        s = gram_size(task, basis, n)
         for blk in range(t * nblocks // threads, (t + 1) * nblocks // threads):
             st0 = blk * BLOCK
             cnt = min(BLOCK, k - st0)
+            if qn > QUEUE - BLOCK:  # room for this block's κ⁻¹ to solve
+                flush(queue, s, qn, ic)
+                qn = 0
             uniform_rows(key, first + st0, lo, span, QT, cnt)
             st = block_stats[blk]
             _empty_stats(st)
@@ -243,15 +254,19 @@ def measure_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, ba
                 bad[t] += 1
                 splits[blk, :] = st0
                 continue
-            for s0 in range(0, cnt, SOA):
-                block_measures(Tt, Jt, s0, min(SOA, cnt - s0), task, basis, inv_scale, w_factor, rank, best_ic,
-                               origin, inv_voxel, shape, flat, wl, icl, work)
+            q0 = qn
+            for s0 in range(0, cnt, SOA):  # the κ⁻¹ left to solve go to the queue (with their b here)
+                need = block_measures(Tt, Jt, s0, min(SOA, cnt - s0), task, basis, inv_scale, w_factor, rank,
+                                      best_ic, origin, inv_voxel, shape, flat, wl, icl, work, False)
+                qn = enqueue(work, s, need, s0, queue, qn)
             for r in range(3):
                 for b in range(cnt):
                     X[r, b] = Tt[b, r, 3]
                     X[3 + r, b] = Tt[b, r, axis]
             _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, local, st)
-            _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, splits[blk], at)
+            _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, where, splits[blk], at)
+            relocate(queue, q0, qn, where)
+        flush(queue, s, qn, ic)
     return bad.sum()
 
 
