@@ -330,9 +330,7 @@ def _store_jacobian(W, coef, Jb, frame, out, st, cnt):
     (:func:`_column_in_frame` with the tip pose P_b · M; W needs JACOBIAN_WORK_ROWS rows)."""
     n = Jb.shape[0] // 6
     if frame != 0:
-        M = _rows(coef, coef.shape[0] - 1, COL_HAT)
-        for b in range(cnt):
-            _set_rows(W, ROW_TIP, b, _times_rows(_rows_at(W, 0, b), M))
+        tip_rows_block(coef, W, cnt)
         for j in range(n):
             for b in range(cnt):
                 c = _column_in_frame(frame, Jb[j, b], Jb[n + j, b], Jb[2 * n + j, b],
@@ -365,10 +363,10 @@ def _fk_block(coef, Q, st, cnt, T, L):
 
 
 @njit(cache=True, fastmath=FASTMATH)
-def jacobian_block_into(coef, Q, st, cnt, frame, J, T, W, Jb):
-    """Block st … st + cnt − 1: J[st + b] (6, n) ← Jacobian in ``frame`` (FRAME_CODES); T[st + b] ← the tip
-    pose if T has rows. W (JACOBIAN_WORK_ROWS, ≥ cnt) and Jb (6 n, ≥ cnt) are work arrays (Jb is zeroed
-    here). Returns 1 if an angle is not finite, else 0."""
+def space_columns_block(coef, Q, st, cnt, W, Jb):
+    """Block st … st + cnt − 1 of Q (N, n), structure of arrays: Jb (6 n, ≥ cnt) ← the space Jacobian
+    columns (row r·n + k: entry r of column k; zeroed here), W's rows 0..11 ← the products P (the tip
+    pose is P · M). W (≥ WORK_ROWS, ≥ cnt). Returns 1 if an angle is not finite, else 0."""
     m = coef.shape[0] - 1
     for r in range(Jb.shape[0]):
         for b in range(cnt):
@@ -379,9 +377,28 @@ def jacobian_block_into(coef, Q, st, cnt, frame, J, T, W, Jb):
             return 1
         _add_space_column(coef, i, W, Jb, cnt)
         _multiply_factor(coef, i, W, cnt)
+    return 0
+
+
+@njit(cache=True, fastmath=FASTMATH)
+def tip_rows_block(coef, W, cnt):
+    """W's rows ROW_TIP … ROW_TIP + 11 ← the tip poses P · M (3×4 rows) of the block's products (rows
+    0..11, from :func:`space_columns_block`); the values :func:`_store_pose` stores."""
+    M = _rows(coef, coef.shape[0] - 1, COL_HAT)
+    for b in range(cnt):
+        _set_rows(W, ROW_TIP, b, _times_rows(_rows_at(W, 0, b), M))
+
+
+@njit(cache=True, fastmath=FASTMATH)
+def jacobian_block_into(coef, Q, st, cnt, frame, J, T, W, Jb):
+    """Block st … st + cnt − 1: J[st + b] (6, n) ← Jacobian in ``frame`` (FRAME_CODES); T[st + b] ← the tip
+    pose if T has rows. W (JACOBIAN_WORK_ROWS, ≥ cnt) and Jb (6 n, ≥ cnt) are work arrays (Jb is zeroed
+    here). Returns 1 if an angle is not finite, else 0."""
+    if space_columns_block(coef, Q, st, cnt, W, Jb) != 0:
+        return 1
     _store_jacobian(W, coef, Jb, frame, J, st, cnt)
     if T.shape[0] > 0:
-        _store_pose(W, _rows(coef, m, COL_HAT), T, st, cnt)
+        _store_pose(W, _rows(coef, coef.shape[0] - 1, COL_HAT), T, st, cnt)
     return 0
 
 

@@ -236,6 +236,14 @@ def _rayleigh_soa(G, s, x, m, out) -> None:
         out[b] = out[b] / den if den > 0.0 else 0.0
 
 
+@njit(cache=True, fastmath=FASTMATH)
+def _translational_row(t0, t1, t2, w0, w1, w2, v0, v1, v2, inv_scale):
+    """(v − t × ω) / L of one space Jacobian column (ω, v) at the tip position t (the one formula of both
+    layouts below, compiled on its own: the same bits whichever calls it)."""
+    return ((v0 - (t1 * w2 - t2 * w1)) * inv_scale, (v1 - (t2 * w0 - t0 * w2)) * inv_scale,
+            (v2 - (t0 * w1 - t1 * w0)) * inv_scale)
+
+
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 def _task_rows(T, J, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R) -> None:
     """flat[start + b] ← the voxel of sample start + b, R[row, joint, b] ← its world-aligned, scaled task
@@ -252,9 +260,31 @@ def _task_rows(T, J, start, m, task, inv_scale, origin, inv_voxel, shape, flat, 
                 R[0, j, b] = w0
                 R[1, j, b] = w1
                 R[2, j, b] = w2
-            R[r0, j, b] = (J[i, 3, j] - (t1 * w2 - t2 * w1)) * inv_scale
-            R[r0 + 1, j, b] = (J[i, 4, j] - (t2 * w0 - t0 * w2)) * inv_scale
-            R[r0 + 2, j, b] = (J[i, 5, j] - (t0 * w1 - t1 * w0)) * inv_scale
+            R[r0, j, b], R[r0 + 1, j, b], R[r0 + 2, j, b] = _translational_row(
+                t0, t1, t2, w0, w1, w2, J[i, 3, j], J[i, 4, j], J[i, 5, j], inv_scale)
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _task_rows_soa(W, tip, Jb, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R) -> None:
+    """:func:`_task_rows` (same values) of the samples in columns start … start + m − 1 of fk's block
+    arrays: Jb (6 n, ·) the space columns (row r·n + k), W rows tip … tip + 11 the tip poses' 3×4 rows
+    (urdfkin.kernels.fk.space_columns_block / tip_rows_block); loops across the samples."""
+    n = Jb.shape[0] // 6
+    r0 = 3 if task == TASK_POSE else 0
+    for b in range(m):
+        flat[start + b] = _voxel(W[tip + 3, start + b], W[tip + 7, start + b], W[tip + 11, start + b], origin,
+                                 inv_voxel, shape)
+    for j in range(n):
+        for b in range(m):
+            i = start + b
+            w0, w1, w2 = Jb[j, i], Jb[n + j, i], Jb[2 * n + j, i]
+            if task == TASK_POSE:
+                R[0, j, b] = w0
+                R[1, j, b] = w1
+                R[2, j, b] = w2
+            R[r0, j, b], R[r0 + 1, j, b], R[r0 + 2, j, b] = _translational_row(
+                W[tip + 3, i], W[tip + 7, i], W[tip + 11, i], w0, w1, w2, Jb[3 * n + j, i], Jb[4 * n + j, i],
+                Jb[5 * n + j, i], inv_scale)
 
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
@@ -393,17 +423,23 @@ def _power_iteration(G, s, m, x, y) -> None:
 
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
-def _to_solve(flat, start, m, ok, low, high, best_ic, idx) -> int:
+def _gather(best_ic, flat, start, m, out) -> None:
+    """out[b] ← best_ic[flat[start + b]], b < m: the voxels' bests in one loop of loads only (misses at
+    random voxels of a map far larger than the caches overlap, ~10 in flight)."""
+    for b in range(m):
+        out[b] = best_ic[flat[start + b]]
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _to_solve(m, ok, low, high, bests, idx) -> int:
     """The samples whose κ⁻¹ can beat their voxel's best (see module): their b into idx, their number
     returned. low ≥ λ_min, high ≤ λ_max: the Rayleigh quotients; ok: the Cholesky succeeded (else the
-    sample is numerically singular, κ⁻¹ ≲ 1e-8: w and κ⁻¹ count as 0, which never raises a best).
-
-    Branch-free (every b is written to idx, the count advances only for the kept ones): best_ic is
-    read at random voxels of a map far larger than the caches, and a branch on the value read would
-    wait for each miss in turn."""
+    sample is numerically singular, κ⁻¹ ≲ 1e-8: w and κ⁻¹ count as 0, which never raises a best);
+    bests: the voxels' best κ⁻¹ (:func:`_gather`). Branch-free (every b is written to idx, the count
+    advances only for the kept ones)."""
     need = 0
     for b in range(m):
-        best = best_ic[flat[start + b]]
+        best = bests[b]
         bound = min(math.sqrt(max(low[b], 0.0) / high[b]), 1.0) if high[b] > 0.0 else 1.0
         keep = ok[b] & ((best < PRUNE_FLOOR) | (bound + PRUNE_MARGIN >= best))
         idx[need] = b
@@ -493,13 +529,13 @@ def gram_size(task, basis, n) -> int:
 
 
 @njit(cache=True)
-def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin, inv_voxel, shape,
-                    flat, w, ic, R, P, G, L, inv, x, y, low, high, ok, A, ev, idx, solve) -> int:
-    """The manipulability and κ⁻¹ of samples start … start + m − 1 (structure of arrays, see module);
-    returns the κ⁻¹ left to solve (solve=False: idx[:need] in G, ic still −1), else 0."""
-    n = J.shape[2]
+def _measures_of_rows(n, start, m, task, basis, w_factor, rank, best_ic, flat, w, ic, R, P, G, L, inv, x, y, low,
+                      high, ok, A, ev, idx, bests, solve) -> int:
+    """The manipulability and κ⁻¹ of samples start … start + m − 1 from their task rows R and voxels flat
+    (structure of arrays, see module); returns the κ⁻¹ left to solve (solve=False: idx[:need] in G, ic
+    still −1), else 0."""
     r = 6 if task == TASK_POSE else 3
-    _task_rows(T, J, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R)
+    _gather(best_ic, flat, start, m, bests)  # first: the misses complete while the rows are worked on
     d = r
     rows = R
     if basis.shape[0] > 0:  # project on the directions the arm moves in
@@ -519,7 +555,7 @@ def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best
     _rayleigh_soa(G, s, y, m, high)  # ≤ λ_max
     for b in range(m):
         ic[start + b] = -1.0
-    need = _to_solve(flat, start, m, ok, low, high, best_ic, idx)
+    need = _to_solve(m, ok, low, high, bests, idx)
     if not solve:
         return need
     if need > 0:
@@ -533,7 +569,7 @@ def measure_work(n):
     return (np.empty((6, n, SOA)), np.empty((6, n, SOA)), np.empty((GRAM_MAX, GRAM_MAX, SOA)),
             np.zeros((GRAM_MAX, GRAM_MAX, SOA)), np.empty((GRAM_MAX, SOA)), np.empty((GRAM_MAX, SOA)),
             np.empty((GRAM_MAX, SOA)), np.empty(SOA), np.empty(SOA), np.empty(SOA, dtype=np.bool_),
-            np.empty((GRAM_MAX, GRAM_MAX)), np.empty(GRAM_MAX), np.empty(SOA, np.int64))
+            np.empty((GRAM_MAX, GRAM_MAX)), np.empty(GRAM_MAX), np.empty(SOA, np.int64), np.empty(SOA))
 
 
 @njit(cache=True)
@@ -543,9 +579,21 @@ def block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_
     flat, w, ic (k,), as :func:`sample_values` (its arguments); work: from :func:`measure_work`.
     solve=False: the κ⁻¹ that need the exact solve are left at −1 and their number returned (their
     Gram matrices in work, for :func:`enqueue`)."""
-    R, P, G, L, inv, x, y, low, high, ok, A, ev, idx = work
-    return _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin,
-                           inv_voxel, shape, flat, w, ic, R, P, G, L, inv, x, y, low, high, ok, A, ev, idx, solve)
+    R, P, G, L, inv, x, y, low, high, ok, A, ev, idx, bests = work
+    _task_rows(T, J, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R)
+    return _measures_of_rows(J.shape[2], start, m, task, basis, w_factor, rank, best_ic, flat, w, ic, R, P, G, L, inv,
+                             x, y, low, high, ok, A, ev, idx, bests, solve)
+
+
+@njit(cache=True)
+def block_measures_soa(W, tip, Jb, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin, inv_voxel,
+                       shape, flat, w, ic, work, solve=True) -> int:
+    """:func:`block_measures` (the same values) of the samples in columns start … start + m − 1 of fk's
+    block arrays (see :func:`_task_rows_soa`), without poses and Jacobians stored per sample."""
+    R, P, G, L, inv, x, y, low, high, ok, A, ev, idx, bests = work
+    _task_rows_soa(W, tip, Jb, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R)
+    return _measures_of_rows(Jb.shape[0] // 6, start, m, task, basis, w_factor, rank, best_ic, flat, w, ic, R, P, G,
+                             L, inv, x, y, low, high, ok, A, ev, idx, bests, solve)
 
 
 @njit(cache=True, parallel=True)

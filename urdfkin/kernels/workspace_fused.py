@@ -5,16 +5,16 @@ orientation bin, without materialising poses or Jacobians for the whole block.
 of a chunk's counter stream (:mod:`urdfkin.kernels.counter_rng`), BLOCK (the FK block of
 :mod:`urdfkin.kernels.fk`) samples at a time per thread. Each FK block draws its configurations into a
 small (BLOCK, n) buffer, runs the block functions of :mod:`urdfkin.kernels.fk` (the one compiled FK:
-``_init_block`` / ``_load_angles`` / ``_multiply_factor``, or ``jacobian_block_into``) and reduces the
-block at once, while it is in L1, to one int64 **code** per sample,
+``_init_block`` / ``_load_angles`` / ``_multiply_factor``, or ``space_columns_block`` /
+``tip_rows_block``) and reduces the block at once, while it is in L1, to one int64 **code** per sample,
 
     code = (flat voxel index << BIN_BITS) | orientation bin      (bins < 2**BIN_BITS = 512),
 
 plus (measure_codes) its manipulability w and κ⁻¹ (or −1: pruned) from
-:func:`urdfkin.kernels.workspace.block_measures`, and the block's tip statistics. The κ⁻¹ that need
-the exact Jacobi solve are queued per thread (their Gram matrices and places in the output) and solved
-QUEUE at a time in lockstep, not one SOA block's ~10–40 at a time. :func:`scatter_codes`
-then adds the codes to the map, in parallel over disjoint voxel ranges (exact operations: counts add,
+:func:`urdfkin.kernels.workspace.block_measures_soa` (straight from fk's block arrays), and the block's
+tip statistics. The κ⁻¹ that need the exact Jacobi solve are queued per thread (their Gram matrices
+and places in the output) and solved QUEUE at a time in lockstep, not one SOA block's ~10–40 at a
+time. :func:`scatter_codes` then adds the codes to the map, in parallel over disjoint voxel ranges (exact operations: counts add,
 maxima max, bits OR), so the map is the same whatever the threads, blocks or chunk grouping.
 
 Every sample's code, w and κ⁻¹ depend on that sample alone (its configuration and, for pruning, the
@@ -30,12 +30,12 @@ import math
 import numpy as np
 
 from urdfkin.kernels.counter_rng import uniform_rows
-from urdfkin.kernels.fk import BLOCK, JACOBIAN_WORK_ROWS, WORK_ROWS, _init_block, _load_angles, _multiply_factor, \
-    _rows, _rows_at, _times_rows, jacobian_block_into
+from urdfkin.kernels.fk import BLOCK, JACOBIAN_WORK_ROWS, ROW_TIP, WORK_ROWS, _init_block, _load_angles, \
+    _multiply_factor, _rows, _rows_at, _times_rows, space_columns_block, tip_rows_block
 from urdfkin.kernels.jit import FASTMATH, njit, prange
 from urdfkin.kernels.packing import COL_HAT
-from urdfkin.kernels.workspace import QUEUE, SOA, add_sample, block_measures, enqueue, flush, gram_size, measure_work, \
-    queue_work, relocate
+from urdfkin.kernels.workspace import QUEUE, SOA, add_sample, block_measures_soa, enqueue, flush, gram_size, \
+    measure_work, queue_work, relocate
 
 __all__ = ["BIN_BITS", "STATS_COLUMNS", "part_bounds", "reach_codes", "measure_codes", "scatter_codes", "reduce_stats"]
 
@@ -228,8 +228,6 @@ def measure_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, ba
         QT = np.empty((n, BLOCK))
         W = np.empty((JACOBIAN_WORK_ROWS, BLOCK))
         Jb = np.empty((6 * n, BLOCK))
-        Tt = np.empty((BLOCK, 4, 4))
-        Jt = np.empty((BLOCK, 6, n))
         X = np.empty((7, BLOCK))
         local = np.empty(BLOCK, np.int64)
         flat = np.empty(BLOCK, np.int64)
@@ -250,19 +248,20 @@ def measure_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, ba
             uniform_rows(key, first + st0, lo, span, QT, cnt)
             st = block_stats[blk]
             _empty_stats(st)
-            if jacobian_block_into(coef, QT.T, 0, cnt, 0, Jt, Tt, W, Jb) != 0:
+            if space_columns_block(coef, QT.T, 0, cnt, W, Jb) != 0:
                 bad[t] += 1
                 splits[blk, :] = st0
                 continue
+            tip_rows_block(coef, W, cnt)
             q0 = qn
             for s0 in range(0, cnt, SOA):  # the κ⁻¹ left to solve go to the queue (with their b here)
-                need = block_measures(Tt, Jt, s0, min(SOA, cnt - s0), task, basis, inv_scale, w_factor, rank,
-                                      best_ic, origin, inv_voxel, shape, flat, wl, icl, work, False)
+                need = block_measures_soa(W, ROW_TIP, Jb, s0, min(SOA, cnt - s0), task, basis, inv_scale, w_factor,
+                                          rank, best_ic, origin, inv_voxel, shape, flat, wl, icl, work, False)
                 qn = enqueue(work, s, need, s0, queue, qn)
             for r in range(3):
                 for b in range(cnt):
-                    X[r, b] = Tt[b, r, 3]
-                    X[3 + r, b] = Tt[b, r, axis]
+                    X[r, b] = W[ROW_TIP + 4 * r + 3, b]
+                    X[3 + r, b] = W[ROW_TIP + 4 * r + axis, b]
             _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, local, st)
             _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, where, splits[blk], at)
             relocate(queue, q0, qn, where)
