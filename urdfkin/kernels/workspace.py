@@ -99,7 +99,7 @@ def _orientation(ax, ay, az, bands, band_scale, bounds) -> int:
     return band * (last + 1) + sector
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def _eigenvalues(G, s, A, out) -> None:
     """Eigenvalues of the symmetric G[:s, :s] into out[:s], descending: cyclic Jacobi on the copy A
     (rotation formulas of Numerical Recipes §11.1, updating the symmetric entries only)."""
@@ -151,7 +151,7 @@ def _eigenvalues(G, s, A, out) -> None:
         out[b + 1] = v
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 def _eigenvalues_soa(A, s, m, active, off, diag, R) -> None:
     """:func:`_eigenvalues` (unsorted: left on the diagonals) of the m symmetric matrices A[:s, :s, b],
     b < m, at once, in loops across the matrices: each goes through exactly the sweeps and rotations
@@ -211,7 +211,7 @@ def _eigenvalues_soa(A, s, m, active, off, diag, R) -> None:
                         A[q, k, b] = h2
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def inverse_condition(G, s, rank, A, ev) -> float:
     """κ⁻¹ = √(λ_rank / λ_1) of the Gram matrix G[:s, :s] (0 at a singularity); A (6, 6), ev (6,) work."""
     _eigenvalues(G, s, A, ev)
@@ -236,6 +236,14 @@ def _rayleigh_soa(G, s, x, m, out) -> None:
         out[b] = out[b] / den if den > 0.0 else 0.0
 
 
+@njit(cache=True, fastmath=FASTMATH)
+def _translational_row(t0, t1, t2, w0, w1, w2, v0, v1, v2, inv_scale):
+    """(v − t × ω) / L of one space Jacobian column (ω, v) at the tip position t (the one formula of both
+    layouts below, compiled on its own: the same bits whichever calls it)."""
+    return ((v0 - (t1 * w2 - t2 * w1)) * inv_scale, (v1 - (t2 * w0 - t0 * w2)) * inv_scale,
+            (v2 - (t0 * w1 - t1 * w0)) * inv_scale)
+
+
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 def _task_rows(T, J, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R) -> None:
     """flat[start + b] ← the voxel of sample start + b, R[row, joint, b] ← its world-aligned, scaled task
@@ -252,9 +260,31 @@ def _task_rows(T, J, start, m, task, inv_scale, origin, inv_voxel, shape, flat, 
                 R[0, j, b] = w0
                 R[1, j, b] = w1
                 R[2, j, b] = w2
-            R[r0, j, b] = (J[i, 3, j] - (t1 * w2 - t2 * w1)) * inv_scale
-            R[r0 + 1, j, b] = (J[i, 4, j] - (t2 * w0 - t0 * w2)) * inv_scale
-            R[r0 + 2, j, b] = (J[i, 5, j] - (t0 * w1 - t1 * w0)) * inv_scale
+            R[r0, j, b], R[r0 + 1, j, b], R[r0 + 2, j, b] = _translational_row(
+                t0, t1, t2, w0, w1, w2, J[i, 3, j], J[i, 4, j], J[i, 5, j], inv_scale)
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _task_rows_soa(W, tip, Jb, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R) -> None:
+    """:func:`_task_rows` (same values) of the samples in columns start … start + m − 1 of fk's block
+    arrays: Jb (6 n, ·) the space columns (row r·n + k), W rows tip … tip + 11 the tip poses' 3×4 rows
+    (urdfkin.kernels.fk.space_columns_block / tip_rows_block); loops across the samples."""
+    n = Jb.shape[0] // 6
+    r0 = 3 if task == TASK_POSE else 0
+    for b in range(m):
+        flat[start + b] = _voxel(W[tip + 3, start + b], W[tip + 7, start + b], W[tip + 11, start + b], origin,
+                                 inv_voxel, shape)
+    for j in range(n):
+        for b in range(m):
+            i = start + b
+            w0, w1, w2 = Jb[j, i], Jb[n + j, i], Jb[2 * n + j, i]
+            if task == TASK_POSE:
+                R[0, j, b] = w0
+                R[1, j, b] = w1
+                R[2, j, b] = w2
+            R[r0, j, b], R[r0 + 1, j, b], R[r0 + 2, j, b] = _translational_row(
+                W[tip + 3, i], W[tip + 7, i], W[tip + 11, i], w0, w1, w2, Jb[3 * n + j, i], Jb[4 * n + j, i],
+                Jb[5 * n + j, i], inv_scale)
 
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
@@ -393,17 +423,23 @@ def _power_iteration(G, s, m, x, y) -> None:
 
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
-def _to_solve(flat, start, m, ok, low, high, best_ic, idx) -> int:
+def _gather(best_ic, flat, start, m, out) -> None:
+    """out[b] ← best_ic[flat[start + b]], b < m: the voxels' bests in one loop of loads only (misses at
+    random voxels of a map far larger than the caches overlap, ~10 in flight)."""
+    for b in range(m):
+        out[b] = best_ic[flat[start + b]]
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _to_solve(m, ok, low, high, bests, idx) -> int:
     """The samples whose κ⁻¹ can beat their voxel's best (see module): their b into idx, their number
     returned. low ≥ λ_min, high ≤ λ_max: the Rayleigh quotients; ok: the Cholesky succeeded (else the
-    sample is numerically singular, κ⁻¹ ≲ 1e-8: w and κ⁻¹ count as 0, which never raises a best).
-
-    Branch-free (every b is written to idx, the count advances only for the kept ones): best_ic is
-    read at random voxels of a map far larger than the caches, and a branch on the value read would
-    wait for each miss in turn."""
+    sample is numerically singular, κ⁻¹ ≲ 1e-8: w and κ⁻¹ count as 0, which never raises a best);
+    bests: the voxels' best κ⁻¹ (:func:`_gather`). Branch-free (every b is written to idx, the count
+    advances only for the kept ones)."""
     need = 0
     for b in range(m):
-        best = best_ic[flat[start + b]]
+        best = bests[b]
         bound = min(math.sqrt(max(low[b], 0.0) / high[b]), 1.0) if high[b] > 0.0 else 1.0
         keep = ok[b] & ((best < PRUNE_FLOOR) | (bound + PRUNE_MARGIN >= best))
         idx[need] = b
@@ -412,41 +448,105 @@ def _to_solve(flat, start, m, ok, low, high, best_ic, idx) -> int:
 
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def solve_lockstep(A, s, m, dest, ic, active, off, diag, R) -> None:
+    """ic[dest[j]] ← κ⁻¹ = √(λ_min / λ_max) of the Gram matrices A[:s, :s, j], j < m (rank = s), by the
+    lockstep Jacobi (:func:`_eigenvalues_soa`, which overwrites A; each matrix's value depends on it
+    alone, so any grouping of the matrices gives the same bits). active (≥ m,) bool, off, diag (≥ m,),
+    R (≥ 3, ≥ m): work."""
+    _eigenvalues_soa(A, s, m, active, off, diag, R)
+    for j in range(m):  # the eigenvalues on the diagonal
+        top = A[0, 0, j]
+        bottom = A[0, 0, j]
+        for a in range(1, s):
+            top = max(top, A[a, a, j])
+            bottom = min(bottom, A[a, a, j])
+        ic[dest[j]] = math.sqrt(max(bottom, 0.0) / top) if top > 0.0 else 0.0
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 def _solve_selected(G, s, need, idx, start, ic, ok, low, high, x) -> None:
-    """ic[start + idx[j]] ← κ⁻¹ = √(λ_min / λ_max) of the Gram matrices idx[:need], by the lockstep Jacobi
-    (rank = s); they are first moved to the front of G (idx[j] ≥ j: in place). ok, low, high, x: work."""
+    """ic[start + idx[j]] ← κ⁻¹ of the Gram matrices idx[:need] (:func:`solve_lockstep`); they are first
+    moved to the front of G (idx[j] ≥ j: in place) and idx[j] becomes start + idx[j]. ok, low, high,
+    x: work."""
     for a in range(s):
         for c in range(s):
             for j in range(need):
                 G[a, c, j] = G[a, c, idx[j]]
-    _eigenvalues_soa(G, s, need, ok, low, high, x)
-    for j in range(need):  # the eigenvalues on the diagonal
-        top = G[0, 0, j]
-        bottom = G[0, 0, j]
-        for a in range(1, s):
-            top = max(top, G[a, a, j])
-            bottom = min(bottom, G[a, a, j])
-        ic[start + idx[j]] = math.sqrt(max(bottom, 0.0) / top) if top > 0.0 else 0.0
+    for j in range(need):
+        idx[j] += start
+    solve_lockstep(G, s, need, idx, ic, ok, low, high, x)
+
+
+QUEUE = 2 * SOA
+"""Gram matrices a fused-pipeline thread collects before one lockstep Jacobi solve (:func:`enqueue`):
+the solve's per-pass cost is spread over ≥ QUEUE − SOA matrices, not the ~10–40 of one SOA block
+(1 thread: ~3.3 µs a matrix over 8, ~1.6 µs over 64 or more)."""
 
 
 @njit(cache=True)
-def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin, inv_voxel, shape,
-                    flat, w, ic, R, P, G, L, inv, x, y, low, high, ok, A, ev, idx) -> None:
-    """The manipulability and κ⁻¹ of samples start … start + m − 1 (structure of arrays, see module)."""
-    n = J.shape[2]
+def queue_work():
+    """The work arrays of :func:`enqueue` / :func:`flush`: QG (GRAM_MAX, GRAM_MAX, QUEUE), dest (QUEUE,)
+    int64, and the solve's active (QUEUE,) bool, off, diag (QUEUE,), R (3, QUEUE)."""
+    return (np.zeros((GRAM_MAX, GRAM_MAX, QUEUE)), np.empty(QUEUE, np.int64), np.empty(QUEUE, np.bool_),
+            np.empty(QUEUE), np.empty(QUEUE), np.empty((3, QUEUE)))
+
+
+@njit(cache=True)
+def enqueue(work, s, need, s0, queue, qn) -> int:
+    """Append the Gram matrices that a :func:`block_measures` call (solve=False, on samples s0 …; its
+    work arrays ``work``) left to solve to the queue (from :func:`queue_work`) holding qn, each with its
+    sample s0 + idx[j] as destination; returns the new count."""
+    G, idx = work[2], work[12]
+    QG, dest = queue[0], queue[1]
+    for a in range(s):
+        for c in range(s):
+            for j in range(need):
+                QG[a, c, qn + j] = G[a, c, idx[j]]
+    for j in range(need):
+        dest[qn + j] = s0 + idx[j]
+    return qn + need
+
+
+@njit(cache=True)
+def relocate(queue, q0, qn, where) -> None:
+    """Destinations q0 … qn − 1 of the queue ← where[destination] (the samples' places in the output)."""
+    dest = queue[1]
+    for j in range(q0, qn):
+        dest[j] = where[dest[j]]
+
+
+@njit(cache=True)
+def flush(queue, s, qn, ic) -> None:
+    """ic[dest[j]] ← κ⁻¹ of the qn queued Gram matrices (:func:`solve_lockstep`)."""
+    if qn > 0:
+        solve_lockstep(queue[0], s, qn, queue[1], ic, queue[2], queue[3], queue[4], queue[5])
+
+
+@njit(cache=True)
+def gram_size(task, basis, n) -> int:
+    """s = min(d, n), the Gram matrix size: d = the basis's columns, else 6 (pose) or 3 (position) rows."""
+    return min(basis.shape[1] if basis.shape[0] > 0 else (6 if task == TASK_POSE else 3), n)
+
+
+@njit(cache=True)
+def _measures_of_rows(n, start, m, task, basis, w_factor, rank, best_ic, flat, w, ic, R, P, G, L, inv, x, y, low,
+                      high, ok, A, ev, idx, bests, solve) -> int:
+    """The manipulability and κ⁻¹ of samples start … start + m − 1 from their task rows R and voxels flat
+    (structure of arrays, see module); returns the κ⁻¹ left to solve (solve=False: idx[:need] in G, ic
+    still −1), else 0."""
     r = 6 if task == TASK_POSE else 3
-    _task_rows(T, J, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R)
+    _gather(best_ic, flat, start, m, bests)  # first: the misses complete while the rows are worked on
     d = r
     rows = R
     if basis.shape[0] > 0:  # project on the directions the arm moves in
         d = basis.shape[1]
         _project(basis, R, r, n, m, P)
         rows = P
-    s = min(d, n)
+    s = gram_size(task, basis, n)
     _gram(rows, d, n, m, G)
     if rank < s:
         _eigen_measures(G, s, rank, m, w_factor, start, w, ic, A, ev)
-        return
+        return 0
     _cholesky(G, s, m, L, inv, low, high, ok)
     _determinant_measure(L, s, m, ok, w_factor, start, w, low)
     _inverse_iteration(G, L, inv, s, m, x)
@@ -455,9 +555,12 @@ def _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best
     _rayleigh_soa(G, s, y, m, high)  # ≤ λ_max
     for b in range(m):
         ic[start + b] = -1.0
-    need = _to_solve(flat, start, m, ok, low, high, best_ic, idx)
+    need = _to_solve(m, ok, low, high, bests, idx)
+    if not solve:
+        return need
     if need > 0:
         _solve_selected(G, s, need, idx, start, ic, ok, low, high, x)
+    return 0
 
 
 @njit(cache=True)
@@ -466,17 +569,31 @@ def measure_work(n):
     return (np.empty((6, n, SOA)), np.empty((6, n, SOA)), np.empty((GRAM_MAX, GRAM_MAX, SOA)),
             np.zeros((GRAM_MAX, GRAM_MAX, SOA)), np.empty((GRAM_MAX, SOA)), np.empty((GRAM_MAX, SOA)),
             np.empty((GRAM_MAX, SOA)), np.empty(SOA), np.empty(SOA), np.empty(SOA, dtype=np.bool_),
-            np.empty((GRAM_MAX, GRAM_MAX)), np.empty(GRAM_MAX), np.empty(SOA, np.int64))
+            np.empty((GRAM_MAX, GRAM_MAX)), np.empty(GRAM_MAX), np.empty(SOA, np.int64), np.empty(SOA))
 
 
 @njit(cache=True)
 def block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin, inv_voxel, shape,
-                   flat, w, ic, work) -> None:
+                   flat, w, ic, work, solve=True) -> int:
     """Voxel, w and κ⁻¹ (or −1) of samples start … start + m − 1 (m ≤ SOA) of T (k, 4, 4), J (k, 6, n) into
-    flat, w, ic (k,), as :func:`sample_values` (its arguments); work: from :func:`measure_work`."""
-    R, P, G, L, inv, x, y, low, high, ok, A, ev, idx = work
-    _block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin,
-                    inv_voxel, shape, flat, w, ic, R, P, G, L, inv, x, y, low, high, ok, A, ev, idx)
+    flat, w, ic (k,), as :func:`sample_values` (its arguments); work: from :func:`measure_work`.
+    solve=False: the κ⁻¹ that need the exact solve are left at −1 and their number returned (their
+    Gram matrices in work, for :func:`enqueue`)."""
+    R, P, G, L, inv, x, y, low, high, ok, A, ev, idx, bests = work
+    _task_rows(T, J, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R)
+    return _measures_of_rows(J.shape[2], start, m, task, basis, w_factor, rank, best_ic, flat, w, ic, R, P, G, L, inv,
+                             x, y, low, high, ok, A, ev, idx, bests, solve)
+
+
+@njit(cache=True)
+def block_measures_soa(W, tip, Jb, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin, inv_voxel,
+                       shape, flat, w, ic, work, solve=True) -> int:
+    """:func:`block_measures` (the same values) of the samples in columns start … start + m − 1 of fk's
+    block arrays (see :func:`_task_rows_soa`), without poses and Jacobians stored per sample."""
+    R, P, G, L, inv, x, y, low, high, ok, A, ev, idx, bests = work
+    _task_rows_soa(W, tip, Jb, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R)
+    return _measures_of_rows(Jb.shape[0] // 6, start, m, task, basis, w_factor, rank, best_ic, flat, w, ic, R, P, G,
+                             L, inv, x, y, low, high, ok, A, ev, idx, bests, solve)
 
 
 @njit(cache=True, parallel=True)
