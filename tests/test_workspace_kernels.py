@@ -155,17 +155,48 @@ def test_fused_pipeline_equals_the_unfused_kernels_bit_for_bit():
         spec = prepare(chain, 150_000, 0.05, manipulability=manipulability, chunk_samples=70_000, seed=3)
         fused = VoxelMap.empty(spec.grid, spec.bins)
         fused_solves = compute_chunks(spec, range(spec.plan.chunks), fused)
-        unfused = VoxelMap.empty(spec.grid, spec.bins)
+        # positions only, the fused path skips UR5's last joint (about tool0's z through its origin): the
+        # same bits as the chain without it; the full chain's voxels and bins (its tips differ by rounding)
+        kept = chain.n - spec.skipped_tail()
+        assert kept == (6 if manipulability else 5)
+        head = Chain(chain.screw_axes[:kept], chain.home, lower=chain.lower[:kept], upper=chain.upper[:kept])
+        unfused, full = VoxelMap.empty(spec.grid, spec.bins), VoxelMap.empty(spec.grid, spec.bins)
         unfused_solves = 0
         for chunk in range(spec.plan.chunks):
             for Q in chunk_configurations(spec.plan, chunk, spec.lo, spec.hi, BLOCK_SAMPLES, compiled=True):
                 J = chain.jacobian(Q, "space", backend="compiled") if manipulability else None
-                unfused_solves += measures.accumulate(unfused, chain.fk(Q, backend="compiled"), J, spec.space, True)
+                T = head.fk(Q[:, :kept], backend="compiled")
+                unfused_solves += measures.accumulate(unfused, T, J, spec.space, True)
+                measures.accumulate(full, chain.fk(Q, backend="compiled"), J, spec.space, True)
         np.testing.assert_array_equal(fused.cells, unfused.cells)
         np.testing.assert_array_equal(fused.stats, unfused.stats)
+        np.testing.assert_array_equal(fused.cells, full.cells)
+        np.testing.assert_allclose(fused.stats, full.stats, rtol=0, atol=1e-12)
         assert fused_solves == unfused_solves
         assert fused.counts.sum() == spec.plan.samples
         assert (fused_solves > 1000) == manipulability
+
+
+def test_only_trailing_joints_fixing_tip_and_approach_are_skipped():
+    """UR5's last joint turns about tool0's z through its origin: skipped for the z approach, not for x
+    (it turns x); planar 3R's last joint carries its tool 1 m out: kept; no skip with Jacobians; a
+    second joint about the same axis as the last is skipped too, one moved 1e-6 m off it is not."""
+    from urdfkin.workspace.tail import fixed_tail
+
+    ur5 = urdfkin.load("ur5", tip="tool0")
+    assert prepare(ur5, 10, 0.05, manipulability=False).skipped_tail() == 1
+    assert prepare(ur5, 10, 0.05, manipulability=True).skipped_tail() == 0
+    assert prepare(ur5, 10, 0.05, manipulability=False, approach="x").skipped_tail() == 0
+    planar = urdfkin.load("planar_3r")
+    assert prepare(planar, 10, 0.05, manipulability=False).skipped_tail() == 0
+    M = np.eye(4)
+    M[:3, 3] = [1.0, 0.0, 0.5]
+    axis = [0.0, 0.0, 1.0, 0.0, -1.0, 0.0]  # z through (1, 0, ·): v = −ω × (1, 0, 0)
+    off = [0.0, 0.0, 1.0, 0.0, -1.0 - 1e-6, 0.0]
+    base = [0.0, 1.0, 0.0, 0.0, 0.0, 0.0]
+    assert fixed_tail(Chain([base, axis, axis], M), 2) == 2
+    assert fixed_tail(Chain([base, off, axis], M), 2) == 1
+    assert fixed_tail(Chain([base, axis, off], M), 2) == 0
 
 
 def test_lockstep_jacobi_gives_each_matrix_its_own_eigenvalues():

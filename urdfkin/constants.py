@@ -23,6 +23,13 @@ ZERO_PITCH = 1e-12
 MIN_AXIS_NORM = 1e-9
 """A URDF ``<axis xyz>`` (or link-frame axis) shorter than this has no direction and is refused."""
 
+FIXED_TAIL_TOLERANCE = 1e-9
+"""A trailing revolute joint whose axis passes within this [m] of the tip point and lies within this
+[rad] of the approach axis (|v + ω × p|, |ω × a|) moves neither: positions-only workspace maps skip it
+(``urdfkin.workspace.tail``). It then moves them by at most ~6e-9 (m, rad) over a turn, a millionth of
+a millimetre voxel, so the map can differ from the full FK's only where a sample lies that close to a
+voxel or bin boundary; URDF rpy angles typed to 9-10 digits (UR's 1.570796325) stay within it."""
+
 # ---------------------------------------------------------------- series thresholds of the Lie groups
 SMALL_ANGLE = 1e-3
 """Below this angle [rad] the SO(3) log uses its Taylor series (θ/sin θ ≈ 1 + θ²/6)."""

@@ -19,7 +19,7 @@ import numpy as np
 
 from urdfkin.kernels.jit import AVAILABLE, njit, prange
 
-__all__ = ["AVAILABLE", "GAMMA", "MIX1", "MIX2", "uniform_box", "uniform_rows"]
+__all__ = ["AVAILABLE", "GAMMA", "MIX1", "MIX2", "uniform_box", "uniform_rows", "uniform_rows_of"]
 
 GAMMA = 0x9E3779B97F4A7C15
 MIX1 = 0xBF58476D1CE4E5B9
@@ -48,6 +48,13 @@ def uniform_box(key, first, lo, span, out) -> None:
             out[i, j] = lo[j] + span[j] * _value(key, base + np.uint64(j))
 
 
+@njit(cache=True, inline="always")
+def _draw_row(key, first, n, j, a, s, row, cnt) -> None:
+    """row[b] ← lo + span · value j of row first + b (of n values each) for b < cnt."""
+    for b in range(cnt):
+        row[b] = a + s * _value(key, np.uint64(first + b) * np.uint64(n) + np.uint64(j))
+
+
 @njit(cache=True)
 def uniform_rows(key, first, lo, span, out, cnt) -> None:
     """out[j, b] ← value j of row first + b of :func:`uniform_box`'s stream (the same bits) for b < cnt:
@@ -56,7 +63,14 @@ def uniform_rows(key, first, lo, span, out, cnt) -> None:
     n = lo.shape[0]
     key = np.uint64(key)
     for j in range(n):
-        a, s = lo[j], span[j]
-        row = out[j]
-        for b in range(cnt):
-            row[b] = a + s * _value(key, np.uint64(first + b) * np.uint64(n) + np.uint64(j))
+        _draw_row(key, first, n, j, lo[j], span[j], out[j], cnt)
+
+
+@njit(cache=True)
+def uniform_rows_of(key, first, lo, span, joints, out, cnt) -> None:
+    """:func:`uniform_rows` for the rows ``joints`` (int64) only; the others of out are left as they
+    were (each value depends on its own (row, joint): the drawn ones keep their bits)."""
+    n = lo.shape[0]
+    key = np.uint64(key)
+    for j in joints:
+        _draw_row(key, first, n, j, lo[j], span[j], out[j], cnt)

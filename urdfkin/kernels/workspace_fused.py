@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from urdfkin.kernels.counter_rng import uniform_rows
+from urdfkin.kernels.counter_rng import uniform_rows, uniform_rows_of
 from urdfkin.kernels.fk import BLOCK, JACOBIAN_WORK_ROWS, WORK_ROWS, _init_block, _load_angles, _multiply_factor, \
     _rows, _rows_at, _times_rows, jacobian_block_into
 from urdfkin.kernels.jit import FASTMATH, njit, prange
@@ -159,10 +159,12 @@ def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, split, at):
 
 
 @njit(cache=True, parallel=True)
-def reach_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, bands, band_scale, bounds, part_bounds,
-                threads, codes, splits, block_stats) -> int:
+def reach_codes(coef, factors, joints, key, first, lo, span, origin, inv_voxel, shape, axis, bands, band_scale, bounds,
+                part_bounds, threads, codes, splits, block_stats) -> int:
     """The codes (k,) int64 of samples first … first + k − 1 of the stream ``key`` (uint64) in the joint
-    box [lo, lo + span] (n,), FK block by FK block, each block's grouped by the voxel parts of
+    box [lo, lo + span] (n,), FK block by FK block, by the first ``factors`` factors of the chain and its
+    home pose (the others move neither tip nor approach axis: urdfkin.workspace.tail), drawing only the
+    variables ``joints`` (int64) they read; each block's codes grouped by the voxel parts of
     part_bounds (parts + 1,) (code boundaries, increasing, first 0): splits (nblocks, parts + 1) ← where
     each block's groups start in ``codes`` (row blk: splits[blk, p] … splits[blk, p + 1] − 1 for part p);
     block_stats (nblocks, STATS_COLUMNS) ← each block's tip statistics. nblocks = ceil(k / BLOCK); the
@@ -186,11 +188,11 @@ def reach_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, band
         for blk in range(t * nblocks // threads, (t + 1) * nblocks // threads):
             st0 = blk * BLOCK
             cnt = min(BLOCK, k - st0)
-            uniform_rows(key, first + st0, lo, span, QT, cnt)
+            uniform_rows_of(key, first + st0, lo, span, joints, QT, cnt)
             Q = QT.T  # (BLOCK, n) rows read across the block by _load_angles
             _init_block(W, cnt)
             finite = True
-            for i in range(m):
+            for i in range(factors):
                 if not _load_angles(coef, i, Q, 0, cnt, W):
                     finite = False
                     break

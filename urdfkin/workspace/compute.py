@@ -32,6 +32,13 @@ class MapSpec:
     space: TaskSpace | None
     compiled: bool
 
+    def skipped_tail(self) -> int:
+        """Trailing factors the compiled positions-only path skips (:func:`urdfkin.workspace.tail.fixed_tail`):
+        they move neither the tip point nor the approach axis; 0 with Jacobians or the numpy reference."""
+        from urdfkin.workspace.tail import fixed_tail
+
+        return fixed_tail(self.chain, self.bins.axis) if self.compiled and self.space is None else 0
+
     def parameters(self) -> dict:
         """The JSON-ready parameters that decide every bit of the map (compared on --resume)."""
         c, s = self.chain, self.space
@@ -46,7 +53,7 @@ class MapSpec:
             "task": None if s is None else s.name, "length_scale": None if s is None else s.length,
             "rank": None if s is None else s.rank,
             "basis": None if s is None or s.basis is None else np.asarray(s.basis).tolist(),
-            "compiled": bool(self.compiled),
+            "compiled": bool(self.compiled), "skipped_tail_factors": self.skipped_tail(),
         }
 
     def parameters_json(self) -> str:

@@ -12,6 +12,7 @@ import numpy as np
 from urdfkin.errors import InvalidInputError
 from urdfkin.workspace.measures import scatter_parts
 from urdfkin.workspace.sampling import BLOCK_SAMPLES, chunk_key
+from urdfkin.workspace.tail import drawn_variables
 
 
 class FusedRunner:
@@ -25,6 +26,8 @@ class FusedRunner:
         self.F, self.spec, self.vmap, self.block = F, spec, vmap, int(block)
         g, bins, space = spec.grid, spec.bins, spec.space
         self.coef = np.ascontiguousarray(spec.chain.packed)
+        self.factors = len(self.coef) - 1 - spec.skipped_tail()
+        self.joints = drawn_variables(spec.chain, self.factors)
         self.lo = np.asarray(spec.lo, dtype=float)
         self.span = np.asarray(spec.hi, dtype=float) - self.lo
         self.bins_args = (np.asarray(g.origin, float), 1.0 / g.voxel, np.asarray(g.shape, np.int64), bins.axis,
@@ -56,7 +59,7 @@ class FusedRunner:
             nb = -(-k // self.fk_block)
             codes, stats, splits = self.codes[:k], self.stats[:nb], self.splits[:nb]
             if spec.space is None:
-                bad = F.reach_codes(self.coef, key, first, self.lo, self.span, *self.bins_args, self.bounds, parts,
+                bad = F.reach_codes(self.coef, self.factors, self.joints, key, first, self.lo, self.span, *self.bins_args, self.bounds, parts,
                                     codes, splits, stats)
                 w = ic = self.w
             else:
