@@ -74,8 +74,7 @@ def _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, co
     n0, n1, n2 = shape[0] - 1, shape[1] - 1, shape[2] - 1
     s1, s2 = shape[1], shape[2]
     last = bounds.shape[0]  # sectors − 1
-    guess = (last + 1) * 0.25
-    for b in range(cnt):  # voxel, band and the sector's first guess: branch-free, vectorised
+    for b in range(cnt):  # voxel and band: branch-free, vectorised
         ix = min(max(int(math.floor((p0[b] - o0) * inv_voxel)), 0), n0)
         iy = min(max(int(math.floor((p1[b] - o1) * inv_voxel)), 0), n1)
         iz = min(max(int(math.floor((p2[b] - o2) * inv_voxel)), 0), n2)
@@ -83,22 +82,12 @@ def _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, co
         x, y = a0[b], a1[b]
         den = abs(x) + abs(y)
         d = y / den if den != 0.0 else 0.0
-        psi = d if x >= 0.0 else (2.0 - d if y >= 0.0 else -2.0 - d)
-        X[6, b] = psi
-        sector = min(max(int((psi + 2.0) * guess), 0), last)
-        codes[b] = (((ix * s1 + iy) * s2 + iz) << BIN_BITS) | (band * (last + 1) + sector)
-    if last > 0:
-        for b in range(cnt):  # the guess is within a sector or two of the answer
-            psi = X[6, b]
-            c = codes[b]
-            bin_ = c & BIN_MASK
-            band = bin_ // (last + 1)
-            sector = bin_ - band * (last + 1)
-            while sector < last and psi >= bounds[sector]:
-                sector += 1
-            while sector > 0 and psi < bounds[sector - 1]:
-                sector -= 1
-            codes[b] = (c - bin_) | (band * (last + 1) + sector)
+        X[6, b] = d if x >= 0.0 else (2.0 - d if y >= 0.0 else -2.0 - d)
+        codes[b] = (((ix * s1 + iy) * s2 + iz) << BIN_BITS) | (band * (last + 1))
+    for s in range(last):  # the sector: the boundaries at or below ψ (increasing), counted across the block
+        edge = bounds[s]
+        for b in range(cnt):
+            codes[b] += np.int64(X[6, b] >= edge)
     r, x0, y0, z0, x1, y1, z1 = st[0], st[1], st[2], st[3], st[4], st[5], st[6]
     for b in range(cnt):
         r = max(r, p0[b] * p0[b] + p1[b] * p1[b] + p2[b] * p2[b])
@@ -125,6 +114,15 @@ def reduce_stats(blocks, stats):
             stats[c + 3] = max(stats[c + 3], blocks[r, c + 3])
 
 
+@njit(cache=True, inline="always")
+def _part(c, part_bounds):
+    """The part of code c: the inner boundaries part_bounds[1 … parts − 1] at or below it (branch-free)."""
+    p = 0
+    for q in range(1, part_bounds.shape[0] - 1):
+        p += np.int64(c >= part_bounds[q])
+    return p
+
+
 @njit(cache=True)
 def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, split, at):
     """Block-local codes (and w, κ⁻¹ if w has rows) → codes[st0 …] grouped by part (part p: codes in
@@ -135,11 +133,7 @@ def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, split, at):
     for p in range(parts + 1):
         split[p] = 0
     for b in range(cnt):
-        c = local[b]
-        p = 0
-        while p < parts - 1 and c >= part_bounds[p + 1]:
-            p += 1
-        split[p + 1] += 1
+        split[_part(local[b], part_bounds) + 1] += 1
     split[0] = st0
     for p in range(parts):
         split[p + 1] += split[p]
@@ -147,9 +141,7 @@ def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, split, at):
         at[p] = split[p]
     for b in range(cnt):
         c = local[b]
-        p = 0
-        while p < parts - 1 and c >= part_bounds[p + 1]:
-            p += 1
+        p = _part(c, part_bounds)
         i = at[p]
         at[p] = i + 1
         codes[i] = c
