@@ -143,10 +143,11 @@ def test_counter_generator_compiled_equals_numpy_and_does_not_depend_on_blocks()
     assert not np.any(np.all(other == compiled[:1000], axis=1))
 
 
-def test_fused_pipeline_equals_the_unfused_kernels_bit_for_bit():
+def test_fused_pipeline_equals_the_unfused_kernels_bit_for_bit(monkeypatch):
     """compute_chunks (sample → FK → codes in one kernel, no poses kept) gives the map of the unfused
     path (counter_rng.uniform_box → Chain.fk / Chain.jacobian → workspace.sample_values and scatter), bit
     for bit, with and without Jacobians (κ⁻¹ pruning included)."""
+    from urdfkin.workspace import fused as fused_module
     from urdfkin.workspace.compute import compute_chunks
     from urdfkin.workspace.sampling import BLOCK_SAMPLES
 
@@ -175,6 +176,12 @@ def test_fused_pipeline_equals_the_unfused_kernels_bit_for_bit():
         assert fused_solves == unfused_solves
         assert fused.counts.sum() == spec.plan.samples
         assert (fused_solves > 1000) == manipulability
+        if not manipulability:  # the compact accumulator folded after every chunk, not only at the end
+            monkeypatch.setattr(fused_module, "FOLD_PER_VOXEL", 0)
+            folded, reported = VoxelMap.empty(spec.grid, spec.bins), []
+            compute_chunks(spec, range(spec.plan.chunks), folded, after_chunk=lambda c, k: reported.append((c, k)))
+            np.testing.assert_array_equal(folded.cells, unfused.cells)
+            assert reported == [([0], 70_000), ([1], 70_000), ([2], 10_000)]
 
 
 def test_only_trailing_joints_fixing_tip_and_approach_are_skipped():

@@ -34,7 +34,8 @@ from urdfkin.kernels.jit import FASTMATH, njit, prange
 from urdfkin.kernels.packing import COL_HAT
 from urdfkin.kernels.workspace import SOA, add_sample, block_measures, measure_work
 
-__all__ = ["BIN_BITS", "STATS_COLUMNS", "part_bounds", "reach_codes", "measure_codes", "scatter_codes", "reduce_stats"]
+__all__ = ["BIN_BITS", "STATS_COLUMNS", "part_bounds", "reach_codes", "measure_codes", "scatter_codes", "scatter_compact",
+           "fold_compact", "reduce_stats"]
 
 BIN_BITS = 9
 """Bits of the orientation bin in a code (MAX_ORIENTATION_BINS = 512 of urdfkin.workspace.measures)."""
@@ -268,3 +269,31 @@ def scatter_codes(codes, w, ic, splits, counts, best_w, best_ic, bits) -> int:
                                    bits)
         solved[part, 0] = used
     return solved[:, 0].sum()
+
+
+@njit(cache=True, parallel=True)
+def scatter_compact(codes, splits, acc) -> None:
+    """:func:`scatter_codes` for a map without Jacobians and at most 64 orientation bins, into the
+    compact accumulator acc (V, 2) uint64 — per voxel the count and the bin bits, 16 bytes instead of
+    the map's cell, so that the voxels a run touches stay in cache —, folded into the map later by
+    :func:`fold_compact` (exact integer operations: the same map)."""
+    nblocks = splits.shape[0]
+    parts = splits.shape[1] - 1
+    for part in prange(parts):
+        for blk in range(nblocks):
+            for i in range(splits[blk, part], splits[blk, part + 1]):
+                c = codes[i]
+                v = c >> BIN_BITS
+                acc[v, 0] += np.uint64(1)
+                acc[v, 1] |= np.uint64(1) << np.uint64(c & BIN_MASK)
+
+
+@njit(cache=True, parallel=True)
+def fold_compact(acc, counts, bits) -> None:
+    """counts (V,) int64 += acc[:, 0], bits[:, 0] |= acc[:, 1], then acc (V, 2) uint64 ← 0."""
+    for v in prange(acc.shape[0]):
+        if acc[v, 0] != 0:
+            counts[v] += np.int64(acc[v, 0])
+            bits[v, 0] |= acc[v, 1]
+            acc[v, 0] = 0
+            acc[v, 1] = 0

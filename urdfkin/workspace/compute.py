@@ -85,17 +85,26 @@ def compute_chunks(spec: MapSpec, chunks, vmap: VoxelMap, after_chunk=None) -> i
     """Accumulate the samples of ``chunks`` (chunk indices) into ``vmap``; returns Jacobi solves made.
 
     Compiled: the fused pipeline (:mod:`urdfkin.workspace.fused`); else the numpy reference.
-    after_chunk(chunk, samples) is called after each chunk is complete (and only then)."""
+    after_chunk(chunks, samples) is called with the chunks (a list) and their samples whenever they are
+    complete in ``vmap``, and only then: after each chunk, or, on the compiled positions-only path,
+    which folds its chunks into the map a few at a time (FusedRunner.due), after each fold."""
     work: dict = {}
     solves = 0
+    runner = None
     if spec.compiled:
         from urdfkin.workspace.fused import FusedRunner
 
         runner = FusedRunner(spec, vmap)
-    for chunk in chunks:
-        solves += runner.chunk(chunk) if spec.compiled else _reference_chunk(spec, chunk, vmap, work)
-        if after_chunk is not None:
-            after_chunk(chunk, spec.plan.size(chunk))
+    chunks, waiting = list(chunks), []
+    for i, chunk in enumerate(chunks):
+        solves += runner.chunk(chunk) if runner is not None else _reference_chunk(spec, chunk, vmap, work)
+        waiting.append(chunk)
+        if runner is None or runner.due() or i == len(chunks) - 1:
+            if runner is not None:
+                runner.fold()
+            if after_chunk is not None:
+                after_chunk(list(waiting), sum(spec.plan.size(c) for c in waiting))
+            waiting.clear()
     return solves
 
 

@@ -2,7 +2,8 @@
 :mod:`urdfkin.kernels.workspace_fused` (sample → FK → codes → scatter), BLOCK_SAMPLES samples per call.
 
 Memory: one int64 code (and, with Jacobians, w and κ⁻¹) per sample of a block — 8 or 24 bytes — plus
-the map; no poses, Jacobians or configurations of the block are kept.
+the map and, positions only, a compact accumulator of 16 bytes a voxel (FOLD_PER_VOXEL); no poses,
+Jacobians or configurations of the block are kept.
 """
 
 from __future__ import annotations
@@ -13,6 +14,15 @@ from urdfkin.errors import InvalidInputError
 from urdfkin.workspace.measures import scatter_parts
 from urdfkin.workspace.sampling import BLOCK_SAMPLES, chunk_key
 from urdfkin.workspace.tail import drawn_variables
+
+
+FOLD_PER_VOXEL = 8
+"""Positions-only maps of at most 64 orientation bins accumulate into a compact (V, 2) uint64 array
+(count, bits: 16 bytes a voxel, half the map's cell) and fold it into the map once this many samples
+per voxel have gone in (and at the end): a fold reads all V voxels, which then costs < 1 ns a sample."""
+MAX_FOLD_SAMPLES = 1 << 24
+"""Grids needing more samples than this between folds (FOLD_PER_VOXEL · V: above 2 M voxels) use the map
+directly: the chunks reach the map (progress, checkpoints) at least every ~2 s at 10⁷ samples/s."""
 
 
 class FusedRunner:
@@ -36,8 +46,11 @@ class FusedRunner:
         self.stats = np.empty((-(-self.block // FK.BLOCK), F.STATS_COLUMNS))
         self.fk_block = FK.BLOCK
         self.bounds = self.splits = None
+        self.acc, self.unfolded = None, 0
         if space is None:
             self.w = self.ic = np.empty(0)
+            if bins.words == 1 and FOLD_PER_VOXEL * g.size <= MAX_FOLD_SAMPLES:
+                self.acc = np.zeros((g.size, 2), np.uint64)
         else:
             self.w, self.ic = np.empty(self.block), np.empty(self.block)
             basis = space.basis if space.basis is not None else np.empty((0, 0))
@@ -68,6 +81,20 @@ class FusedRunner:
                                       *self.space_args, vmap.best_ic, codes, w, ic, splits, stats)
             if bad:
                 raise InvalidInputError("q: a joint angle multiplier · q + offset is not finite")
-            used += int(F.scatter_codes(codes, w, ic, splits, vmap.counts, vmap.best_w, vmap.best_ic, vmap.bits))
+            if self.acc is not None:
+                F.scatter_compact(codes, splits, self.acc)
+                self.unfolded += k
+            else:
+                used += int(F.scatter_codes(codes, w, ic, splits, vmap.counts, vmap.best_w, vmap.best_ic, vmap.bits))
             F.reduce_stats(stats, vmap.stats)
         return used
+
+    def due(self) -> bool:
+        """Whether enough samples wait in the compact accumulator to fold them (:meth:`fold`) now."""
+        return self.acc is None or self.unfolded >= FOLD_PER_VOXEL * len(self.vmap.counts)
+
+    def fold(self) -> None:
+        """Complete the map: the compact accumulator's counts and bits into it (a no-op without one)."""
+        if self.unfolded:
+            self.F.fold_compact(self.acc, self.vmap.counts, self.vmap.bits)
+            self.unfolded = 0

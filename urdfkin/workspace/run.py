@@ -150,7 +150,7 @@ def workspace_map(chain, samples: int, voxel: float, *, out_dir=None, client=Non
     start_samples = run.samples_done
     t0 = time.perf_counter()
     if client is None:
-        solves = compute_chunks(spec, remaining, vmap, after_chunk=lambda c, k: run.chunk_done([c], k))
+        solves = compute_chunks(spec, remaining, vmap, after_chunk=run.chunk_done)
     else:
         from urdfkin.workspace.dask_driver import run_on_client
 
