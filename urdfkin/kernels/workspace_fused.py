@@ -29,7 +29,7 @@ import math
 
 import numpy as np
 
-from urdfkin.kernels.counter_rng import uniform_rows
+from urdfkin.kernels.counter_rng import uniform_rows, uniform_rows_of
 from urdfkin.kernels.fk import BLOCK, JACOBIAN_WORK_ROWS, ROW_TIP, WORK_ROWS, _init_block, _load_angles, \
     _multiply_factor, _rows, _rows_at, _times_rows, space_columns_block, tip_rows_block
 from urdfkin.kernels.jit import FASTMATH, njit, prange
@@ -37,7 +37,8 @@ from urdfkin.kernels.packing import COL_HAT
 from urdfkin.kernels.workspace import QUEUE, SOA, add_sample, block_measures_soa, enqueue, flush, gram_size, \
     measure_work, queue_work, relocate
 
-__all__ = ["BIN_BITS", "STATS_COLUMNS", "part_bounds", "reach_codes", "measure_codes", "scatter_codes", "reduce_stats"]
+__all__ = ["BIN_BITS", "STATS_COLUMNS", "part_bounds", "reach_codes", "measure_codes", "scatter_codes", "scatter_compact",
+           "fold_compact", "reduce_stats"]
 
 BIN_BITS = 9
 """Bits of the orientation bin in a code (MAX_ORIENTATION_BINS = 512 of urdfkin.workspace.measures)."""
@@ -77,8 +78,7 @@ def _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, co
     n0, n1, n2 = shape[0] - 1, shape[1] - 1, shape[2] - 1
     s1, s2 = shape[1], shape[2]
     last = bounds.shape[0]  # sectors − 1
-    guess = (last + 1) * 0.25
-    for b in range(cnt):  # voxel, band and the sector's first guess: branch-free, vectorised
+    for b in range(cnt):  # voxel and band: branch-free, vectorised
         ix = min(max(int(math.floor((p0[b] - o0) * inv_voxel)), 0), n0)
         iy = min(max(int(math.floor((p1[b] - o1) * inv_voxel)), 0), n1)
         iz = min(max(int(math.floor((p2[b] - o2) * inv_voxel)), 0), n2)
@@ -86,22 +86,12 @@ def _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, co
         x, y = a0[b], a1[b]
         den = abs(x) + abs(y)
         d = y / den if den != 0.0 else 0.0
-        psi = d if x >= 0.0 else (2.0 - d if y >= 0.0 else -2.0 - d)
-        X[6, b] = psi
-        sector = min(max(int((psi + 2.0) * guess), 0), last)
-        codes[b] = (((ix * s1 + iy) * s2 + iz) << BIN_BITS) | (band * (last + 1) + sector)
-    if last > 0:
-        for b in range(cnt):  # the guess is within a sector or two of the answer
-            psi = X[6, b]
-            c = codes[b]
-            bin_ = c & BIN_MASK
-            band = bin_ // (last + 1)
-            sector = bin_ - band * (last + 1)
-            while sector < last and psi >= bounds[sector]:
-                sector += 1
-            while sector > 0 and psi < bounds[sector - 1]:
-                sector -= 1
-            codes[b] = (c - bin_) | (band * (last + 1) + sector)
+        X[6, b] = d if x >= 0.0 else (2.0 - d if y >= 0.0 else -2.0 - d)
+        codes[b] = (((ix * s1 + iy) * s2 + iz) << BIN_BITS) | (band * (last + 1))
+    for s in range(last):  # the sector: the boundaries at or below ψ (increasing), counted across the block
+        edge = bounds[s]
+        for b in range(cnt):
+            codes[b] += np.int64(X[6, b] >= edge)
     r, x0, y0, z0, x1, y1, z1 = st[0], st[1], st[2], st[3], st[4], st[5], st[6]
     for b in range(cnt):
         r = max(r, p0[b] * p0[b] + p1[b] * p1[b] + p2[b] * p2[b])
@@ -128,6 +118,15 @@ def reduce_stats(blocks, stats):
             stats[c + 3] = max(stats[c + 3], blocks[r, c + 3])
 
 
+@njit(cache=True, inline="always")
+def _part(c, part_bounds):
+    """The part of code c: the inner boundaries part_bounds[1 … parts − 1] at or below it (branch-free)."""
+    p = 0
+    for q in range(1, part_bounds.shape[0] - 1):
+        p += np.int64(c >= part_bounds[q])
+    return p
+
+
 @njit(cache=True)
 def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, where, split, at):
     """Block-local codes (and w, κ⁻¹ if w has rows) → codes[st0 …] grouped by part (part p: codes in
@@ -138,11 +137,7 @@ def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, where, split, at
     for p in range(parts + 1):
         split[p] = 0
     for b in range(cnt):
-        c = local[b]
-        p = 0
-        while p < parts - 1 and c >= part_bounds[p + 1]:
-            p += 1
-        split[p + 1] += 1
+        split[_part(local[b], part_bounds) + 1] += 1
     split[0] = st0
     for p in range(parts):
         split[p + 1] += split[p]
@@ -150,9 +145,7 @@ def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, where, split, at
         at[p] = split[p]
     for b in range(cnt):
         c = local[b]
-        p = 0
-        while p < parts - 1 and c >= part_bounds[p + 1]:
-            p += 1
+        p = _part(c, part_bounds)
         i = at[p]
         at[p] = i + 1
         codes[i] = c
@@ -163,10 +156,12 @@ def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, where, split, at
 
 
 @njit(cache=True, parallel=True)
-def reach_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, bands, band_scale, bounds, part_bounds,
-                threads, codes, splits, block_stats) -> int:
+def reach_codes(coef, factors, joints, key, first, lo, span, origin, inv_voxel, shape, axis, bands, band_scale, bounds,
+                part_bounds, threads, codes, splits, block_stats) -> int:
     """The codes (k,) int64 of samples first … first + k − 1 of the stream ``key`` (uint64) in the joint
-    box [lo, lo + span] (n,), FK block by FK block, each block's grouped by the voxel parts of
+    box [lo, lo + span] (n,), FK block by FK block, by the first ``factors`` factors of the chain and its
+    home pose (the others move neither tip nor approach axis: urdfkin.workspace.tail), drawing only the
+    variables ``joints`` (int64) they read; each block's codes grouped by the voxel parts of
     part_bounds (parts + 1,) (code boundaries, increasing, first 0): splits (nblocks, parts + 1) ← where
     each block's groups start in ``codes`` (row blk: splits[blk, p] … splits[blk, p + 1] − 1 for part p);
     block_stats (nblocks, STATS_COLUMNS) ← each block's tip statistics. nblocks = ceil(k / BLOCK); the
@@ -190,11 +185,11 @@ def reach_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, band
         for blk in range(t * nblocks // threads, (t + 1) * nblocks // threads):
             st0 = blk * BLOCK
             cnt = min(BLOCK, k - st0)
-            uniform_rows(key, first + st0, lo, span, QT, cnt)
+            uniform_rows_of(key, first + st0, lo, span, joints, QT, cnt)
             Q = QT.T  # (BLOCK, n) rows read across the block by _load_angles
             _init_block(W, cnt)
             finite = True
-            for i in range(m):
+            for i in range(factors):
                 if not _load_angles(coef, i, Q, 0, cnt, W):
                     finite = False
                     break
@@ -288,3 +283,31 @@ def scatter_codes(codes, w, ic, splits, counts, best_w, best_ic, bits) -> int:
                                    bits)
         solved[part, 0] = used
     return solved[:, 0].sum()
+
+
+@njit(cache=True, parallel=True)
+def scatter_compact(codes, splits, acc) -> None:
+    """:func:`scatter_codes` for a map without Jacobians and at most 64 orientation bins, into the
+    compact accumulator acc (V, 2) uint64 — per voxel the count and the bin bits, 16 bytes instead of
+    the map's cell, so that the voxels a run touches stay in cache —, folded into the map later by
+    :func:`fold_compact` (exact integer operations: the same map)."""
+    nblocks = splits.shape[0]
+    parts = splits.shape[1] - 1
+    for part in prange(parts):
+        for blk in range(nblocks):
+            for i in range(splits[blk, part], splits[blk, part + 1]):
+                c = codes[i]
+                v = c >> BIN_BITS
+                acc[v, 0] += np.uint64(1)
+                acc[v, 1] |= np.uint64(1) << np.uint64(c & BIN_MASK)
+
+
+@njit(cache=True, parallel=True)
+def fold_compact(acc, counts, bits) -> None:
+    """counts (V,) int64 += acc[:, 0], bits[:, 0] |= acc[:, 1], then acc (V, 2) uint64 ← 0."""
+    for v in prange(acc.shape[0]):
+        if acc[v, 0] != 0:
+            counts[v] += np.int64(acc[v, 0])
+            bits[v, 0] |= acc[v, 1]
+            acc[v, 0] = 0
+            acc[v, 1] = 0

@@ -32,6 +32,13 @@ class MapSpec:
     space: TaskSpace | None
     compiled: bool
 
+    def skipped_tail(self) -> int:
+        """Trailing factors the compiled positions-only path skips (:func:`urdfkin.workspace.tail.fixed_tail`):
+        they move neither the tip point nor the approach axis; 0 with Jacobians or the numpy reference."""
+        from urdfkin.workspace.tail import fixed_tail
+
+        return fixed_tail(self.chain, self.bins.axis) if self.compiled and self.space is None else 0
+
     def parameters(self) -> dict:
         """The JSON-ready parameters that decide every bit of the map (compared on --resume)."""
         c, s = self.chain, self.space
@@ -46,7 +53,7 @@ class MapSpec:
             "task": None if s is None else s.name, "length_scale": None if s is None else s.length,
             "rank": None if s is None else s.rank,
             "basis": None if s is None or s.basis is None else np.asarray(s.basis).tolist(),
-            "compiled": bool(self.compiled),
+            "compiled": bool(self.compiled), "skipped_tail_factors": self.skipped_tail(),
         }
 
     def parameters_json(self) -> str:
@@ -78,17 +85,26 @@ def compute_chunks(spec: MapSpec, chunks, vmap: VoxelMap, after_chunk=None) -> i
     """Accumulate the samples of ``chunks`` (chunk indices) into ``vmap``; returns Jacobi solves made.
 
     Compiled: the fused pipeline (:mod:`urdfkin.workspace.fused`); else the numpy reference.
-    after_chunk(chunk, samples) is called after each chunk is complete (and only then)."""
+    after_chunk(chunks, samples) is called with the chunks (a list) and their samples whenever they are
+    complete in ``vmap``, and only then: after each chunk, or, on the compiled positions-only path,
+    which folds its chunks into the map a few at a time (FusedRunner.due), after each fold."""
     work: dict = {}
     solves = 0
+    runner = None
     if spec.compiled:
         from urdfkin.workspace.fused import FusedRunner
 
         runner = FusedRunner(spec, vmap)
-    for chunk in chunks:
-        solves += runner.chunk(chunk) if spec.compiled else _reference_chunk(spec, chunk, vmap, work)
-        if after_chunk is not None:
-            after_chunk(chunk, spec.plan.size(chunk))
+    chunks, waiting = list(chunks), []
+    for i, chunk in enumerate(chunks):
+        solves += runner.chunk(chunk) if runner is not None else _reference_chunk(spec, chunk, vmap, work)
+        waiting.append(chunk)
+        if runner is None or runner.due() or i == len(chunks) - 1:
+            if runner is not None:
+                runner.fold()
+            if after_chunk is not None:
+                after_chunk(list(waiting), sum(spec.plan.size(c) for c in waiting))
+            waiting.clear()
     return solves
 
 
