@@ -89,8 +89,8 @@ def test_a_large_batch_is_checked_alike_by_either_backend(ur5, backend):
     np.testing.assert_array_equal(checked, reference)
     assert not np.shares_memory(checked, good) and (checked[:, 3] == [0, 0, 0, 1]).all()
     first_bad = int(np.flatnonzero(~ok)[0])
-    what = "not a rotation" if gap[first_bad] > targets.RIGID_TOLERANCE or det_error[first_bad] > targets.RIGID_TOLERANCE \
-        else "last row"
+    rotation_bad = max(gap[first_bad], det_error[first_bad]) > targets.RIGID_TOLERANCE
+    what = "not a rotation" if rotation_bad else "last row"
     with pytest.raises(InvalidInputError, match=f"target {first_bad}"):
         targets.check_targets(ur5, T[:first_bad + 1] if what == "last row" else T, "pose", backend)
 

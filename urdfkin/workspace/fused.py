@@ -72,8 +72,8 @@ class FusedRunner:
             nb = -(-k // self.fk_block)
             codes, stats, splits = self.codes[:k], self.stats[:nb], self.splits[:nb]
             if spec.space is None:
-                bad = F.reach_codes(self.coef, self.factors, self.joints, key, first, self.lo, self.span, *self.bins_args, self.bounds, parts,
-                                    codes, splits, stats)
+                bad = F.reach_codes(self.coef, self.factors, self.joints, key, first, self.lo, self.span,
+                                    *self.bins_args, self.bounds, parts, codes, splits, stats)
                 w = ic = self.w
             else:
                 w, ic = self.w[:k], self.ic[:k]
