@@ -496,7 +496,7 @@ def enqueue(work, s, need, s0, queue, qn) -> int:
     """Append the Gram matrices that a :func:`block_measures` call (solve=False, on samples s0 …; its
     work arrays ``work``) left to solve to the queue (from :func:`queue_work`) holding qn, each with its
     sample s0 + idx[j] as destination; returns the new count."""
-    G, idx = work[2], work[12]
+    _, _, G, _, _, _, _, _, _, _, _, _, idx, _ = work  # measure_work's order: R, P, G, …, idx, bests
     QG, dest = queue[0], queue[1]
     for a in range(s):
         for c in range(s):
