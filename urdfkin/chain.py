@@ -155,8 +155,8 @@ class Chain:
             )
         if np.any(self.lower > self.upper):
             raise InvalidInputError("lower limits must not exceed upper limits")
-        for a in (self.screw_axes, self.home, self.link_homes, *vars(self.coupling).values()):
-            a.flags.writeable = False  # the compiled kernels pack these once
+        for a in (self.screw_axes, self.home, self.link_homes, self.lower, self.upper, *vars(self.coupling).values()):
+            a.flags.writeable = False  # the compiled kernels pack these once (the limits: analytic IK)
         self._q_shape = (n,)
         self.backend = backend
         self._packed = None

@@ -168,8 +168,17 @@ def messages(dec, kind, count, any_inside, singular, pe, re) -> np.ndarray:
     joint limits][; singular ...]" or "out of reach: ..." with the least-squares answer's errors. The
     (K + 1) × 2 × 2 possible messages of a solved target are made once per decomposition; the array holds
     references to them (a str array would copy each, padded to the longest: ~1 kB per target)."""
-    K = dec.max_solutions
+    out = message_table(dec).take(4 * np.minimum(count, dec.max_solutions) + 2 * any_inside + singular)
+    for i in np.flatnonzero(count == 0):
+        out[i] = out_of_reach_message(dec, kind, pe[i], re[i])
+    return out
+
+
+def message_table(dec) -> np.ndarray:
+    """The messages of a solved target, (4 (K + 1),) object array: entry 4 count + 2 any_inside + singular
+    (made once per decomposition)."""
     if "messages" not in dec.cache:
+        K = dec.max_solutions
         table = np.empty(4 * (K + 1), dtype=object)
         for c in range(K + 1):
             for a in range(2):
@@ -178,11 +187,13 @@ def messages(dec, kind, count, any_inside, singular, pe, re) -> np.ndarray:
                                                 + ("" if a else ", none within the joint limits")
                                                 + (f"; {SINGULAR_MESSAGE}" if s else ""))
         dec.cache["messages"] = table
-    out = dec.cache["messages"].take(4 * np.minimum(count, K) + 2 * any_inside + singular)
-    for i in np.flatnonzero(count == 0):
-        out[i] = (f"out of reach: no exact solution (analytic, {dec.description}); q is the least-squares answer: "
-                  f"position error {pe[i]:.3g} m" + ("" if kind == "position" else f", rotation error {re[i]:.3g} rad"))
-    return out
+    return dec.cache["messages"]
+
+
+def out_of_reach_message(dec, kind: str, pe: float, re: float) -> str:
+    """The message of a target without an exact solution, with the least-squares answer's errors [m, rad]."""
+    return (f"out of reach: no exact solution (analytic, {dec.description}); q is the least-squares answer: "
+            f"position error {pe:.3g} m" + ("" if kind == "position" else f", rotation error {re:.3g} rad"))
 
 
 def _kernel_args(chain, dec):

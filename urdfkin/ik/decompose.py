@@ -267,21 +267,28 @@ def _inexactness(family, position, lines, centre, meet, scale) -> float:
 _CACHE: "weakref.WeakKeyDictionary[Chain, dict]" = weakref.WeakKeyDictionary()
 
 
+def _same_arrays(entry: dict, chain) -> bool:
+    """Whether the cache entry was made from the chain's current (read-only) axes, home and limits: the
+    kernels' arrays kept on a Decomposition hold copies of them."""
+    return (entry["axes"] is chain.screw_axes and entry["home"] is chain.home and entry["lower"] is chain.lower
+            and entry["upper"] is chain.upper)
+
+
 def decompose(chain, fixed: dict | None = None) -> Decomposition:
     """The :class:`Decomposition` that solves ``chain`` (with the joints of ``fixed`` held), or
     InvalidInputError naming its family and suggesting the iterative methods. Cached per chain (and its
-    screw axes and home arrays) and ``fixed``."""
+    screw axes, home and limit arrays) and ``fixed``."""
     key = tuple(sorted((str(k), float(v)) for k, v in fixed.items())) if isinstance(fixed, dict) and fixed else ()
     entry = _CACHE.get(chain)
-    if entry is not None and entry["axes"] is chain.screw_axes and entry["home"] is chain.home and key in entry["by"]:
+    if entry is not None and _same_arrays(entry, chain) and key in entry["by"]:
         return entry["by"][key]
     if chain.n == 7 and not fixed:
         raise _unknown(chain, describe(chain).family, "a 7R arm has infinitely many solutions per pose")
     _check_plain(chain)
     sub, solved, held = reduced_chain(chain, fixed)
     dec = _detect(sub, solved, held, chain.joint_names)
-    if entry is None or entry["axes"] is not chain.screw_axes or entry["home"] is not chain.home:
-        entry = {"axes": chain.screw_axes, "home": chain.home, "by": {}}
+    if entry is None or not _same_arrays(entry, chain):
+        entry = {"axes": chain.screw_axes, "home": chain.home, "lower": chain.lower, "upper": chain.upper, "by": {}}
         _CACHE[chain] = entry
     entry["by"][key] = dec
     return dec

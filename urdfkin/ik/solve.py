@@ -142,6 +142,12 @@ def solve(
         _check_tolerances(position_tolerance, rotation_tolerance)
         use = backends.resolve(backend, chain.backend, compiled_pays=True,
                                compiled_exists=analytic_solve.compiled_available())
+        if single and kind == "pose" and use == backends.COMPILED:
+            from urdfkin.ik import analytic_one
+
+            one = analytic_one.solve(chain, T_d[0], Q0[0], position_tolerance, rotation_tolerance, fixed)
+            if one is not None:
+                return one
         out = analytic_solve.solve_chain(chain, kind, T_d, Q0, position_tolerance, rotation_tolerance, fixed, use)
         return _assemble(chain, kind, method, out, single, np.zeros(N, dtype=bool), None, use)
     s = Settings.for_method(
@@ -222,6 +228,9 @@ def _check_objective(objective, method: str) -> None:
 
 def _check_tolerances(position_tolerance, rotation_tolerance) -> None:
     """InvalidInputError unless both tolerances are positive finite numbers (as Settings.validate says)."""
+    if type(position_tolerance) is float and type(rotation_tolerance) is float \
+            and 0 < position_tolerance < math.inf and 0 < rotation_tolerance < math.inf:
+        return  # the common case, without the isinstance checks below
     for name, v in (("position_tolerance", position_tolerance), ("rotation_tolerance", rotation_tolerance)):
         if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)) \
                 or not 0 < v < float("inf"):

@@ -15,6 +15,8 @@ functions read back only what the kind fixes.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from urdfkin import backends
@@ -22,6 +24,7 @@ from urdfkin.lie import se3, so3
 from urdfkin.lie._arrays import as_float_array
 from urdfkin.errors import InvalidInputError
 
+_F64 = np.dtype(np.float64)
 KINDS = ("pose", "position", "planar", "planar_position")
 PLANAR_KINDS = ("planar", "planar_position")  # kinds that need a planar chain
 TARGET_SHAPES = {"pose": (4, 4), "position": (3,), "planar": (3,), "planar_position": (2,)}
@@ -91,26 +94,27 @@ def _orthonormality_gap(e) -> np.ndarray:
     return gap
 
 
-def _checked_pose(batch) -> np.ndarray:
-    """check_targets's pose checks and projection for one pose (1, 4, 4), the same formulas on its 16
-    entries as Python floats: on arrays of one pose, the ~30 numpy calls of the batch form cost ~100 µs."""
-    (r00, r01, r02, _, r10, r11, r12, _, r20, r21, r22, _, l0, l1, l2, l3) = batch.ravel().tolist()
+def _checked_pose(entries: list) -> np.ndarray:
+    """check_targets's pose checks and projection for one finite pose given as its 16 entries (row by
+    row, Python floats) → a fresh (1, 4, 4): the same formulas as the batch form on Python floats (on
+    arrays of one pose, the ~30 numpy calls of the batch form cost ~100 µs)."""
+    (r00, r01, r02, _, r10, r11, r12, _, r20, r21, r22, _, l0, l1, l2, l3) = entries
     dev = max(abs(r00 * r00 + r01 * r01 + r02 * r02 - 1.0), abs(r10 * r10 + r11 * r11 + r12 * r12 - 1.0),
               abs(r20 * r20 + r21 * r21 + r22 * r22 - 1.0), abs(r00 * r10 + r01 * r11 + r02 * r12),
               abs(r00 * r20 + r01 * r21 + r02 * r22), abs(r10 * r20 + r11 * r21 + r12 * r22))
     det = (r00 * (r11 * r22 - r12 * r21) - r01 * (r10 * r22 - r12 * r20) + r02 * (r10 * r21 - r11 * r20))
     if dev > RIGID_TOLERANCE or abs(det - 1.0) > RIGID_TOLERANCE:
+        R = np.array(entries).reshape(4, 4)[:3, :3]
         raise InvalidInputError(
             f"target: rotation block of target 0 is not a rotation (orthonormal, det +1): "
-            f"max |R Rᵀ − I| = {dev:.3g}, det = {np.linalg.det(batch[0, :3, :3]):.6g}"
+            f"max |R Rᵀ − I| = {dev:.3g}, det = {np.linalg.det(R):.6g}"
         )
     if max(abs(l0), abs(l1), abs(l2), abs(l3 - 1.0)) > RIGID_TOLERANCE:
         raise InvalidInputError("target: last row of target 0 is not (0, 0, 0, 1)")
-    batch = np.array(batch)
+    batch = np.array(entries[:12] + [0.0, 0.0, 0.0, 1.0]).reshape(1, 4, 4)
     if dev > EXACT_ROTATION:
         U, _, Vt = np.linalg.svd(batch[0, :3, :3])
         batch[0, :3, :3] = U @ Vt
-    batch[0, 3, :] = (0.0, 0.0, 0.0, 1.0)
     return batch
 
 
@@ -173,6 +177,10 @@ def check_targets(chain, target, kind: str, backend: str | None = None) -> tuple
     Raises InvalidInputError (a ValueError) naming the problem: wrong shape, NaN or inf, a rotation that
     is not orthonormal, a planar target for a chain that is not planar.
     """
+    if kind == "pose" and type(target) is np.ndarray and target.dtype == _F64 and target.shape == (4, 4):
+        entries = target.ravel().tolist()  # one pose as a float64 array, the common case: no conversion
+        if all(map(math.isfinite, entries)):
+            return _checked_pose(entries), True
     check_kind(kind)
     trailing = TARGET_SHAPES[kind]
     shape_txt = "a 4×4 pose or (N, 4, 4) poses" if kind == "pose" else f"({trailing[0]},) or (N, {trailing[0]})"
@@ -191,7 +199,7 @@ def check_targets(chain, target, kind: str, backend: str | None = None) -> tuple
         finite = np.all(np.isfinite(batch.reshape(batch.shape[0], -1)), axis=1)
         raise InvalidInputError(f"target: contains NaN or inf (target {int(np.flatnonzero(~finite)[0])})")
     if kind == "pose" and len(batch) == 1:
-        batch = _checked_pose(batch)
+        batch = _checked_pose(batch.ravel().tolist())
     elif kind == "pose":
         batch = _checked_poses(batch, backend, chain.backend)
     if kind in PLANAR_KINDS and not is_planar(chain):
@@ -204,11 +212,10 @@ def check_targets(chain, target, kind: str, backend: str | None = None) -> tuple
 
 def check_q0(chain, q0, count: int, name: str = "q0") -> np.ndarray:
     """q0 given as None, (n,) or (count, n) → (count, n). None: the middle of the limits (0 where unbounded)."""
-    if q0 is None:
-        mid = np.zeros(chain.n)
-        np.add(chain.lower, chain.upper, out=mid, where=np.isfinite(chain.lower) & np.isfinite(chain.upper))
-        mid *= 0.5
-        return mid[None].repeat(count, 0)  # a copy per row (np.broadcast_to(...).copy() costs ~6× more)
+    if q0 is None:  # on Python floats: numpy's calls on (n,) arrays cost ~10 µs, more than a one-target solve
+        mid = [0.5 * (lo + up) if math.isfinite(lo) and math.isfinite(up) else 0.0
+               for lo, up in zip(chain.lower.tolist(), chain.upper.tolist())]
+        return np.array([mid]).repeat(count, 0)  # a copy per row (np.broadcast_to(...).copy() costs ~6× more)
     try:
         q = chain.check_q(q0)
     except InvalidInputError as exc:
