@@ -13,6 +13,8 @@ import urdfkin
 from urdfkin import ik
 from urdfkin.dh import from_dh
 from urdfkin.ik import analytic_solve
+from urdfkin.ik.result import IKResult
+from urdfkin.ik.targets import check_q0
 
 HALF_PI = np.pi / 2
 PUMA_560 = np.array([[0, 0, 0, HALF_PI], [0, 0, 0.4318, 0], [0, 0.15005, 0.0203, -HALF_PI],
@@ -54,6 +56,12 @@ def batch_row(r, f):
         v[:k] if f in ("solutions", "solutions_within_limits") else v)
 
 
+def row(r, i):
+    """Target i of a batch result as a batch of one."""
+    return IKResult(**{f: getattr(r, f) if f in ("method", "kind", "backend", "path") else getattr(r, f)[i:i + 1]
+                       for f in FIELDS})
+
+
 def assert_same(a, r):
     for f in FIELDS:
         x, y = getattr(a, f), batch_row(r, f)
@@ -71,13 +79,16 @@ def test_one_target_equals_row_zero_of_the_batch(name, monkeypatch):
     route = analytic_solve.solve_chain
     monkeypatch.setattr(analytic_solve, "solve_chain", lambda c, k, T_d, *a, **kw: batch_sizes.append(len(T_d))
                         or route(c, k, T_d, *a, **kw))
+    Q0 = np.where((np.arange(len(T)) % 2 == 1)[:, None], np.roll(Q, -7, axis=0), check_q0(chain, None, 1))
+    whole = ik.solve(chain, T, method="analytic", q0=Q0, fixed=fixed)  # blocks of 16 targets: fk's block form
     outcomes = set()
     for i in range(len(T)):
-        q0 = Q[(i + 7) % len(T)] if i % 2 else None
+        q0 = Q0[i] if i % 2 else None
         one = ik.solve(chain, T[i], method="analytic", q0=q0, fixed=fixed)
         assert_same(one, ik.solve(chain, T[i:i + 1], method="analytic", q0=q0, fixed=fixed))
+        assert_same(one, row(whole, i))
         outcomes.add((one.success, one.n_solutions > 0, "singular" in one.message))
-    assert batch_sizes == [1] * len(T)  # the one-target calls never took the batch route
+    assert batch_sizes == [len(T)] + [1] * len(T)  # the one-target calls never took the batch route
     assert (False, False, False) in outcomes and (True, True, False) in outcomes  # out of reach, regular
     if chain.n == 6:
         assert any(s for _, _, s in outcomes)  # the wrist-singular ones
