@@ -146,7 +146,9 @@ def test_counter_generator_compiled_equals_numpy_and_does_not_depend_on_blocks()
 def test_fused_pipeline_equals_the_unfused_kernels_bit_for_bit(monkeypatch):
     """compute_chunks (sample → FK → codes in one kernel, no poses kept) gives the map of the unfused
     path (counter_rng.uniform_box → Chain.fk / Chain.jacobian → workspace.sample_values and scatter), bit
-    for bit, with and without Jacobians (κ⁻¹ pruning included)."""
+    for bit with Jacobians (κ⁻¹ pruning included); positions only, its tips (moved backward:
+    kernels.workspace_reach) round differently, so only samples at a boundary could change voxel or bin
+    (test below) and at this size none does."""
     from urdfkin.workspace import fused as fused_module
     from urdfkin.workspace.compute import compute_chunks
     from urdfkin.workspace.sampling import BLOCK_SAMPLES
@@ -157,7 +159,7 @@ def test_fused_pipeline_equals_the_unfused_kernels_bit_for_bit(monkeypatch):
         fused = VoxelMap.empty(spec.grid, spec.bins)
         fused_solves = compute_chunks(spec, range(spec.plan.chunks), fused)
         # positions only, the fused path skips UR5's last joint (about tool0's z through its origin): the
-        # same bits as the chain without it; the full chain's voxels and bins (its tips differ by rounding)
+        # voxels and bins of the chain without it and of the full chain (their tips differ by rounding)
         kept = chain.n - spec.skipped_tail()
         assert kept == (6 if manipulability else 5)
         head = Chain(chain.screw_axes[:kept], chain.home, lower=chain.lower[:kept], upper=chain.upper[:kept])
@@ -170,7 +172,9 @@ def test_fused_pipeline_equals_the_unfused_kernels_bit_for_bit(monkeypatch):
                 unfused_solves += measures.accumulate(unfused, T, J, spec.space, True)
                 measures.accumulate(full, chain.fk(Q, backend="compiled"), J, spec.space, True)
         np.testing.assert_array_equal(fused.cells, unfused.cells)
-        np.testing.assert_array_equal(fused.stats, unfused.stats)
+        if manipulability:
+            np.testing.assert_array_equal(fused.stats, unfused.stats)
+        np.testing.assert_allclose(fused.stats, unfused.stats, rtol=0, atol=1e-12)
         np.testing.assert_array_equal(fused.cells, full.cells)
         np.testing.assert_allclose(fused.stats, full.stats, rtol=0, atol=1e-12)
         assert fused_solves == unfused_solves
@@ -182,6 +186,61 @@ def test_fused_pipeline_equals_the_unfused_kernels_bit_for_bit(monkeypatch):
             compute_chunks(spec, range(spec.plan.chunks), folded, after_chunk=lambda c, k: reported.append((c, k)))
             np.testing.assert_array_equal(folded.cells, unfused.cells)
             assert reported == [([0], 70_000), ([1], 70_000), ([2], 10_000)]
+
+
+BOUNDARY = 1e-12
+"""m (and unit-vector components): tips this close to a voxel face or bin boundary may fall on either
+side of it by rounding (~1e-16 here)."""
+
+
+@pytest.mark.parametrize("robot,tip", [("ur5", "tool0"), ("panda", "panda_hand"), ("pincher", None)])
+def test_positions_only_codes_are_those_of_the_fk_kernel_up_to_boundary_samples(robot, tip):
+    """reach_codes (tip point and approach axis moved backward through the factors) gives each sample the
+    voxel and orientation bin of Chain.fk's tip pose (full chain, the unfused counter_rng.uniform_box
+    configurations), except possibly samples within BOUNDARY of a voxel face or bin boundary, which must
+    be rare."""
+    from urdfkin.kernels import counter_rng
+    from urdfkin.kernels.fk import BLOCK
+    from urdfkin.kernels.workspace_fused import BIN_BITS, STATS_COLUMNS, part_bounds
+    from urdfkin.kernels.workspace_reach import reach_codes
+    from urdfkin.workspace.sampling import chunk_key
+    from urdfkin.workspace.tail import drawn_variables
+
+    chain = urdfkin.load(robot, tip=tip)
+    k = 200_000
+    box_lo, box_hi = grid.reach_box(chain)
+    spec = prepare(chain, k, 0.01 * float(np.max(box_hi - box_lo)), manipulability=False, chunk_samples=k, seed=5)
+    g, bins = spec.grid, spec.bins
+    coef = np.ascontiguousarray(chain.packed)
+    factors = chain.screw_axes.shape[0] - spec.skipped_tail()
+    lo = np.asarray(spec.lo, float)
+    span = np.asarray(spec.hi, float) - lo
+    key = np.uint64(chunk_key(5, 0))
+    codes, nb = np.empty(k, np.int64), -(-k // BLOCK)
+    splits, stats = np.empty((nb, 2), np.int64), np.empty((nb, STATS_COLUMNS))
+    bad = reach_codes(coef, factors, drawn_variables(chain, factors), key, 0, lo, span, np.asarray(g.origin, float),
+                      1.0 / g.voxel, np.asarray(g.shape, np.int64), bins.axis, bins.bands, bins.band_scale,
+                      np.ascontiguousarray(bins.sector_bounds), part_bounds(g.size, 1), 2, codes, splits, stats)
+    assert bad == 0  # one part: the codes stay in sample order
+    Q = np.empty((k, len(lo)))
+    counter_rng.uniform_box(key, 0, lo, span, Q)
+    T = chain.fk(Q, backend="compiled")
+    p, a = T[:, :3, 3], T[:, :3, bins.axis]
+    voxel_moved = (codes >> BIN_BITS) != measures.voxel_index(p, g)
+    bin_moved = (codes & ((1 << BIN_BITS) - 1)) != measures.orientation_bin(a, bins)
+    # distance to the nearest voxel face (m), band edge (in a_z) and sector edge (in pseudo-angle)
+    u = (p - np.asarray(g.origin)) / g.voxel
+    face = np.min(np.abs(u - np.round(u)), axis=1) * g.voxel
+    z = (a[:, 2] + 1.0) * bins.band_scale
+    band_edge = np.abs(z - np.round(z)) / bins.band_scale
+    psi = measures.pseudo_angle(a[:, 0], a[:, 1])
+    sector_edge = np.min(np.abs(psi[:, None] - np.asarray(bins.sector_bounds)[None, :]), axis=1, initial=np.inf)
+    assert np.all(face[voxel_moved] < BOUNDARY)
+    assert np.all(np.minimum(band_edge, sector_edge)[bin_moved] < BOUNDARY)
+    assert np.count_nonzero(voxel_moved | bin_moved) <= 2  # of 200,000 (rounding ~1e-16 m: ~1e-9 expected)
+    np.testing.assert_allclose(np.sqrt(stats[:, 0].max()), np.linalg.norm(p, axis=1).max(), rtol=1e-13)
+    np.testing.assert_allclose(stats[:, 1:4].min(axis=0), p.min(axis=0), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(stats[:, 4:].max(axis=0), p.max(axis=0), rtol=0, atol=1e-12)
 
 
 def test_only_trailing_joints_fixing_tip_and_approach_are_skipped():

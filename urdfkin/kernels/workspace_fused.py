@@ -1,12 +1,13 @@
 """The fused per-block pipeline of a workspace map: sample → FK (→ Jacobian measures) → voxel and
 orientation bin, without materialising poses or Jacobians for the whole block.
 
-:func:`reach_codes` / :func:`measure_codes` run over the ``k`` consecutive samples ``first … first + k − 1``
-of a chunk's counter stream (:mod:`urdfkin.kernels.counter_rng`), BLOCK (the FK block of
-:mod:`urdfkin.kernels.fk`) samples at a time per thread. Each FK block draws its configurations into a
-small (BLOCK, n) buffer, runs the block functions of :mod:`urdfkin.kernels.fk` (the one compiled FK:
-``_init_block`` / ``_load_angles`` / ``_multiply_factor``, or ``space_columns_block`` /
-``tip_rows_block``) and reduces the block at once, while it is in L1, to one int64 **code** per sample,
+``reach_codes`` (positions only: :mod:`urdfkin.kernels.workspace_reach`) / :func:`measure_codes` run over
+the ``k`` consecutive samples ``first … first + k − 1`` of a chunk's counter stream
+(:mod:`urdfkin.kernels.counter_rng`), BLOCK (the FK block of :mod:`urdfkin.kernels.fk`) samples at a
+time per thread. Each FK block draws its configurations into a small (BLOCK, n) buffer, runs the block
+functions of :mod:`urdfkin.kernels.fk` (the one compiled FK: ``_load_angles`` and the tip point and
+axis moved backward, or ``space_columns_block`` / ``tip_rows_block``) and reduces the block at once,
+while it is in L1, to one int64 **code** per sample,
 
     code = (flat voxel index << BIN_BITS) | orientation bin      (bins < 2**BIN_BITS = 512),
 
@@ -20,7 +21,8 @@ maxima max, bits OR), so the map is the same whatever the threads, blocks or chu
 Every sample's code, w and κ⁻¹ depend on that sample alone (its configuration and, for pruning, the
 map's best κ⁻¹ before the call, which only decides whether an exact value or −1 is written): the same
 bits as the unfused path (counter_rng.uniform_box → fk_batch / jacobian_batch → workspace.sample_values
-and workspace.scatter), which tests/test_workspace_kernels.py checks.
+and workspace.scatter) with Jacobians, and positions only the same voxels and bins but for samples
+within rounding of a boundary, which tests/test_workspace_kernels.py checks.
 """
 
 from __future__ import annotations
@@ -29,15 +31,13 @@ import math
 
 import numpy as np
 
-from urdfkin.kernels.counter_rng import uniform_rows, uniform_rows_of
-from urdfkin.kernels.fk import BLOCK, JACOBIAN_WORK_ROWS, ROW_TIP, WORK_ROWS, _init_block, _load_angles, \
-    _multiply_factor, _rows, _rows_at, _times_rows, space_columns_block, tip_rows_block
+from urdfkin.kernels.counter_rng import uniform_rows
+from urdfkin.kernels.fk import BLOCK, JACOBIAN_WORK_ROWS, ROW_TIP, space_columns_block, tip_rows_block
 from urdfkin.kernels.jit import FASTMATH, njit, prange
-from urdfkin.kernels.packing import COL_HAT
 from urdfkin.kernels.workspace import QUEUE, SOA, add_sample, block_measures_soa, enqueue, flush, gram_size, \
     measure_work, queue_work, relocate
 
-__all__ = ["BIN_BITS", "STATS_COLUMNS", "part_bounds", "reach_codes", "measure_codes", "scatter_codes", "scatter_compact",
+__all__ = ["BIN_BITS", "STATS_COLUMNS", "part_bounds", "measure_codes", "scatter_codes", "scatter_compact",
            "fold_compact", "reduce_stats"]
 
 BIN_BITS = 9
@@ -50,22 +50,6 @@ STATS_COLUMNS = 7
 def part_bounds(voxels: int, parts: int) -> np.ndarray:
     """Code boundaries (parts + 1,) int64 of ``parts`` equal ranges of the ``voxels`` flat indices."""
     return np.array([(p * voxels // parts) << BIN_BITS for p in range(parts + 1)], dtype=np.int64)
-
-
-@njit(cache=True, fastmath=FASTMATH)
-def _tip_rows(W, M, axis, cnt, X):
-    """X[r, b] ← tip position (r = 0..2) and approach direction (r = 3..5) of configuration b < cnt of the
-    block: the translation and column ``axis`` of P·M by fk's formula (``_times_rows``), P the product in
-    rows 0..11 of W, M the home pose's 3×4 rows (12-tuple)."""
-    for b in range(cnt):
-        T = _times_rows(_rows_at(W, 0, b), M)
-        X[0, b], X[1, b], X[2, b] = T[3], T[7], T[11]
-        if axis == 0:
-            X[3, b], X[4, b], X[5, b] = T[0], T[4], T[8]
-        elif axis == 1:
-            X[3, b], X[4, b], X[5, b] = T[1], T[5], T[9]
-        else:
-            X[3, b], X[4, b], X[5, b] = T[2], T[6], T[10]
 
 
 @njit(cache=True, error_model="numpy")
@@ -153,57 +137,6 @@ def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, where, split, at
             w[i] = wl[b]
             ic[i] = icl[b]
             where[b] = i
-
-
-@njit(cache=True, parallel=True)
-def reach_codes(coef, factors, joints, key, first, lo, span, origin, inv_voxel, shape, axis, bands, band_scale, bounds,
-                part_bounds, threads, codes, splits, block_stats) -> int:
-    """The codes (k,) int64 of samples first … first + k − 1 of the stream ``key`` (uint64) in the joint
-    box [lo, lo + span] (n,), FK block by FK block, by the first ``factors`` factors of the chain and its
-    home pose (the others move neither tip nor approach axis: urdfkin.workspace.tail), drawing only the
-    variables ``joints`` (int64) they read; each block's codes grouped by the voxel parts of
-    part_bounds (parts + 1,) (code boundaries, increasing, first 0): splits (nblocks, parts + 1) ← where
-    each block's groups start in ``codes`` (row blk: splits[blk, p] … splits[blk, p + 1] − 1 for part p);
-    block_stats (nblocks, STATS_COLUMNS) ← each block's tip statistics. nblocks = ceil(k / BLOCK); the
-    blocks are shared out in ``threads`` equal runs (numba's thread count), each with its work arrays.
-    origin (3,) m, inv_voxel 1/m, shape (3,) int64: the grid; axis, bands, band_scale, bounds: the
-    orientation bins (see urdfkin.kernels.workspace). Returns the FK blocks holding a non-finite angle."""
-    k = codes.shape[0]
-    n = lo.shape[0]
-    m = coef.shape[0] - 1
-    home = _rows(coef, m, COL_HAT)
-    nblocks = (k + BLOCK - 1) // BLOCK
-    none = np.empty(0)
-    threads = max(1, min(threads, nblocks))
-    bad = np.zeros(threads, np.int64)
-    for t in prange(threads):  # work arrays once per thread (no allocation per block)
-        QT = np.empty((n, BLOCK))
-        W = np.empty((WORK_ROWS, BLOCK))
-        X = np.empty((7, BLOCK))
-        local = np.empty(BLOCK, np.int64)
-        at = np.empty(part_bounds.shape[0], np.int64)
-        for blk in range(t * nblocks // threads, (t + 1) * nblocks // threads):
-            st0 = blk * BLOCK
-            cnt = min(BLOCK, k - st0)
-            uniform_rows_of(key, first + st0, lo, span, joints, QT, cnt)
-            Q = QT.T  # (BLOCK, n) rows read across the block by _load_angles
-            _init_block(W, cnt)
-            finite = True
-            for i in range(factors):
-                if not _load_angles(coef, i, Q, 0, cnt, W):
-                    finite = False
-                    break
-                _multiply_factor(coef, i, W, cnt)
-            st = block_stats[blk]
-            _empty_stats(st)
-            if not finite:
-                bad[t] += 1
-                splits[blk, :] = st0
-                continue
-            _tip_rows(W, home, axis, cnt, X)
-            _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, local, st)
-            _place(local, none, none, cnt, part_bounds, st0, codes, none, none, none, splits[blk], at)
-    return bad.sum()
 
 
 @njit(cache=True, parallel=True)

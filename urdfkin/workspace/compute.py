@@ -15,6 +15,10 @@ from urdfkin.workspace.sampling import BLOCK_SAMPLES, ChunkPlan, chunk_configura
 from urdfkin.workspace.voxelmap import PruneFloor, SparseMap, VoxelMap
 
 FORMAT_VERSION = 1
+REACH_TIPS = "point and axis moved backward"
+"""How the compiled positions-only path computes its tips (urdfkin.kernels.workspace_reach), recorded in
+the parameters: maps made by an earlier formula (the forward product) differ in the rounding of their
+tips, so their checkpoints are not resumed."""
 
 
 @dataclass(frozen=True)
@@ -54,6 +58,7 @@ class MapSpec:
             "rank": None if s is None else s.rank,
             "basis": None if s is None or s.basis is None else np.asarray(s.basis).tolist(),
             "compiled": bool(self.compiled), "skipped_tail_factors": self.skipped_tail(),
+            "reach_tips": REACH_TIPS if self.compiled and s is None else None,
         }
 
     def parameters_json(self) -> str:

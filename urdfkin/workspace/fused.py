@@ -32,7 +32,9 @@ class FusedRunner:
     def __init__(self, spec, vmap, block: int = BLOCK_SAMPLES):
         from urdfkin.kernels import fk as FK
         from urdfkin.kernels import workspace_fused as F
+        from urdfkin.kernels import workspace_reach
 
+        self.reach_codes = workspace_reach.reach_codes
         self.F, self.spec, self.vmap, self.block = F, spec, vmap, int(block)
         g, bins, space = spec.grid, spec.bins, spec.space
         self.coef = np.ascontiguousarray(spec.chain.packed)
@@ -72,7 +74,7 @@ class FusedRunner:
             nb = -(-k // self.fk_block)
             codes, stats, splits = self.codes[:k], self.stats[:nb], self.splits[:nb]
             if spec.space is None:
-                bad = F.reach_codes(self.coef, self.factors, self.joints, key, first, self.lo, self.span,
+                bad = self.reach_codes(self.coef, self.factors, self.joints, key, first, self.lo, self.span,
                                     *self.bins_args, self.bounds, parts, codes, splits, stats)
                 w = ic = self.w
             else:
