@@ -29,7 +29,12 @@ UNIT = 2.0 ** -53
 
 @njit(cache=True)
 def _value(key, counter) -> float:
-    z = key + (counter + np.uint64(1)) * np.uint64(GAMMA)
+    return _mixed(key + (counter + np.uint64(1)) * np.uint64(GAMMA))
+
+
+@njit(cache=True)
+def _mixed(z) -> float:
+    """u from z = key + (c + 1) · γ (the module docstring's last three lines)."""
     z = (z ^ (z >> np.uint64(30))) * np.uint64(MIX1)
     z = (z ^ (z >> np.uint64(27))) * np.uint64(MIX2)
     z = z ^ (z >> np.uint64(31))
@@ -50,9 +55,13 @@ def uniform_box(key, first, lo, span, out) -> None:
 
 @njit(cache=True, inline="always")
 def _draw_row(key, first, n, j, a, s, row, cnt) -> None:
-    """row[b] ← lo + span · value j of row first + b (of n values each) for b < cnt."""
+    """row[b] ← lo + span · value j of row first + b (of n values each) for b < cnt: z advances by n · γ
+    from row to row (mod 2⁶⁴: the same z as :func:`_value`'s, one multiplication fewer a value)."""
+    z = key + (np.uint64(first) * np.uint64(n) + np.uint64(j + 1)) * np.uint64(GAMMA)
+    step = np.uint64(n) * np.uint64(GAMMA)
     for b in range(cnt):
-        row[b] = a + s * _value(key, np.uint64(first + b) * np.uint64(n) + np.uint64(j))
+        row[b] = a + s * _mixed(z)
+        z += step
 
 
 @njit(cache=True)
