@@ -107,12 +107,12 @@ IDENTITY_ROWS = (1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0)
 def _sin_versine(x):
     """(sin x, 1 − cos x) by fdlibm's reduction and polynomials, for |x| ≤ FAST_SINCOS_LIMIT (branch-free,
     so loops over it vectorise). The versine near 0 comes from its own series (no cancellation)."""
-    j = math.floor(x * TWO_OVER_PI + 0.5)  # x = j π/2 + y, |y| ≤ π/4
+    j = np.floor(x * TWO_OVER_PI + 0.5)  # x = j π/2 + y, |y| ≤ π/4 (np.floor: a float, not an int to convert back)
     y = ((x - j * PIO2_1) - j * PIO2_2) - j * PIO2_3
     z = y * y
     sy = y + y * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))))
     vy = 0.5 * z - z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))))  # 1 − cos y
-    quad = j - 4.0 * math.floor(j * 0.25)  # quadrant 0..3
+    quad = j - 4.0 * np.floor(j * 0.25)  # quadrant 0..3
     odd = quad == 1.0 or quad == 3.0
     s = (1.0 - vy) if odd else sy
     c = sy if odd else (1.0 - vy)
