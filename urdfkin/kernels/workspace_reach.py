@@ -25,7 +25,7 @@ from urdfkin.kernels.counter_rng import uniform_rows_of
 from urdfkin.kernels.fk import BLOCK, ROW_ALPHA, ROW_BETA, ROW_THETA, WORK_ROWS, _load_angles, theta_minus_sin
 from urdfkin.kernels.jit import FASTMATH, njit, prange
 from urdfkin.kernels.packing import COL_HAT, COL_KIND, COL_PITCH, COL_TWIST, KIND_HELICAL
-from urdfkin.kernels.workspace_fused import _block_codes, _empty_stats, _place
+from urdfkin.kernels.workspace_fused import _block_codes, _empty_stats
 
 __all__ = ["reach_codes"]
 
@@ -62,6 +62,26 @@ def _move_block(coef, i, W, X, cnt):
                 W[ROW_ALPHA, b], W[ROW_BETA, b], 0.0)
 
 
+@njit(cache=True)
+def _group(local, cnt, part_bounds, st0, codes, split, out):
+    """codes[st0 … st0 + cnt − 1] ← the block's codes local (cnt,) grouped by part (part p: codes in
+    [part_bounds[p], part_bounds[p + 1]), in sample order within a part), split (parts + 1,) ← the
+    absolute starts of the groups. Branch-free: one pass a part writes every code at the cursor and
+    advances it over the part's own (out (≥ cnt + 1,) int64: work, the one slot past the end takes the
+    last pass's other codes)."""
+    i = 0
+    for p in range(part_bounds.shape[0] - 1):
+        lo, hi = part_bounds[p], part_bounds[p + 1]
+        split[p] = st0 + i
+        for b in range(cnt):
+            c = local[b]
+            out[i] = c
+            i += np.int64(c >= lo) & np.int64(c < hi)
+    split[part_bounds.shape[0] - 1] = st0 + i
+    for b in range(cnt):
+        codes[st0 + b] = out[b]
+
+
 @njit(cache=True, parallel=True)
 def reach_codes(coef, factors, joints, key, first, lo, span, origin, inv_voxel, shape, axis, bands, band_scale, bounds,
                 part_bounds, threads, codes, splits, block_stats) -> int:
@@ -82,7 +102,6 @@ def reach_codes(coef, factors, joints, key, first, lo, span, origin, inv_voxel, 
     home = (coef[m, h + 3], coef[m, h + 7], coef[m, h + 11], coef[m, h + axis], coef[m, h + 4 + axis],
             coef[m, h + 8 + axis])
     nblocks = (k + BLOCK - 1) // BLOCK
-    none = np.empty(0)
     threads = max(1, min(threads, nblocks))
     bad = np.zeros(threads, np.int64)
     for t in prange(threads):  # work arrays once per thread (no allocation per block)
@@ -90,7 +109,7 @@ def reach_codes(coef, factors, joints, key, first, lo, span, origin, inv_voxel, 
         W = np.empty((WORK_ROWS, BLOCK))
         X = np.empty((7, BLOCK))
         local = np.empty(BLOCK, np.int64)
-        at = np.empty(part_bounds.shape[0], np.int64)
+        out = np.empty(BLOCK + 1, np.int64)
         for blk in range(t * nblocks // threads, (t + 1) * nblocks // threads):
             st0 = blk * BLOCK
             cnt = min(BLOCK, k - st0)
@@ -112,5 +131,5 @@ def reach_codes(coef, factors, joints, key, first, lo, span, origin, inv_voxel, 
                 splits[blk, :] = st0
                 continue
             _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, local, st)
-            _place(local, none, none, cnt, part_bounds, st0, codes, none, none, none, splits[blk], at)
+            _group(local, cnt, part_bounds, st0, codes, splits[blk], out)
     return bad.sum()
