@@ -229,12 +229,14 @@ def test_an_existing_scheduler_gives_the_single_process_map():
 def test_dask_tasks_share_the_chunks_out_evenly():
     """Tasks cover every chunk once, in order; sizes within one chunk of each other, largest first;
     their number a multiple of the worker threads while there are chunks enough."""
-    from urdfkin.workspace.dask_driver import MAX_CHUNKS_PER_TASK, task_groups
+    from urdfkin.workspace.dask_driver import MAX_CHUNKS_PER_TASK, MAX_REACH_CHUNKS_PER_TASK, task_groups
 
-    for chunks, slots in ((10, 2), (96, 2), (3, 2), (1, 4), (2500, 8), (7, 3)):
-        groups = task_groups(list(range(chunks)), slots)
-        assert [c for g in groups for c in g] == list(range(chunks))
-        sizes = [len(g) for g in groups]
-        assert max(sizes) - min(sizes) <= 1 and sizes == sorted(sizes, reverse=True) and max(sizes) <= MAX_CHUNKS_PER_TASK
-        assert len(groups) % slots == 0 or len(groups) == chunks
+    for most in (MAX_CHUNKS_PER_TASK, MAX_REACH_CHUNKS_PER_TASK):
+        for chunks, slots in ((10, 2), (96, 2), (3, 2), (1, 4), (2500, 8), (7, 3)):
+            groups = task_groups(list(range(chunks)), slots, most)
+            assert [c for g in groups for c in g] == list(range(chunks))
+            sizes = [len(g) for g in groups]
+            assert max(sizes) - min(sizes) <= 1 and sizes == sorted(sizes, reverse=True) and max(sizes) <= most
+            assert len(groups) % slots == 0 or len(groups) == chunks
+    assert [len(g) for g in task_groups(list(range(96)), 2, 16)] == [16] * 6  # 10⁸ samples, positions only
     assert task_groups([], 2) == []

@@ -18,6 +18,10 @@ import os
 from urdfkin.errors import InvalidInputError, UrdfkinError
 
 MAX_CHUNKS_PER_TASK = 8
+"""Chunks per task at most, maps with Jacobians (~1.5 s a chunk on one thread)."""
+MAX_REACH_CHUNKS_PER_TASK = 16
+"""Chunks per task at most, positions-only maps: a chunk is ~10× faster, and each task's result costs a
+fold, a sparse copy, a transfer and a merge (~0.1 s here) that 8 chunks a task made ~10 % of the work."""
 TASKS_PER_WORKER = 3
 """Aim for this many tasks per worker (load balance; each task's result costs a transfer and a merge)
 before capping the task size."""
@@ -81,14 +85,14 @@ def worker_threads(client) -> dict:
     return {addr: info.get("nthreads", 1) for addr, info in client.scheduler_info()["workers"].items()}
 
 
-def task_groups(chunks: list, slots: int) -> list[list]:
+def task_groups(chunks: list, slots: int, most: int = MAX_CHUNKS_PER_TASK) -> list[list]:
     """``chunks`` cut into tasks for ``slots`` worker threads: about TASKS_PER_WORKER per slot, at most
-    MAX_CHUNKS_PER_TASK chunks each, the number of tasks a multiple of ``slots`` (while there are
+    ``most`` chunks each, the number of tasks a multiple of ``slots`` (while there are
     chunks enough) and sizes within one chunk of each other, largest first — so that the slots finish
     together (the last round is not left to one worker)."""
     if not chunks:
         return []
-    per_task = max(1, min(MAX_CHUNKS_PER_TASK, -(-len(chunks) // (TASKS_PER_WORKER * slots))))
+    per_task = max(1, min(most, -(-len(chunks) // (TASKS_PER_WORKER * slots))))
     tasks = -(-len(chunks) // per_task)
     tasks = min(len(chunks), -(-tasks // slots) * slots)
     size, extra = divmod(len(chunks), tasks)
@@ -131,7 +135,8 @@ def run_on_client(client, spec, chunks, on_part, local_threads: int | None = Non
     from urdfkin.workspace.compute import compute_sparse
 
     slots = max(1, sum(worker_threads(client).values()))
-    groups = task_groups(list(chunks), slots)
+    most = MAX_CHUNKS_PER_TASK if spec.space is not None else MAX_REACH_CHUNKS_PER_TASK
+    groups = task_groups(list(chunks), slots, most)
     spec_future = client.scatter(spec, broadcast=True, hash=False)
     pending = iter(groups)
     window = distributed.as_completed()
