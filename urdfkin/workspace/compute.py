@@ -96,11 +96,11 @@ def compute_chunks(spec: MapSpec, chunks, vmap: VoxelMap, after_chunk=None) -> i
     work: dict = {}
     solves = 0
     runner = None
+    chunks, waiting = list(chunks), []
     if spec.compiled:
         from urdfkin.workspace.fused import FusedRunner
 
-        runner = FusedRunner(spec, vmap)
-    chunks, waiting = list(chunks), []
+        runner = FusedRunner(spec, vmap, samples=sum(spec.plan.size(c) for c in chunks))
     for i, chunk in enumerate(chunks):
         solves += runner.chunk(chunk) if runner is not None else _reference_chunk(spec, chunk, vmap, work)
         waiting.append(chunk)

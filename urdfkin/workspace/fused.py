@@ -20,6 +20,10 @@ FOLD_PER_VOXEL = 8
 """Positions-only maps of at most 64 orientation bins accumulate into a compact (V, 2) uint64 array
 (count, bits: 16 bytes a voxel, half the map's cell) and fold it into the map once this many samples
 per voxel have gone in (and at the end): a fold reads all V voxels, which then costs < 1 ns a sample."""
+MIN_FOLD_PER_VOXEL = 1
+"""Runs of fewer samples than this per voxel (``samples`` of :class:`FusedRunner`) count into the map
+directly: the accumulator's one fold reads all V voxels, which costs more than its compact cells save
+when the samples are few (10⁶ samples in 1.4 M voxels)."""
 MAX_FOLD_SAMPLES = 1 << 24
 """Grids needing more samples than this between folds (FOLD_PER_VOXEL · V: above 2 M voxels) use the map
 directly: the chunks reach the map (progress, checkpoints) at least every ~2 s at 10⁷ samples/s."""
@@ -27,9 +31,10 @@ directly: the chunks reach the map (progress, checkpoints) at least every ~2 s a
 
 class FusedRunner:
     """Accumulates chunks of ``spec`` (a :class:`~urdfkin.workspace.compute.MapSpec`) into ``vmap``,
-    holding the kernels' constant arguments and the block's output buffers."""
+    holding the kernels' constant arguments and the block's output buffers; ``samples``: how many the
+    run will add, if known (below MIN_FOLD_PER_VOXEL a voxel, no compact accumulator)."""
 
-    def __init__(self, spec, vmap, block: int = BLOCK_SAMPLES):
+    def __init__(self, spec, vmap, block: int = BLOCK_SAMPLES, samples: int | None = None):
         from urdfkin.kernels import fk as FK
         from urdfkin.kernels import workspace_fused as F
         from urdfkin.kernels import workspace_reach
@@ -51,7 +56,8 @@ class FusedRunner:
         self.acc, self.unfolded = None, 0
         if space is None:
             self.w = self.ic = np.empty(0)
-            if bins.words == 1 and FOLD_PER_VOXEL * g.size <= MAX_FOLD_SAMPLES:
+            few = samples is not None and samples < MIN_FOLD_PER_VOXEL * g.size
+            if bins.words == 1 and FOLD_PER_VOXEL * g.size <= MAX_FOLD_SAMPLES and not few:
                 self.acc = np.zeros((g.size, 2), np.uint64)
         else:
             self.w, self.ic = np.empty(self.block), np.empty(self.block)
