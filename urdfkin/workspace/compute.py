@@ -15,6 +15,10 @@ from urdfkin.workspace.sampling import BLOCK_SAMPLES, ChunkPlan, chunk_configura
 from urdfkin.workspace.voxelmap import PruneFloor, SparseMap, VoxelMap
 
 FORMAT_VERSION = 1
+REACH_TIPS = "point and axis moved backward"
+"""How the compiled positions-only path computes its tips (urdfkin.kernels.workspace_reach), recorded in
+the parameters: maps made by an earlier formula (the forward product) differ in the rounding of their
+tips, so their checkpoints are not resumed."""
 
 
 @dataclass(frozen=True)
@@ -54,6 +58,7 @@ class MapSpec:
             "rank": None if s is None else s.rank,
             "basis": None if s is None or s.basis is None else np.asarray(s.basis).tolist(),
             "compiled": bool(self.compiled), "skipped_tail_factors": self.skipped_tail(),
+            "reach_tips": REACH_TIPS if self.compiled and s is None else None,
         }
 
     def parameters_json(self) -> str:
@@ -91,11 +96,11 @@ def compute_chunks(spec: MapSpec, chunks, vmap: VoxelMap, after_chunk=None) -> i
     work: dict = {}
     solves = 0
     runner = None
+    chunks, waiting = list(chunks), []
     if spec.compiled:
         from urdfkin.workspace.fused import FusedRunner
 
-        runner = FusedRunner(spec, vmap)
-    chunks, waiting = list(chunks), []
+        runner = FusedRunner(spec, vmap, samples=sum(spec.plan.size(c) for c in chunks))
     for i, chunk in enumerate(chunks):
         solves += runner.chunk(chunk) if runner is not None else _reference_chunk(spec, chunk, vmap, work)
         waiting.append(chunk)
