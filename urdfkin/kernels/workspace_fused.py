@@ -11,7 +11,7 @@ small (BLOCK, n) buffer, runs the block functions of :mod:`urdfkin.kernels.fk` (
     code = (flat voxel index << BIN_BITS) | orientation bin      (bins < 2**BIN_BITS = 512),
 
 plus (measure_codes) its manipulability w and κ⁻¹ (or −1: pruned) from
-:func:`urdfkin.kernels.workspace.block_measures_soa` (straight from fk's block arrays), and the block's
+:func:`urdfkin.kernels.workspace_measures.block_measures_soa` (straight from fk's block arrays), and the block's
 tip statistics. The κ⁻¹ that need the exact Jacobi solve are queued per thread (their Gram matrices
 and places in the output) and solved QUEUE at a time in lockstep, not one SOA block's ~10–40 at a
 time. :func:`scatter_codes` then adds the codes to the map, in parallel over disjoint voxel ranges (exact operations: counts add,
@@ -34,7 +34,8 @@ from urdfkin.kernels.fk import BLOCK, JACOBIAN_WORK_ROWS, ROW_TIP, WORK_ROWS, _i
     _multiply_factor, _rows, _rows_at, _times_rows, space_columns_block, tip_rows_block
 from urdfkin.kernels.jit import FASTMATH, njit, prange
 from urdfkin.kernels.packing import COL_HAT
-from urdfkin.kernels.workspace import QUEUE, SOA, add_sample, block_measures_soa, enqueue, flush, gram_size, \
+from urdfkin.kernels.workspace import add_sample
+from urdfkin.kernels.workspace_measures import QUEUE, SOA, block_measures_soa, enqueue, flush, gram_size, \
     measure_work, queue_work, relocate
 
 __all__ = ["BIN_BITS", "STATS_COLUMNS", "part_bounds", "reach_codes", "measure_codes", "scatter_codes", "scatter_compact",
@@ -210,7 +211,7 @@ def reach_codes(coef, factors, joints, key, first, lo, span, origin, inv_voxel, 
 def measure_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, bands, band_scale, bounds, part_bounds,
                   threads, task, basis, inv_scale, w_factor, rank, best_ic, codes, w, ic, splits, block_stats) -> int:
     """:func:`reach_codes` with the Jacobian measures: also w and ic (k,), placed as the codes, of each
-    sample, as urdfkin.kernels.workspace.sample_values computes them from its tip pose and space
+    sample, as urdfkin.kernels.workspace_measures.sample_values computes them from its tip pose and space
     Jacobian (task, basis (r, d) or (0, 0), inv_scale, w_factor, rank: the task space; best_ic (V,): the
     map's best κ⁻¹ so far, read only, for pruning: ic = −1 where the sample cannot beat it). Returns
     the FK blocks holding a non-finite angle."""

@@ -1,5 +1,6 @@
 """What each sample contributes to a workspace map, and the numpy reference of
-:mod:`urdfkin.kernels.workspace` (same formulas; the compiled kernels are the fast path).
+:mod:`urdfkin.kernels.workspace` and :mod:`urdfkin.kernels.workspace_measures` (same formulas; the compiled
+kernels are the fast path).
 
 Per sample (tip pose T (4, 4), space Jacobian J (6, n)):
 
@@ -28,7 +29,7 @@ import numpy as np
 from urdfkin.errors import InvalidInputError
 from urdfkin.workspace.sampling import chunk_generator
 
-TASK_NAMES = ("pose", "position")  # codes 0, 1 as urdfkin.kernels.workspace.TASK_POSE / TASK_POSITION
+TASK_NAMES = ("pose", "position")  # codes 0, 1 as urdfkin.kernels.workspace_measures.TASK_POSE / TASK_POSITION
 AXES = "xyz"
 DEFAULT_BANDS, DEFAULT_SECTORS = 5, 12
 """60 orientation bins of 0.21 sr (about 26° across): one 64-bit word per voxel."""
@@ -225,6 +226,7 @@ def accumulate(vmap, T, J, space: TaskSpace | None, compiled: bool, work: dict |
         accumulate_reference(vmap, T, J, space)
         return 0
     from urdfkin.kernels import workspace as K
+    from urdfkin.kernels import workspace_measures as KM
 
     g, bins = vmap.grid, vmap.bins
     k = T.shape[0]
@@ -236,7 +238,7 @@ def accumulate(vmap, T, J, space: TaskSpace | None, compiled: bool, work: dict |
     if J is not None:
         flat, w, ic = (work[x][:k] for x in ("flat", "w", "ic"))
         basis = space.basis if space.basis is not None else np.empty((0, 0))
-        K.sample_values(T, np.ascontiguousarray(J), origin, inv_voxel, shape, space.task, np.ascontiguousarray(basis),
+        KM.sample_values(T, np.ascontiguousarray(J), origin, inv_voxel, shape, space.task, np.ascontiguousarray(basis),
                         1.0 / space.length, space.w_factor, space.rank, vmap.best_ic, flat, w, ic)
     else:
         flat, w, ic = np.empty(0, np.int64), np.empty(0), np.empty(0)

@@ -1,0 +1,570 @@
+"""Compiled Jacobian measures of :mod:`urdfkin.workspace`: manipulability and inverse condition
+numbers of sampled configurations (their voxels by :mod:`urdfkin.kernels.workspace`).
+
+Plain arrays in, plain arrays out; the numpy reference of every function is in
+:mod:`urdfkin.workspace.measures` (tests/test_workspace_kernels.py checks that they agree).
+
+Per sample i (tip pose T[i] (4, 4) in the base frame, space Jacobian J[i] (6, n), rows (ω; v)):
+
+- the task Jacobian J̃ (d × n): world-aligned rows (ω; (v − t × ω) / L) for TASK_POSE, (v − t × ω) / L
+  for TASK_POSITION (t the tip position, L the length scale), optionally projected on an orthonormal
+  ``basis`` (r × d) of the rows the arm can move in (planar arms: the plane);
+- G = J̃ J̃ᵀ (d ≤ n) or J̃ᵀ J̃ (s = min(d, n)); manipulability w = ∏ of the ``rank`` largest singular
+  values of J̃ times L^(translational rows): with rank = s, w = √det G · L^k by Cholesky;
+- inverse condition number κ⁻¹ = σ_rank / σ_1 of J̃ (eigenvalues of G by cyclic Jacobi). It is needed
+  only where it can beat the voxel's best so far, so each sample first gets an upper bound from two
+  Rayleigh quotients (x_a after inverse iteration: R(x_a) ≥ λ_min; x_b after power iteration:
+  R(x_b) ≤ λ_max; U = √(R(x_a) / R(x_b)) ≥ κ⁻¹); the Jacobi solve runs only when U + PRUNE_MARGIN
+  reaches the voxel's best from earlier blocks (or that best is below PRUNE_FLOOR). A skipped sample
+  cannot beat that best, so the maxima are exact and the same whatever the order of the samples,
+  the blocks or the chunks.
+
+:func:`sample_values` computes the Jacobian measures in parallel, SOA samples at a time stored
+structure-of-arrays (one row per matrix entry, one column per sample) so that the loops run across
+samples and vectorise.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from urdfkin.kernels.jit import FASTMATH, njit, prange
+from urdfkin.kernels.workspace import _voxel
+
+__all__ = ["sample_values", "inverse_condition", "TASK_POSE", "TASK_POSITION"]
+
+TASK_POSE, TASK_POSITION = 0, 1
+GRAM_MAX = 6
+"""Largest Gram matrix: min(task rows, n) ≤ 6."""
+SOA = 128
+"""Samples per structure-of-arrays block of :func:`block_measures` (one FK block of the fused pipeline; the
+work arrays stay in L2). Its loops make one pass over the block per matrix entry, and the Jacobi solves
+run in lockstep over the block's ~30 % unpruned samples: 64 left them at ~20 matrices, where the
+passes' fixed cost shows (~2.6 µs a solve against ~1.8 µs over 64 or more)."""
+POWER_STEPS, INVERSE_STEPS = 2, 2
+"""Iterations behind the Rayleigh-quotient bound of κ⁻¹ (more: a tighter bound, fewer Jacobi solves)."""
+JACOBI_SWEEPS = 40
+JACOBI_TOL = 1e-30
+"""Jacobi stops when Σ off-diagonal² ≤ JACOBI_TOL · Σ diagonal² (relative 1e-15 per entry)."""
+PRUNE_MARGIN = 1e-9
+"""Rounding allowance of the bound U against the Jacobi value (their errors are ~1e-13 for κ⁻¹ ≥ PRUNE_FLOOR)."""
+PRUNE_FLOOR = 1e-3
+"""Below this voxel best every sample is solved exactly (the bound's rounding is relative to κ⁻¹)."""
+
+
+@njit(cache=True, fastmath=FASTMATH)
+def _eigenvalues(G, s, A, out) -> None:
+    """Eigenvalues of the symmetric G[:s, :s] into out[:s], descending: cyclic Jacobi on the copy A
+    (rotation formulas of Numerical Recipes §11.1, updating the symmetric entries only)."""
+    for a in range(s):
+        for b in range(s):
+            A[a, b] = G[a, b]
+    for _ in range(JACOBI_SWEEPS):
+        off = 0.0
+        diag = 0.0
+        for p in range(s):
+            diag += A[p, p] * A[p, p]
+            for q in range(p + 1, s):
+                off += A[p, q] * A[p, q]
+        if off <= JACOBI_TOL * diag:
+            break
+        for p in range(s - 1):
+            for q in range(p + 1, s):
+                apq = A[p, q]
+                if apq == 0.0:
+                    continue
+                theta = (A[q, q] - A[p, p]) / (2.0 * apq)
+                t = 1.0 / (abs(theta) + math.sqrt(theta * theta + 1.0))
+                if theta < 0.0:
+                    t = -t
+                c = 1.0 / math.sqrt(t * t + 1.0)
+                sn = t * c
+                tau = sn / (1.0 + c)
+                A[p, p] -= t * apq
+                A[q, q] += t * apq
+                A[p, q] = 0.0
+                A[q, p] = 0.0
+                for k in range(s):
+                    if k == p or k == q:
+                        continue
+                    g = A[k, p]
+                    h = A[k, q]
+                    A[k, p] = g - sn * (h + g * tau)
+                    A[k, q] = h + sn * (g - h * tau)
+                    A[p, k] = A[k, p]
+                    A[q, k] = A[k, q]
+    for a in range(s):
+        out[a] = A[a, a]
+    for a in range(1, s):  # insertion sort, descending
+        v = out[a]
+        b = a - 1
+        while b >= 0 and out[b] < v:
+            out[b + 1] = out[b]
+            b -= 1
+        out[b + 1] = v
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _eigenvalues_soa(A, s, m, active, off, diag, R) -> None:
+    """:func:`_eigenvalues` (unsorted: left on the diagonals) of the m symmetric matrices A[:s, :s, b],
+    b < m, at once, in loops across the matrices: each goes through exactly the sweeps and rotations
+    _eigenvalues makes on it alone (a matrix that has met the tolerance, or whose a_pq is 0, is left
+    as it is by selects), so its eigenvalues do not depend on the other matrices of the call.
+    active (≥ m,) bool, off, diag (≥ m,), R (≥ 3, ≥ m): work (R: per matrix 1 where it is rotated, else
+    0, then the sine and tau of the rotation)."""
+    for b in range(m):
+        active[b] = True
+    for _ in range(JACOBI_SWEEPS):
+        for b in range(m):
+            off[b] = 0.0
+            diag[b] = 0.0
+        for p in range(s):
+            for b in range(m):
+                diag[b] += A[p, p, b] * A[p, p, b]
+            for q in range(p + 1, s):
+                for b in range(m):
+                    off[b] += A[p, q, b] * A[p, q, b]
+        more = False
+        for b in range(m):
+            active[b] = active[b] and not (off[b] <= JACOBI_TOL * diag[b])
+            more |= active[b]
+        if not more:
+            break
+        for p in range(s - 1):
+            for q in range(p + 1, s):
+                for b in range(m):  # the rotation of _eigenvalues where it applies, else the identity
+                    apq = A[p, q, b]
+                    rot = active[b] and apq != 0.0
+                    theta = (A[q, q, b] - A[p, p, b]) / (2.0 * (apq if rot else 1.0))
+                    t = 1.0 / (abs(theta) + math.sqrt(theta * theta + 1.0))
+                    t = -t if theta < 0.0 else t
+                    c = 1.0 / math.sqrt(t * t + 1.0)
+                    sn = t * c
+                    R[0, b] = 1.0 if rot else 0.0
+                    R[1, b] = sn if rot else 0.0
+                    R[2, b] = sn / (1.0 + c) if rot else 0.0
+                    app, aqq = A[p, p, b], A[q, q, b]
+                    A[p, p, b] = app - t * apq if rot else app
+                    A[q, q, b] = aqq + t * apq if rot else aqq
+                    A[p, q, b] = 0.0 if rot else apq
+                    A[q, p, b] = 0.0 if rot else apq
+                for k in range(s):
+                    if k == p or k == q:
+                        continue
+                    for b in range(m):
+                        g = A[k, p, b]
+                        h = A[k, q, b]
+                        sn, tau = R[1, b], R[2, b]
+                        rot = R[0, b] != 0.0
+                        g2 = g - sn * (h + g * tau) if rot else g
+                        h2 = h + sn * (g - h * tau) if rot else h
+                        A[k, p, b] = g2
+                        A[k, q, b] = h2
+                        A[p, k, b] = g2
+                        A[q, k, b] = h2
+
+
+@njit(cache=True, fastmath=FASTMATH)
+def inverse_condition(G, s, rank, A, ev) -> float:
+    """κ⁻¹ = √(λ_rank / λ_1) of the Gram matrix G[:s, :s] (0 at a singularity); A (6, 6), ev (6,) work."""
+    _eigenvalues(G, s, A, ev)
+    if not ev[0] > 0.0:
+        return 0.0
+    return math.sqrt(max(ev[rank - 1], 0.0) / ev[0])
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _rayleigh_soa(G, s, x, m, out) -> None:
+    """out[b] = x_bᵀ G_b x_b / x_bᵀ x_b for the m samples of a block (G (6, 6, SOA), x (6, SOA))."""
+    for b in range(m):
+        out[b] = 0.0
+    for a in range(s):
+        for c in range(s):
+            for b in range(m):
+                out[b] += x[a, b] * G[a, c, b] * x[c, b]
+    for b in range(m):
+        den = 0.0
+        for a in range(s):
+            den += x[a, b] * x[a, b]
+        out[b] = out[b] / den if den > 0.0 else 0.0
+
+
+@njit(cache=True, fastmath=FASTMATH)
+def _translational_row(t0, t1, t2, w0, w1, w2, v0, v1, v2, inv_scale):
+    """(v − t × ω) / L of one space Jacobian column (ω, v) at the tip position t (the one formula of both
+    layouts below, compiled on its own: the same bits whichever calls it)."""
+    return ((v0 - (t1 * w2 - t2 * w1)) * inv_scale, (v1 - (t2 * w0 - t0 * w2)) * inv_scale,
+            (v2 - (t0 * w1 - t1 * w0)) * inv_scale)
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _task_rows(T, J, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R) -> None:
+    """flat[start + b] ← the voxel of sample start + b, R[row, joint, b] ← its world-aligned, scaled task
+    rows (ω; (v − t × ω) / L) or (v − t × ω) / L, for b < m."""
+    n = J.shape[2]
+    r0 = 3 if task == TASK_POSE else 0
+    for b in range(m):
+        i = start + b
+        t0, t1, t2 = T[i, 0, 3], T[i, 1, 3], T[i, 2, 3]
+        flat[i] = _voxel(t0, t1, t2, origin, inv_voxel, shape)
+        for j in range(n):
+            w0, w1, w2 = J[i, 0, j], J[i, 1, j], J[i, 2, j]
+            if task == TASK_POSE:
+                R[0, j, b] = w0
+                R[1, j, b] = w1
+                R[2, j, b] = w2
+            R[r0, j, b], R[r0 + 1, j, b], R[r0 + 2, j, b] = _translational_row(
+                t0, t1, t2, w0, w1, w2, J[i, 3, j], J[i, 4, j], J[i, 5, j], inv_scale)
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _task_rows_soa(W, tip, Jb, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R) -> None:
+    """:func:`_task_rows` (same values) of the samples in columns start … start + m − 1 of fk's block
+    arrays: Jb (6 n, ·) the space columns (row r·n + k), W rows tip … tip + 11 the tip poses' 3×4 rows
+    (urdfkin.kernels.fk.space_columns_block / tip_rows_block); loops across the samples."""
+    n = Jb.shape[0] // 6
+    r0 = 3 if task == TASK_POSE else 0
+    for b in range(m):
+        flat[start + b] = _voxel(W[tip + 3, start + b], W[tip + 7, start + b], W[tip + 11, start + b], origin,
+                                 inv_voxel, shape)
+    for j in range(n):
+        for b in range(m):
+            i = start + b
+            w0, w1, w2 = Jb[j, i], Jb[n + j, i], Jb[2 * n + j, i]
+            if task == TASK_POSE:
+                R[0, j, b] = w0
+                R[1, j, b] = w1
+                R[2, j, b] = w2
+            R[r0, j, b], R[r0 + 1, j, b], R[r0 + 2, j, b] = _translational_row(
+                W[tip + 3, i], W[tip + 7, i], W[tip + 11, i], w0, w1, w2, Jb[3 * n + j, i], Jb[4 * n + j, i],
+                Jb[5 * n + j, i], inv_scale)
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _project(basis, R, r, n, m, P) -> None:
+    """P[a, j, b] ← Σ_c basis[c, a] R[c, j, b] for the r task rows R: the rows on the basis (r, d)."""
+    for a in range(basis.shape[1]):
+        for j in range(n):
+            for b in range(m):
+                P[a, j, b] = 0.0
+            for c in range(r):
+                coef = basis[c, a]
+                for b in range(m):
+                    P[a, j, b] += coef * R[c, j, b]
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _gram(rows, d, n, m, G) -> None:
+    """G[:s, :s, b] ← J̃ J̃ᵀ (d ≤ n) or J̃ᵀ J̃ of the d × n matrices rows[:d, :n, b], s = min(d, n)."""
+    s = min(d, n)
+    for a in range(s):
+        for c in range(a, s):
+            for b in range(m):
+                G[a, c, b] = 0.0
+            if d <= n:
+                for j in range(n):
+                    for b in range(m):
+                        G[a, c, b] += rows[a, j, b] * rows[c, j, b]
+            else:
+                for k in range(d):
+                    for b in range(m):
+                        G[a, c, b] += rows[k, a, b] * rows[k, c, b]
+            for b in range(m):
+                G[c, a, b] = G[a, c, b]
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _eigen_measures(G, s, rank, m, w_factor, start, w, ic, A, ev) -> None:
+    """w and κ⁻¹ of the m Gram matrices G[:s, :s, b] from their eigenvalues, sample by sample (a chain
+    whose generic rank is below s)."""
+    for b in range(m):
+        for a in range(s):
+            for c in range(s):
+                A[a, c] = G[a, c, b]
+        _eigenvalues(A, s, A, ev)
+        prod = 1.0
+        for a in range(rank):
+            prod *= max(ev[a], 0.0)
+        w[start + b] = math.sqrt(prod) * w_factor
+        ic[start + b] = math.sqrt(max(ev[rank - 1], 0.0) / ev[0]) if ev[0] > 0.0 else 0.0
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _cholesky(G, s, m, L, inv, low, high, ok) -> None:
+    """G[:s, :s, b] = L Lᵀ for b < m; inv[j, b] ← 1 / L[j, j, b]; ok[b] ← every pivot positive (else the
+    pivot is taken as 1). low, high (≥ m,): work."""
+    for b in range(m):
+        ok[b] = True
+    for jj in range(s):
+        for b in range(m):
+            low[b] = G[jj, jj, b]
+        for kk in range(jj):
+            for b in range(m):
+                low[b] -= L[jj, kk, b] * L[jj, kk, b]
+        for b in range(m):
+            ok[b] = ok[b] and low[b] > 0.0
+            L[jj, jj, b] = math.sqrt(low[b]) if low[b] > 0.0 else 1.0
+            inv[jj, b] = 1.0 / L[jj, jj, b]
+        for ii in range(jj + 1, s):
+            for b in range(m):
+                high[b] = G[ii, jj, b]
+            for kk in range(jj):
+                for b in range(m):
+                    high[b] -= L[ii, kk, b] * L[jj, kk, b]
+            for b in range(m):
+                L[ii, jj, b] = high[b] * inv[jj, b]
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _determinant_measure(L, s, m, ok, w_factor, start, w, low) -> None:
+    """w[start + b] ← √det G · w_factor = ∏ L_jj · w_factor (0 where the Cholesky failed); low: work."""
+    for b in range(m):
+        low[b] = 1.0
+    for jj in range(s):
+        for b in range(m):
+            low[b] *= L[jj, jj, b]
+    for b in range(m):
+        w[start + b] = low[b] * w_factor if ok[b] else 0.0
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _inverse_iteration(G, L, inv, s, m, x) -> None:
+    """x[:s, b] ← G_b⁻² e (INVERSE_STEPS solves L z = x, Lᵀ x = z, in place; no normalising needed), e
+    the unit vector of G_b's smallest diagonal entry."""
+    for b in range(m):
+        best = 0
+        for a in range(1, s):
+            if G[a, a, b] < G[best, best, b]:
+                best = a
+        for a in range(s):
+            x[a, b] = 1.0 if a == best else 0.0
+    for _ in range(INVERSE_STEPS):
+        for a in range(s):
+            for kk in range(a):
+                for b in range(m):
+                    x[a, b] -= L[a, kk, b] * x[kk, b]
+            for b in range(m):
+                x[a, b] *= inv[a, b]
+        for a in range(s - 1, -1, -1):
+            for kk in range(a + 1, s):
+                for b in range(m):
+                    x[a, b] -= L[kk, a, b] * x[kk, b]
+            for b in range(m):
+                x[a, b] *= inv[a, b]
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _power_iteration(G, s, m, x, y) -> None:
+    """y[:s, b] ← G_b^POWER_STEPS times G_b's column of its largest diagonal entry; x: work."""
+    for b in range(m):
+        top = 0
+        for a in range(1, s):
+            if G[a, a, b] > G[top, top, b]:
+                top = a
+        for a in range(s):
+            y[a, b] = G[a, top, b]
+    for _ in range(POWER_STEPS):
+        for a in range(s):
+            for b in range(m):
+                x[a, b] = 0.0
+            for c in range(s):
+                for b in range(m):
+                    x[a, b] += G[a, c, b] * y[c, b]
+        for a in range(s):
+            for b in range(m):
+                y[a, b] = x[a, b]
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _gather(best_ic, flat, start, m, out) -> None:
+    """out[b] ← best_ic[flat[start + b]], b < m: the voxels' bests in one loop of loads only (misses at
+    random voxels of a map far larger than the caches overlap, ~10 in flight)."""
+    for b in range(m):
+        out[b] = best_ic[flat[start + b]]
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _to_solve(m, ok, low, high, bests, idx) -> int:
+    """The samples whose κ⁻¹ can beat their voxel's best (see module): their b into idx, their number
+    returned. low ≥ λ_min, high ≤ λ_max: the Rayleigh quotients; ok: the Cholesky succeeded (else the
+    sample is numerically singular, κ⁻¹ ≲ 1e-8: w and κ⁻¹ count as 0, which never raises a best);
+    bests: the voxels' best κ⁻¹ (:func:`_gather`). Branch-free (every b is written to idx, the count
+    advances only for the kept ones)."""
+    need = 0
+    for b in range(m):
+        best = bests[b]
+        bound = min(math.sqrt(max(low[b], 0.0) / high[b]), 1.0) if high[b] > 0.0 else 1.0
+        keep = ok[b] & ((best < PRUNE_FLOOR) | (bound + PRUNE_MARGIN >= best))
+        idx[need] = b
+        need += 1 if keep else 0
+    return need
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def solve_lockstep(A, s, m, dest, ic, active, off, diag, R) -> None:
+    """ic[dest[j]] ← κ⁻¹ = √(λ_min / λ_max) of the Gram matrices A[:s, :s, j], j < m (rank = s), by the
+    lockstep Jacobi (:func:`_eigenvalues_soa`, which overwrites A; each matrix's value depends on it
+    alone, so any grouping of the matrices gives the same bits). active (≥ m,) bool, off, diag (≥ m,),
+    R (≥ 3, ≥ m): work."""
+    _eigenvalues_soa(A, s, m, active, off, diag, R)
+    for j in range(m):  # the eigenvalues on the diagonal
+        top = A[0, 0, j]
+        bottom = A[0, 0, j]
+        for a in range(1, s):
+            top = max(top, A[a, a, j])
+            bottom = min(bottom, A[a, a, j])
+        ic[dest[j]] = math.sqrt(max(bottom, 0.0) / top) if top > 0.0 else 0.0
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _solve_selected(G, s, need, idx, start, ic, ok, low, high, x) -> None:
+    """ic[start + idx[j]] ← κ⁻¹ of the Gram matrices idx[:need] (:func:`solve_lockstep`); they are first
+    moved to the front of G (idx[j] ≥ j: in place) and idx[j] becomes start + idx[j]. ok, low, high,
+    x: work."""
+    for a in range(s):
+        for c in range(s):
+            for j in range(need):
+                G[a, c, j] = G[a, c, idx[j]]
+    for j in range(need):
+        idx[j] += start
+    solve_lockstep(G, s, need, idx, ic, ok, low, high, x)
+
+
+QUEUE = 2 * SOA
+"""Gram matrices a fused-pipeline thread collects before one lockstep Jacobi solve (:func:`enqueue`):
+the solve's per-pass cost is spread over ≥ QUEUE − SOA matrices, not the ~10–40 of one SOA block
+(1 thread: ~3.3 µs a matrix over 8, ~1.6 µs over 64 or more)."""
+
+
+@njit(cache=True)
+def queue_work():
+    """The work arrays of :func:`enqueue` / :func:`flush`: QG (GRAM_MAX, GRAM_MAX, QUEUE), dest (QUEUE,)
+    int64, and the solve's active (QUEUE,) bool, off, diag (QUEUE,), R (3, QUEUE)."""
+    return (np.zeros((GRAM_MAX, GRAM_MAX, QUEUE)), np.empty(QUEUE, np.int64), np.empty(QUEUE, np.bool_),
+            np.empty(QUEUE), np.empty(QUEUE), np.empty((3, QUEUE)))
+
+
+@njit(cache=True)
+def enqueue(work, s, need, s0, queue, qn) -> int:
+    """Append the Gram matrices that a :func:`block_measures` call (solve=False, on samples s0 …; its
+    work arrays ``work``) left to solve to the queue (from :func:`queue_work`) holding qn, each with its
+    sample s0 + idx[j] as destination; returns the new count."""
+    _, _, G, _, _, _, _, _, _, _, _, _, idx, _ = work  # measure_work's order: R, P, G, …, idx, bests
+    QG, dest = queue[0], queue[1]
+    for a in range(s):
+        for c in range(s):
+            for j in range(need):
+                QG[a, c, qn + j] = G[a, c, idx[j]]
+    for j in range(need):
+        dest[qn + j] = s0 + idx[j]
+    return qn + need
+
+
+@njit(cache=True)
+def relocate(queue, q0, qn, where) -> None:
+    """Destinations q0 … qn − 1 of the queue ← where[destination] (the samples' places in the output)."""
+    dest = queue[1]
+    for j in range(q0, qn):
+        dest[j] = where[dest[j]]
+
+
+@njit(cache=True)
+def flush(queue, s, qn, ic) -> None:
+    """ic[dest[j]] ← κ⁻¹ of the qn queued Gram matrices (:func:`solve_lockstep`)."""
+    if qn > 0:
+        solve_lockstep(queue[0], s, qn, queue[1], ic, queue[2], queue[3], queue[4], queue[5])
+
+
+@njit(cache=True)
+def gram_size(task, basis, n) -> int:
+    """s = min(d, n), the Gram matrix size: d = the basis's columns, else 6 (pose) or 3 (position) rows."""
+    return min(basis.shape[1] if basis.shape[0] > 0 else (6 if task == TASK_POSE else 3), n)
+
+
+@njit(cache=True)
+def _measures_of_rows(n, start, m, task, basis, w_factor, rank, best_ic, flat, w, ic, R, P, G, L, inv, x, y, low,
+                      high, ok, A, ev, idx, bests, solve) -> int:
+    """The manipulability and κ⁻¹ of samples start … start + m − 1 from their task rows R and voxels flat
+    (structure of arrays, see module); returns the κ⁻¹ left to solve (solve=False: idx[:need] in G, ic
+    still −1), else 0."""
+    r = 6 if task == TASK_POSE else 3
+    _gather(best_ic, flat, start, m, bests)  # first: the misses complete while the rows are worked on
+    d = r
+    rows = R
+    if basis.shape[0] > 0:  # project on the directions the arm moves in
+        d = basis.shape[1]
+        _project(basis, R, r, n, m, P)
+        rows = P
+    s = gram_size(task, basis, n)
+    _gram(rows, d, n, m, G)
+    if rank < s:
+        _eigen_measures(G, s, rank, m, w_factor, start, w, ic, A, ev)
+        return 0
+    _cholesky(G, s, m, L, inv, low, high, ok)
+    _determinant_measure(L, s, m, ok, w_factor, start, w, low)
+    _inverse_iteration(G, L, inv, s, m, x)
+    _rayleigh_soa(G, s, x, m, low)  # ≥ λ_min
+    _power_iteration(G, s, m, x, y)
+    _rayleigh_soa(G, s, y, m, high)  # ≤ λ_max
+    for b in range(m):
+        ic[start + b] = -1.0
+    need = _to_solve(m, ok, low, high, bests, idx)
+    if not solve:
+        return need
+    if need > 0:
+        _solve_selected(G, s, need, idx, start, ic, ok, low, high, x)
+    return 0
+
+
+@njit(cache=True)
+def measure_work(n):
+    """The work arrays of :func:`block_measures` for chains of n joints (allocate once, reuse per call)."""
+    return (np.empty((6, n, SOA)), np.empty((6, n, SOA)), np.empty((GRAM_MAX, GRAM_MAX, SOA)),
+            np.zeros((GRAM_MAX, GRAM_MAX, SOA)), np.empty((GRAM_MAX, SOA)), np.empty((GRAM_MAX, SOA)),
+            np.empty((GRAM_MAX, SOA)), np.empty(SOA), np.empty(SOA), np.empty(SOA, dtype=np.bool_),
+            np.empty((GRAM_MAX, GRAM_MAX)), np.empty(GRAM_MAX), np.empty(SOA, np.int64), np.empty(SOA))
+
+
+@njit(cache=True)
+def block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin, inv_voxel, shape,
+                   flat, w, ic, work, solve=True) -> int:
+    """Voxel, w and κ⁻¹ (or −1) of samples start … start + m − 1 (m ≤ SOA) of T (k, 4, 4), J (k, 6, n) into
+    flat, w, ic (k,), as :func:`sample_values` (its arguments); work: from :func:`measure_work`.
+    solve=False: the κ⁻¹ that need the exact solve are left at −1 and their number returned (their
+    Gram matrices in work, for :func:`enqueue`)."""
+    R, P, G, L, inv, x, y, low, high, ok, A, ev, idx, bests = work
+    _task_rows(T, J, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R)
+    return _measures_of_rows(J.shape[2], start, m, task, basis, w_factor, rank, best_ic, flat, w, ic, R, P, G, L, inv,
+                             x, y, low, high, ok, A, ev, idx, bests, solve)
+
+
+@njit(cache=True)
+def block_measures_soa(W, tip, Jb, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin, inv_voxel,
+                       shape, flat, w, ic, work, solve=True) -> int:
+    """:func:`block_measures` (the same values) of the samples in columns start … start + m − 1 of fk's
+    block arrays (see :func:`_task_rows_soa`), without poses and Jacobians stored per sample."""
+    R, P, G, L, inv, x, y, low, high, ok, A, ev, idx, bests = work
+    _task_rows_soa(W, tip, Jb, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R)
+    return _measures_of_rows(Jb.shape[0] // 6, start, m, task, basis, w_factor, rank, best_ic, flat, w, ic, R, P, G,
+                             L, inv, x, y, low, high, ok, A, ev, idx, bests, solve)
+
+
+@njit(cache=True, parallel=True)
+def sample_values(T, J, origin, inv_voxel, shape, task, basis, inv_scale, w_factor, rank, best_ic, flat, w, ic):
+    """Voxel, manipulability and inverse condition of every sample of a block, in parallel.
+
+    T (k, 4, 4) tip poses, J (k, 6, n) space Jacobians; origin (3,), inv_voxel = 1 / edge, shape (3,)
+    int64; basis (r, d) orthonormal columns, or (0, 0) for no projection; inv_scale = 1 / L; w_factor:
+    L^k, the units of w back from the scaled rows (w = √det G · w_factor); best_ic (V,): the map's best
+    κ⁻¹ so far (read only). Outputs (k,): flat voxel index, w, and κ⁻¹ or −1 where the bound shows it
+    cannot beat best_ic.
+    """
+    k = T.shape[0]
+    n = J.shape[2]
+    nblocks = (k + SOA - 1) // SOA
+    for blk in prange(nblocks):
+        start = blk * SOA
+        block_measures(T, J, start, min(SOA, k - start), task, basis, inv_scale, w_factor, rank, best_ic, origin,
+                       inv_voxel, shape, flat, w, ic, measure_work(n))
