@@ -226,3 +226,55 @@ def test_lockstep_jacobi_gives_each_matrix_its_own_eigenvalues():
     np.testing.assert_array_equal(together, alone)
     reference = np.linalg.eigvalsh(G)[:, ::-1]
     np.testing.assert_allclose(together, reference, rtol=1e-12, atol=1e-12 * np.abs(reference).max())
+
+
+def _gram_soa(rng, count):
+    """count Gram matrices B Bᵀ (6 × 6) with singular values from 1 down to 1e-1 … 1e-7 (near-singular
+    ones too), as (count, 6, 6) and in the kernels' (6, 6, count) layout, and their eigenvalues (numpy)."""
+    U = np.linalg.qr(rng.normal(size=(count, 6, 6)))[0]
+    V = np.linalg.qr(rng.normal(size=(count, 6, 6)))[0]
+    sv = 10.0 ** -rng.uniform(0.0, np.repeat([1.0, 3.0, 7.0], count // 3 + 1)[:count, None], size=(count, 6))
+    sv[:, 0] = 1.0
+    B = U @ (sv[:, :, None] * V)
+    G = B @ np.swapaxes(B, 1, 2)
+    return G, np.ascontiguousarray(np.moveaxis(G, 0, -1)), np.linalg.eigvalsh(G)
+
+
+def test_both_tiers_of_the_inverse_condition_bound_are_never_below_the_exact_value():
+    """Tier 1 (l₁ = 1 / max (G⁻¹)_jj, h₁ = ‖G e_t‖² / G_tt) and tier 2 (Rayleigh quotients) against numpy:
+    l ≥ λ_min, h ≤ λ_max, so a sample is pruned only where its κ⁻¹ is below its voxel's best; and the
+    bounds are tight enough to prune most samples whose best is 1.5 × their κ⁻¹."""
+    from urdfkin.kernels import workspace_measures as K
+
+    m = K.SOA
+    G, soa, ev = _gram_soa(np.random.default_rng(11), m)
+    exact = np.sqrt(ev[:, 0] / ev[:, -1])
+    L, inv, z = np.zeros((6, 6, m)), np.empty((6, m)), np.empty((6, m))
+    low, high, acc, top = np.empty(m), np.empty(m), np.empty(m), np.empty(m)
+    ok, starts, keep = np.empty(m, np.bool_), np.empty(m, np.int64), np.empty(m, np.int64)
+    K._cholesky(soa, 6, m, L, inv, low, high, ok)
+    assert ok.all()
+    K._inverse_diagonal(L, inv, 6, m, z, acc, low, starts)
+    K._column_bound(soa, 6, m, acc, top, high)
+    inverse_diagonal = np.diagonal(np.linalg.inv(G), axis1=1, axis2=2)
+    fair = ev[:, 0] > 1e-8 * ev[:, -1]  # where numpy's inverse has ≥ 6 digits
+    assert 20 < fair.sum() < m
+    np.testing.assert_allclose(low[fair], 1.0 / inverse_diagonal[fair].max(axis=1), rtol=1e-6)
+    np.testing.assert_array_equal(starts[fair], inverse_diagonal[fair].argmax(axis=1))
+    t = np.diagonal(G, axis1=1, axis2=2).argmax(axis=1)
+    column = G[np.arange(m), :, t]
+    np.testing.assert_allclose(high, (column ** 2).sum(axis=1) / G[np.arange(m), t, t], rtol=1e-12)
+    rounding = 1e-15 * ev[:, -1]  # eigvalsh's own error
+    assert np.all(low >= ev[:, 0] - rounding) and np.all(high <= ev[:, -1] * (1 + 1e-12))
+    for factor, pruned_at_least in ((1.0, 0), (1.5, m // 2)):
+        bests = np.minimum(exact * factor, 1.0)
+        tier1 = np.ones(m, np.bool_) if factor == 1.0 else ok.copy()
+        need = K._to_solve(m, tier1, low.copy(), high.copy(), bests, keep)
+        first = keep[:need].copy()
+        ok2 = np.empty(m, np.bool_)
+        kept = K._refine(soa[:, :, first].copy(), 6, need, bests[first].copy(), starts[first].copy(), L.copy(),
+                         inv.copy(), z.copy(), np.empty((6, m)), np.empty(m), np.empty(m), ok2, keep)
+        survivors = first[keep[:kept]]
+        must = np.flatnonzero((bests < K.PRUNE_FLOOR) | (exact + K.PRUNE_MARGIN >= bests))
+        assert set(must) <= set(survivors)
+        assert m - len(survivors) >= pruned_at_least

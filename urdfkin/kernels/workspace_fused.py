@@ -12,9 +12,9 @@ small (BLOCK, n) buffer, runs the block functions of :mod:`urdfkin.kernels.fk` (
 
 plus (measure_codes) its manipulability w and κ⁻¹ (or −1: pruned) from
 :func:`urdfkin.kernels.workspace_measures.block_measures_soa` (straight from fk's block arrays), and the block's
-tip statistics. The κ⁻¹ that need the exact Jacobi solve are queued per thread (their Gram matrices
-and places in the output) and solved QUEUE at a time in lockstep, not one SOA block's ~10–40 at a
-time. :func:`scatter_codes` then adds the codes to the map, in parallel over disjoint voxel ranges (exact operations: counts add,
+tip statistics. The κ⁻¹ that pass the first tier of the bound are queued per thread (their Gram
+matrices and places in the output) and, up to QUEUE at a time, go through its second tier and the
+exact Jacobi solve in lockstep, not one SOA block's ~10–40 at a time. :func:`scatter_codes` then adds the codes to the map, in parallel over disjoint voxel ranges (exact operations: counts add,
 maxima max, bits OR), so the map is the same whatever the threads, blocks or chunk grouping.
 
 Every sample's code, w and κ⁻¹ depend on that sample alone (its configuration and, for pruning, the
@@ -239,7 +239,7 @@ def measure_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, ba
             st0 = blk * BLOCK
             cnt = min(BLOCK, k - st0)
             if qn > QUEUE - BLOCK:  # room for this block's κ⁻¹ to solve
-                flush(queue, s, qn, ic)
+                flush(queue, work, s, qn, ic)
                 qn = 0
             uniform_rows(key, first + st0, lo, span, QT, cnt)
             st = block_stats[blk]
@@ -261,7 +261,7 @@ def measure_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, ba
             _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, local, st)
             _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, where, splits[blk], at)
             relocate(queue, q0, qn, where)
-        flush(queue, s, qn, ic)
+        flush(queue, work, s, qn, ic)
     return bad.sum()
 
 

@@ -12,12 +12,17 @@ Per sample i (tip pose T[i] (4, 4) in the base frame, space Jacobian J[i] (6, n)
 - G = J̃ J̃ᵀ (d ≤ n) or J̃ᵀ J̃ (s = min(d, n)); manipulability w = ∏ of the ``rank`` largest singular
   values of J̃ times L^(translational rows): with rank = s, w = √det G · L^k by Cholesky;
 - inverse condition number κ⁻¹ = σ_rank / σ_1 of J̃ (eigenvalues of G by cyclic Jacobi). It is needed
-  only where it can beat the voxel's best so far, so each sample first gets an upper bound from two
-  Rayleigh quotients (x_a after inverse iteration: R(x_a) ≥ λ_min; x_b after power iteration:
-  R(x_b) ≤ λ_max; U = √(R(x_a) / R(x_b)) ≥ κ⁻¹); the Jacobi solve runs only when U + PRUNE_MARGIN
-  reaches the voxel's best from earlier blocks (or that best is below PRUNE_FLOOR). A skipped sample
-  cannot beat that best, so the maxima are exact and the same whatever the order of the samples,
-  the blocks or the chunks.
+  only where it can beat the voxel's best so far, so each sample first gets upper bounds U = √(l / h)
+  ≥ κ⁻¹ from an upper bound l ≥ λ_min and a lower bound h ≤ λ_max of G's eigenvalues, in two tiers:
+  tier 1 for every sample from the Cholesky factor, l₁ = 1 / max_j (G⁻¹)_jj (a diagonal entry of
+  G⁻¹ is at most 1/λ_min; (G⁻¹)_jj = ‖L⁻¹ e_j‖²) and h₁ = ‖G e_t‖² / G_tt (the Rayleigh quotient
+  of G^½ e_t, t the largest diagonal entry); tier 2 for tier 1's survivors, two Rayleigh quotients
+  (x_a = G⁻² e_j after INVERSE_STEPS inverse iterations from tier 1's j: R(x_a) ≥ λ_min; x_b = G e_t
+  after POWER_STEPS power iterations: R(x_b) ≤ λ_max). A sample goes on while U + PRUNE_MARGIN reaches
+  the voxel's best from earlier blocks (or that best is below PRUNE_FLOOR), and the Jacobi solve runs
+  on tier 2's survivors only. A skipped sample cannot beat that best, so the maxima are exact and the
+  same whatever the order of the samples, the blocks or the chunks (and whatever the bounds: they only
+  decide which samples are solved).
 
 :func:`sample_values` computes the Jacobian measures in parallel, SOA samples at a time stored
 structure-of-arrays (one row per matrix entry, one column per sample) so that the loops run across
@@ -40,11 +45,14 @@ GRAM_MAX = 6
 """Largest Gram matrix: min(task rows, n) ≤ 6."""
 SOA = 128
 """Samples per structure-of-arrays block of :func:`block_measures` (one FK block of the fused pipeline; the
-work arrays stay in L2). Its loops make one pass over the block per matrix entry, and the Jacobi solves
-run in lockstep over the block's ~30 % unpruned samples: 64 left them at ~20 matrices, where the
-passes' fixed cost shows (~2.6 µs a solve against ~1.8 µs over 64 or more)."""
-POWER_STEPS, INVERSE_STEPS = 2, 2
-"""Iterations behind the Rayleigh-quotient bound of κ⁻¹ (more: a tighter bound, fewer Jacobi solves)."""
+work arrays stay in L2). Its loops make one pass over the block per matrix entry (32 samples, whose
+arrays fit in L1, measured ~15 % slower: the passes' fixed cost); the fused pipeline solves κ⁻¹ from a
+per-thread queue (QUEUE), :func:`sample_values` per block."""
+POWER_STEPS, INVERSE_STEPS = 1, 2
+"""Iterations behind tier 2's Rayleigh quotients (more: a tighter bound, fewer Jacobi solves). On UR5
+maps a second power step changed the solves by < 1 %; inverse iteration started from tier 1's j (the
+largest (G⁻¹)_jj) needs two steps to leave ~2 % of the samples for Jacobi (from G's smallest diagonal
+entry two steps left 5 %)."""
 JACOBI_SWEEPS = 40
 JACOBI_TOL = 1e-30
 """Jacobi stops when Σ off-diagonal² ≤ JACOBI_TOL · Σ diagonal² (relative 1e-15 per entry)."""
@@ -330,16 +338,61 @@ def _determinant_measure(L, s, m, ok, w_factor, start, w, low) -> None:
 
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
-def _inverse_iteration(G, L, inv, s, m, x) -> None:
-    """x[:s, b] ← G_b⁻² e (INVERSE_STEPS solves L z = x, Lᵀ x = z, in place; no normalising needed), e
-    the unit vector of G_b's smallest diagonal entry."""
+def _inverse_diagonal(L, inv, s, m, z, acc, low, starts) -> None:
+    """Tier 1's l₁ (see module): low[b] ← 1 / max_j (G_b⁻¹)_jj ≥ λ_min, starts[b] ← that j, from the
+    Cholesky factor L (inv: 1 / its diagonal); (G⁻¹)_jj = ‖z‖², L z = e_j by forward substitution
+    (z[j:] only: z's first j entries are 0). z (≥ s, ≥ m), acc (≥ m,): work."""
     for b in range(m):
-        best = 0
-        for a in range(1, s):
-            if G[a, a, b] < G[best, best, b]:
-                best = a
+        low[b] = 0.0  # the largest (G⁻¹)_jj so far
+        starts[b] = 0
+    for j in range(s):
+        for b in range(m):
+            z[j, b] = inv[j, b]
+            acc[b] = inv[j, b] * inv[j, b]
+        for a in range(j + 1, s):
+            for b in range(m):
+                z[a, b] = 0.0
+            for kk in range(j, a):
+                for b in range(m):
+                    z[a, b] -= L[a, kk, b] * z[kk, b]
+            for b in range(m):
+                z[a, b] *= inv[a, b]
+                acc[b] += z[a, b] * z[a, b]
+        for b in range(m):
+            larger = acc[b] > low[b]
+            starts[b] = j if larger else starts[b]
+            low[b] = acc[b] if larger else low[b]
+    for b in range(m):
+        low[b] = 1.0 / low[b] if low[b] > 0.0 else 0.0
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _column_bound(G, s, m, acc, top, high) -> None:
+    """Tier 1's h₁ (see module): high[b] ← ‖G_b e_t‖² / (G_b)_tt ≤ λ_max, t the (first) largest diagonal
+    entry (0 where that entry is not positive); every column's norm, then selects: vectorised.
+    acc, top (≥ m,): work."""
+    for t in range(s):
+        for b in range(m):
+            acc[b] = 0.0
         for a in range(s):
-            x[a, b] = 1.0 if a == best else 0.0
+            for b in range(m):
+                acc[b] += G[a, t, b] * G[a, t, b]
+        for b in range(m):
+            d = G[t, t, b]
+            larger = (t == 0) | (d > top[b])
+            top[b] = d if larger else top[b]
+            high[b] = acc[b] if larger else high[b]
+    for b in range(m):
+        high[b] = high[b] / top[b] if top[b] > 0.0 else 0.0
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _inverse_iteration(L, inv, s, m, x, starts) -> None:
+    """x[:s, b] ← G_b⁻² e (INVERSE_STEPS solves L z = x, Lᵀ x = z, in place; no normalising needed), e
+    the unit vector e_j of j = starts[b]."""
+    for b in range(m):
+        for a in range(s):
+            x[a, b] = 1.0 if a == starts[b] else 0.0
     for _ in range(INVERSE_STEPS):
         for a in range(s):
             for kk in range(a):
@@ -390,15 +443,16 @@ def _to_solve(m, ok, low, high, bests, idx) -> int:
     """The samples whose κ⁻¹ can beat their voxel's best (see module): their b into idx, their number
     returned. low ≥ λ_min, high ≤ λ_max: the Rayleigh quotients; ok: the Cholesky succeeded (else the
     sample is numerically singular, κ⁻¹ ≲ 1e-8: w and κ⁻¹ count as 0, which never raises a best);
-    bests: the voxels' best κ⁻¹ (:func:`_gather`). Branch-free (every b is written to idx, the count
-    advances only for the kept ones)."""
+    bests: the voxels' best κ⁻¹ (:func:`_gather`). ok ← whether kept. Branch-free (every b is written to
+    idx, the count advances only for the kept ones)."""
+    for b in range(m):  # √(low / high) + PRUNE_MARGIN ≥ best, squared (no root, no division): vectorised
+        best = bests[b]
+        t = best - PRUNE_MARGIN
+        ok[b] = ok[b] & ((best < PRUNE_FLOOR) | (t <= 0.0) | ~(high[b] > 0.0) | ~(low[b] < t * t * high[b]))
     need = 0
     for b in range(m):
-        best = bests[b]
-        bound = min(math.sqrt(max(low[b], 0.0) / high[b]), 1.0) if high[b] > 0.0 else 1.0
-        keep = ok[b] & ((best < PRUNE_FLOOR) | (bound + PRUNE_MARGIN >= best))
         idx[need] = b
-        need += 1 if keep else 0
+        need += 1 if ok[b] else 0
     return need
 
 
@@ -419,46 +473,80 @@ def solve_lockstep(A, s, m, dest, ic, active, off, diag, R) -> None:
 
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
-def _solve_selected(G, s, need, idx, start, ic, ok, low, high, x) -> None:
-    """ic[start + idx[j]] ← κ⁻¹ of the Gram matrices idx[:need] (:func:`solve_lockstep`); they are first
-    moved to the front of G (idx[j] ≥ j: in place) and idx[j] becomes start + idx[j]. ok, low, high,
-    x: work."""
+def _refine(G, s, m, bests, starts, L, inv, x, y, low, high, ok, keep) -> int:
+    """Tier 2 (see module) of the m Gram matrices G[:s, :s, b] (tier 1's survivors; bests: their voxels'
+    best κ⁻¹, starts: tier 1's j): the ones that can still beat their best into keep, their number
+    returned (a matrix whose Cholesky fails here is kept: its bound is not known). L, inv, x, y, low,
+    high, ok: work."""
+    _cholesky(G, s, m, L, inv, low, high, ok)
+    _inverse_iteration(L, inv, s, m, x, starts)
+    _rayleigh_soa(G, s, x, m, low)  # ≥ λ_min
+    _power_iteration(G, s, m, x, y)
+    _rayleigh_soa(G, s, y, m, high)  # ≤ λ_max
+    for b in range(m):
+        high[b] = high[b] if ok[b] else 0.0  # bound 1: kept
+        ok[b] = True
+    return _to_solve(m, ok, low, high, bests, keep)
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _to_front(G, s, count, order) -> None:
+    """G[:s, :s, j] ← G[:s, :s, order[j]] for j < count (order[j] ≥ j, increasing: in place)."""
     for a in range(s):
         for c in range(s):
-            for j in range(need):
-                G[a, c, j] = G[a, c, idx[j]]
+            for j in range(count):
+                G[a, c, j] = G[a, c, order[j]]
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _solve_selected(G, s, need, idx, start, ic, bests, starts, L, inv, x, y, low, high, ok, keep) -> None:
+    """ic[start + idx[j]] ← κ⁻¹ of the Gram matrices idx[:need] that tier 2 keeps (:func:`_refine`,
+    then :func:`solve_lockstep`); they are first moved to the front of G with their bests and starts
+    (idx[j] ≥ j: in place), idx[j] becoming start + idx[j], and the kept ones again. The rest: work."""
+    _to_front(G, s, need, idx)
     for j in range(need):
+        bests[j] = bests[idx[j]]
+        starts[j] = starts[idx[j]]
         idx[j] += start
-    solve_lockstep(G, s, need, idx, ic, ok, low, high, x)
+    kept = _refine(G, s, need, bests, starts, L, inv, x, y, low, high, ok, keep)
+    _to_front(G, s, kept, keep)
+    for j in range(kept):
+        idx[j] = idx[keep[j]]
+    solve_lockstep(G, s, kept, idx, ic, ok, low, high, x)
 
 
-QUEUE = 2 * SOA
-"""Gram matrices a fused-pipeline thread collects before one lockstep Jacobi solve (:func:`enqueue`):
-the solve's per-pass cost is spread over ≥ QUEUE − SOA matrices, not the ~10–40 of one SOA block
-(1 thread: ~3.3 µs a matrix over 8, ~1.6 µs over 64 or more)."""
+QUEUE = 1024
+"""Gram matrices a fused-pipeline thread collects (tier 1's survivors, :func:`enqueue`) before tier 2
+and one lockstep Jacobi solve of its survivors (:func:`flush`): ~1/5 of the queue, so that the solve's
+per-pass cost is spread over ~100–200 matrices (1 thread: ~3.3 µs a matrix over 8, ~1.6 µs over 64
+or more)."""
 
 
 @njit(cache=True)
 def queue_work():
     """The work arrays of :func:`enqueue` / :func:`flush`: QG (GRAM_MAX, GRAM_MAX, QUEUE), dest (QUEUE,)
-    int64, and the solve's active (QUEUE,) bool, off, diag (QUEUE,), R (3, QUEUE)."""
-    return (np.zeros((GRAM_MAX, GRAM_MAX, QUEUE)), np.empty(QUEUE, np.int64), np.empty(QUEUE, np.bool_),
-            np.empty(QUEUE), np.empty(QUEUE), np.empty((3, QUEUE)))
+    int64, the voxels' bests (QUEUE,) and tier 1's starts (QUEUE,) int64, and the solve's active
+    (QUEUE,) bool, off, diag (QUEUE,), R (3, QUEUE)."""
+    return (np.zeros((GRAM_MAX, GRAM_MAX, QUEUE)), np.empty(QUEUE, np.int64), np.empty(QUEUE),
+            np.empty(QUEUE, np.int64), np.empty(QUEUE, np.bool_), np.empty(QUEUE), np.empty(QUEUE),
+            np.empty((3, QUEUE)))
 
 
 @njit(cache=True)
 def enqueue(work, s, need, s0, queue, qn) -> int:
     """Append the Gram matrices that a :func:`block_measures` call (solve=False, on samples s0 …; its
     work arrays ``work``) left to solve to the queue (from :func:`queue_work`) holding qn, each with its
-    sample s0 + idx[j] as destination; returns the new count."""
-    _, _, G, _, _, _, _, _, _, _, _, _, idx, _ = work  # measure_work's order: R, P, G, …, idx, bests
-    QG, dest = queue[0], queue[1]
+    sample s0 + idx[j] as destination, its voxel's best and tier 1's start; returns the new count."""
+    _, _, G, _, _, _, _, _, _, _, _, _, idx, bests, starts, _ = work  # measure_work's order
+    QG, dest, qbest, qstart = queue[0], queue[1], queue[2], queue[3]
     for a in range(s):
         for c in range(s):
             for j in range(need):
                 QG[a, c, qn + j] = G[a, c, idx[j]]
     for j in range(need):
         dest[qn + j] = s0 + idx[j]
+        qbest[qn + j] = bests[idx[j]]
+        qstart[qn + j] = starts[idx[j]]
     return qn + need
 
 
@@ -471,10 +559,41 @@ def relocate(queue, q0, qn, where) -> None:
 
 
 @njit(cache=True)
-def flush(queue, s, qn, ic) -> None:
-    """ic[dest[j]] ← κ⁻¹ of the qn queued Gram matrices (:func:`solve_lockstep`)."""
-    if qn > 0:
-        solve_lockstep(queue[0], s, qn, queue[1], ic, queue[2], queue[3], queue[4], queue[5])
+def flush(queue, work, s, qn, ic) -> None:
+    """ic[dest[j]] ← κ⁻¹ of those of the qn queued Gram matrices that can beat their voxel's best, by one
+    :func:`solve_lockstep` of them moved to the queue's front: the ones whose best is below PRUNE_FLOOR
+    as they are, the others if tier 2 keeps them (:func:`_refine`, SOA at a time in work from
+    :func:`measure_work`); the others' ic stay as they are (−1)."""
+    QG, dest, qbest, qstart, active, off, diag, R = queue
+    _, _, G, L, inv, x, y, low, high, ok, _, _, tdest, bests, starts, keep = work
+    kept = 0  # the front: kept ≤ every queue place still to be read
+    for c0 in range(0, qn, SOA):
+        m = min(SOA, qn - c0)
+        u = 0
+        for j in range(m):
+            q = c0 + j
+            if qbest[q] < PRUNE_FLOOR:  # solved whatever its bound
+                for a in range(s):
+                    for c in range(s):
+                        QG[a, c, kept] = QG[a, c, q]
+                dest[kept] = dest[q]
+                kept += 1
+            else:  # to tier 2
+                for a in range(s):
+                    for c in range(s):
+                        G[a, c, u] = QG[a, c, q]
+                bests[u], starts[u], tdest[u] = qbest[q], qstart[q], dest[q]
+                u += 1
+        more = _refine(G, s, u, bests, starts, L, inv, x, y, low, high, ok, keep) if u > 0 else 0
+        for a in range(s):
+            for c in range(s):
+                for j in range(more):
+                    QG[a, c, kept + j] = G[a, c, keep[j]]
+        for j in range(more):
+            dest[kept + j] = tdest[keep[j]]
+        kept += more
+    if kept > 0:
+        solve_lockstep(QG, s, kept, dest, ic, active, off, diag, R)
 
 
 @njit(cache=True)
@@ -485,7 +604,7 @@ def gram_size(task, basis, n) -> int:
 
 @njit(cache=True)
 def _measures_of_rows(n, start, m, task, basis, w_factor, rank, best_ic, flat, w, ic, R, P, G, L, inv, x, y, low,
-                      high, ok, A, ev, idx, bests, solve) -> int:
+                      high, ok, A, ev, idx, bests, starts, keep, solve) -> int:
     """The manipulability and κ⁻¹ of samples start … start + m − 1 from their task rows R and voxels flat
     (structure of arrays, see module); returns the κ⁻¹ left to solve (solve=False: idx[:need] in G, ic
     still −1), else 0."""
@@ -504,17 +623,15 @@ def _measures_of_rows(n, start, m, task, basis, w_factor, rank, best_ic, flat, w
         return 0
     _cholesky(G, s, m, L, inv, low, high, ok)
     _determinant_measure(L, s, m, ok, w_factor, start, w, low)
-    _inverse_iteration(G, L, inv, s, m, x)
-    _rayleigh_soa(G, s, x, m, low)  # ≥ λ_min
-    _power_iteration(G, s, m, x, y)
-    _rayleigh_soa(G, s, y, m, high)  # ≤ λ_max
+    _inverse_diagonal(L, inv, s, m, x, high, low, starts)  # tier 1: l₁ ≥ λ_min
+    _column_bound(G, s, m, y[0], y[1], high)  # h₁ ≤ λ_max
     for b in range(m):
         ic[start + b] = -1.0
     need = _to_solve(m, ok, low, high, bests, idx)
     if not solve:
         return need
     if need > 0:
-        _solve_selected(G, s, need, idx, start, ic, ok, low, high, x)
+        _solve_selected(G, s, need, idx, start, ic, bests, starts, L, inv, x, y, low, high, ok, keep)
     return 0
 
 
@@ -524,7 +641,8 @@ def measure_work(n):
     return (np.empty((6, n, SOA)), np.empty((6, n, SOA)), np.empty((GRAM_MAX, GRAM_MAX, SOA)),
             np.zeros((GRAM_MAX, GRAM_MAX, SOA)), np.empty((GRAM_MAX, SOA)), np.empty((GRAM_MAX, SOA)),
             np.empty((GRAM_MAX, SOA)), np.empty(SOA), np.empty(SOA), np.empty(SOA, dtype=np.bool_),
-            np.empty((GRAM_MAX, GRAM_MAX)), np.empty(GRAM_MAX), np.empty(SOA, np.int64), np.empty(SOA))
+            np.empty((GRAM_MAX, GRAM_MAX)), np.empty(GRAM_MAX), np.empty(SOA, np.int64), np.empty(SOA),
+            np.empty(SOA, np.int64), np.empty(SOA, np.int64))
 
 
 @njit(cache=True)
@@ -534,10 +652,10 @@ def block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_
     flat, w, ic (k,), as :func:`sample_values` (its arguments); work: from :func:`measure_work`.
     solve=False: the κ⁻¹ that need the exact solve are left at −1 and their number returned (their
     Gram matrices in work, for :func:`enqueue`)."""
-    R, P, G, L, inv, x, y, low, high, ok, A, ev, idx, bests = work
+    R, P, G, L, inv, x, y, low, high, ok, A, ev, idx, bests, starts, keep = work
     _task_rows(T, J, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R)
     return _measures_of_rows(J.shape[2], start, m, task, basis, w_factor, rank, best_ic, flat, w, ic, R, P, G, L, inv,
-                             x, y, low, high, ok, A, ev, idx, bests, solve)
+                             x, y, low, high, ok, A, ev, idx, bests, starts, keep, solve)
 
 
 @njit(cache=True)
@@ -545,10 +663,10 @@ def block_measures_soa(W, tip, Jb, start, m, task, basis, inv_scale, w_factor, r
                        shape, flat, w, ic, work, solve=True) -> int:
     """:func:`block_measures` (the same values) of the samples in columns start … start + m − 1 of fk's
     block arrays (see :func:`_task_rows_soa`), without poses and Jacobians stored per sample."""
-    R, P, G, L, inv, x, y, low, high, ok, A, ev, idx, bests = work
+    R, P, G, L, inv, x, y, low, high, ok, A, ev, idx, bests, starts, keep = work
     _task_rows_soa(W, tip, Jb, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R)
     return _measures_of_rows(Jb.shape[0] // 6, start, m, task, basis, w_factor, rank, best_ic, flat, w, ic, R, P, G,
-                             L, inv, x, y, low, high, ok, A, ev, idx, bests, solve)
+                             L, inv, x, y, low, high, ok, A, ev, idx, bests, starts, keep, solve)
 
 
 @njit(cache=True, parallel=True)
