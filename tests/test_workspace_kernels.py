@@ -209,7 +209,7 @@ def test_only_trailing_joints_fixing_tip_and_approach_are_skipped():
 def test_lockstep_jacobi_gives_each_matrix_its_own_eigenvalues():
     """The Jacobi solve across matrices: each matrix's eigenvalues as _eigenvalues finds them alone
     (bit for bit, so a sample's κ⁻¹ does not depend on the samples solved with it) and as numpy's eigvalsh."""
-    from urdfkin.kernels import workspace_measures as K
+    from urdfkin.kernels import workspace_jacobi as K
 
     rng = np.random.default_rng(5)
     B = rng.normal(size=(40, 6, 6))
