@@ -12,10 +12,10 @@ while it is in L1, to one int64 **code** per sample,
     code = (flat voxel index << BIN_BITS) | orientation bin      (bins < 2**BIN_BITS = 512),
 
 plus (measure_codes) its manipulability w and κ⁻¹ (or −1: pruned) from
-:func:`urdfkin.kernels.workspace.block_measures_soa` (straight from fk's block arrays), and the block's
-tip statistics. The κ⁻¹ that need the exact Jacobi solve are queued per thread (their Gram matrices
-and places in the output) and solved QUEUE at a time in lockstep, not one SOA block's ~10–40 at a
-time. :func:`scatter_codes` then adds the codes to the map, in parallel over disjoint voxel ranges (exact operations: counts add,
+:func:`urdfkin.kernels.workspace_measures.block_measures_soa` (straight from fk's block arrays), and the block's
+tip statistics. The κ⁻¹ that pass the first tier of the bound are queued per thread (their Gram
+matrices and places in the output) and, up to QUEUE at a time, go through its second tier and the
+exact Jacobi solve in lockstep, not one SOA block's ~10–40 at a time. :func:`scatter_codes` then adds the codes to the map, in parallel over disjoint voxel ranges (exact operations: counts add,
 maxima max, bits OR), so the map is the same whatever the threads, blocks or chunk grouping.
 
 Every sample's code, w and κ⁻¹ depend on that sample alone (its configuration and, for pruning, the
@@ -34,7 +34,8 @@ import numpy as np
 from urdfkin.kernels.counter_rng import uniform_rows
 from urdfkin.kernels.fk import BLOCK, JACOBIAN_WORK_ROWS, ROW_TIP, space_columns_block, tip_rows_block
 from urdfkin.kernels.jit import FASTMATH, njit, prange
-from urdfkin.kernels.workspace import QUEUE, SOA, add_sample, block_measures_soa, enqueue, flush, gram_size, \
+from urdfkin.kernels.workspace import add_sample
+from urdfkin.kernels.workspace_measures import QUEUE, SOA, block_measures_soa, enqueue, flush, gram_size, \
     measure_work, queue_work, relocate
 
 __all__ = ["BIN_BITS", "STATS_COLUMNS", "part_bounds", "measure_codes", "scatter_codes", "scatter_compact",
@@ -143,7 +144,7 @@ def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, where, split, at
 def measure_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, bands, band_scale, bounds, part_bounds,
                   threads, task, basis, inv_scale, w_factor, rank, best_ic, codes, w, ic, splits, block_stats) -> int:
     """:func:`reach_codes` with the Jacobian measures: also w and ic (k,), placed as the codes, of each
-    sample, as urdfkin.kernels.workspace.sample_values computes them from its tip pose and space
+    sample, as urdfkin.kernels.workspace_measures.sample_values computes them from its tip pose and space
     Jacobian (task, basis (r, d) or (0, 0), inv_scale, w_factor, rank: the task space; best_ic (V,): the
     map's best κ⁻¹ so far, read only, for pruning: ic = −1 where the sample cannot beat it). Returns
     the FK blocks holding a non-finite angle."""
@@ -171,7 +172,7 @@ def measure_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, ba
             st0 = blk * BLOCK
             cnt = min(BLOCK, k - st0)
             if qn > QUEUE - BLOCK:  # room for this block's κ⁻¹ to solve
-                flush(queue, s, qn, ic)
+                flush(queue, work, s, qn, ic)
                 qn = 0
             uniform_rows(key, first + st0, lo, span, QT, cnt)
             st = block_stats[blk]
@@ -193,7 +194,7 @@ def measure_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, ba
             _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, local, st)
             _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, where, splits[blk], at)
             relocate(queue, q0, qn, where)
-        flush(queue, s, qn, ic)
+        flush(queue, work, s, qn, ic)
     return bad.sum()
 
 
