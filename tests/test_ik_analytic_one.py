@@ -80,7 +80,7 @@ def test_one_target_equals_row_zero_of_the_batch(name, monkeypatch):
     monkeypatch.setattr(analytic_solve, "solve_chain", lambda c, k, T_d, *a, **kw: batch_sizes.append(len(T_d))
                         or route(c, k, T_d, *a, **kw))
     Q0 = np.where((np.arange(len(T)) % 2 == 1)[:, None], np.roll(Q, -7, axis=0), check_q0(chain, None, 1))
-    whole = ik.solve(chain, T, method="analytic", q0=Q0, fixed=fixed)  # blocks of 16 targets: fk's block form
+    whole = ik.solve(chain, T, method="analytic", q0=Q0, fixed=fixed)  # in blocks of 16 targets
     outcomes = set()
     for i in range(len(T)):
         q0 = Q0[i] if i % 2 else None

@@ -4,8 +4,7 @@ stage of a target in one compiled call, batched (``prange`` over blocks of targe
 Per block of :data:`TARGETS_PER_BLOCK` targets: (A) every branch of each target
 (:func:`urdfkin.kernels.analytic_branches.branches_block`, the Paden–Kahan subproblems), (B) the poses of
 all the block's branches through the one compiled FK (:func:`urdfkin.kernels.fk._fk_block` on the chain
-packed by :func:`urdfkin.kernels.packing.pack`, ``Chain.packed``: one FK block of K × 16 configurations;
-:func:`urdfkin.kernels.fk.fk_one` row by row for one target's few branches, the same bits),
+packed by :func:`urdfkin.kernels.packing.pack`, ``Chain.packed``: one FK block of K × 16 configurations),
 (C) pose errors, duplicates, order and the chosen q (:func:`_select_block`). The numpy modules are the
 reference (same branch order, tolerances, selection rule); the kernels' arguments are described in
 :mod:`urdfkin.kernels.analytic_branches`. Other kernel modules are imported freely: numba's cache is keyed
@@ -24,15 +23,12 @@ import numpy as np
 
 from urdfkin.kernels.analytic_branches import NAN, _wrap, branches_block
 from urdfkin.kernels.arctan import atan2
-from urdfkin.kernels.fk import _fk_block, fk_one
+from urdfkin.kernels.fk import _fk_block
 from urdfkin.kernels.jit import njit, prange, serial_and_parallel
 
 TARGETS_PER_BLOCK = 16
 """Targets per work item: their branches (128 for K = 8) go through one FK block, and the work arrays are
 allocated once per block."""
-FK_ONE_ROWS = 16
-"""Up to this many branches (one target's) go through fk.fk_one row by row: the block form's work array and
-loops over a few rows cost ~2 µs more for one target."""
 PARALLEL_MIN = 256
 """Batches smaller than this run on the calling thread (starting the thread pool costs ~10 µs)."""
 
@@ -204,12 +200,7 @@ def _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fix
                 v = Q[r, c]
                 Qfk[m, c] = v if v == v else 0.0
             m += 1
-    if m <= FK_ONE_ROWS:  # the chain's one FK, row by row or as a block (the same bits)
-        bad = 0
-        for r in range(m):
-            bad |= fk_one(coef, Qfk[r], T[r])
-    else:
-        bad = _fk_block(coef, Qfk, 0, m, T, np.empty((0, coef.shape[0] - 1, 4, 4)))
+    bad = _fk_block(coef, Qfk, 0, m, T, np.empty((0, coef.shape[0] - 1, 4, 4)))  # the chain's one FK
     _select_block(Q, free, T, at, K, Td, Q0, st, cnt, skip, lower, upper, ptol, rtol, same, scale, sols, inside,
                   exact, order, q, info)
     return bad
