@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from urdfkin.errors import InvalidInputError
-from urdfkin.ik.analytic_solve import SAME_SOLUTION, _kernel_args, message_table, out_of_reach_message
+from urdfkin.ik.analytic_solve import message_table, one_target_arrays, out_of_reach_message
 from urdfkin.ik.decompose import decompose
 from urdfkin.ik.result import IKResult
 
@@ -31,7 +31,7 @@ def solve(chain, T_d, q0, position_tolerance: float, rotation_tolerance: float, 
     dec = decompose(chain, fixed)
     if dec.family == "planar" or dec.approximate:
         return None  # every other family takes pose targets (check_kind)
-    codes, data, flags, at = _packed(chain, dec, float(position_tolerance), float(rotation_tolerance))
+    codes, data, flags, at = one_target_arrays(chain, dec, float(position_tolerance), float(rotation_tolerance))
     codes, data, flags = codes.copy(), data.copy(), flags.copy()
     data[at["q0"]] = q0
     count = kern.solve_one(codes, data, flags, T_d)
@@ -53,19 +53,3 @@ def solve(chain, T_d, q0, position_tolerance: float, rotation_tolerance: float, 
         solutions_within_limits=flags[:count], backend="compiled",
     )
 
-
-def _packed(chain, dec, ptol: float, rtol: float):
-    """(codes, data, flags) of kernels.analytic_ik.pack_one for these tolerances, and the slices of q0,
-    q, info and sols in data; kept on the decomposition for the last tolerances used."""
-    entry = dec.cache.get("one_target")
-    if entry is None or entry[0] != (ptol, rtol):
-        from urdfkin.kernels import analytic_ik as kern
-
-        K, n = dec.max_solutions, chain.n
-        q0 = np.zeros(n)  # written per call
-        codes, data, flags = kern.pack_one(_kernel_args(chain, dec), chain.packed, K, ptol, rtol, SAME_SOLUTION,
-                                           dec.scale, q0)
-        lay = kern.one_layout(len(dec.solved), len(dec.fixed), n, K, chain.packed.size)
-        at = {name: slice(*lay[name]) for name in ("q0", "q", "info", "sols")}
-        entry = dec.cache["one_target"] = ((ptol, rtol), (codes, data, flags, at))
-    return entry[1]

@@ -212,6 +212,23 @@ def _kernel_args(chain, dec):
     return dec.cache["args"]
 
 
+def one_target_arrays(chain, dec, ptol: float, rtol: float):
+    """(codes, data, flags) of kernels.analytic_ik.pack_one for these tolerances (q0 zero: the caller writes
+    its own into a copy), and the slices of q0, q, info and sols in data; kept on the decomposition for the
+    last tolerances used. Callers copy the three arrays before running the kernel on them."""
+    entry = dec.cache.get("one_target")
+    if entry is None or entry[0] != (ptol, rtol):
+        from urdfkin.kernels import analytic_ik as kern
+
+        K, n = dec.max_solutions, chain.n
+        codes, data, flags = kern.pack_one(_kernel_args(chain, dec), chain.packed, K, ptol, rtol, SAME_SOLUTION,
+                                           dec.scale, np.zeros(n))
+        lay = kern.one_layout(len(dec.solved), len(dec.fixed), n, K, chain.packed.size)
+        at = {name: slice(*lay[name]) for name in ("q0", "q", "info", "sols")}
+        entry = dec.cache["one_target"] = ((ptol, rtol), (codes, data, flags, at))
+    return entry[1]
+
+
 def _solve_compiled(chain, dec, T_d, Q0, ptol, rtol, scale):
     """Stages 2–4 in one compiled call (pose targets): branches, their FK (the chain's packed FK kernel)
     and the selection per block of targets; memory beyond the outputs is a few kB per thread."""
@@ -294,14 +311,14 @@ class AnalyticIK:
         if self._fused:
             from urdfkin.kernels import analytic_ik as kern
 
-            K, n = self.dec.max_solutions, chain.n
+            codes, data, flags, at = one_target_arrays(chain, self.dec, self.position_tolerance,
+                                                       self.rotation_tolerance)
             self._solve_one = kern.solve_one
-            self._packed = kern.pack_one(_kernel_args(chain, self.dec), chain.packed, K, self.position_tolerance,
-                                         self.rotation_tolerance, SAME_SOLUTION, self.dec.scale, self._q0[0])
-            lay = kern.one_layout(len(self.dec.solved), len(self.dec.fixed), n, K, chain.packed.size)
+            self._packed = (codes.copy(), data.copy(), flags.copy())  # this solver's own outputs and work
             data = self._packed[1]
-            self._q0_slot = data[lay["q0"][0]:lay["q0"][1]]
-            self._sols = data[lay["sols"][0]:lay["sols"][1]].reshape(K, n)
+            self._q0_slot = data[at["q0"]]
+            self._q0_slot[:] = self._q0[0]
+            self._sols = data[at["sols"]].reshape(self.dec.max_solutions, chain.n)
             self._q0_given = False
 
     def solutions(self, T_d, q0=None) -> np.ndarray:
