@@ -104,18 +104,24 @@ def _checked_pose(entries: list) -> np.ndarray:
               abs(r00 * r20 + r01 * r21 + r02 * r22), abs(r10 * r20 + r11 * r21 + r12 * r22))
     det = (r00 * (r11 * r22 - r12 * r21) - r01 * (r10 * r22 - r12 * r20) + r02 * (r10 * r21 - r11 * r20))
     if dev > RIGID_TOLERANCE or abs(det - 1.0) > RIGID_TOLERANCE:
-        R = np.array(entries).reshape(4, 4)[:3, :3]
-        raise InvalidInputError(
-            f"target: rotation block of target 0 is not a rotation (orthonormal, det +1): "
-            f"max |R Rᵀ − I| = {dev:.3g}, det = {np.linalg.det(R):.6g}"
-        )
+        raise _not_a_rotation(0, dev, np.array(entries).reshape(4, 4)[:3, :3])
     if max(abs(l0), abs(l1), abs(l2), abs(l3 - 1.0)) > RIGID_TOLERANCE:
-        raise InvalidInputError("target: last row of target 0 is not (0, 0, 0, 1)")
+        raise _not_rigid_last_row(0)
     batch = np.array(entries[:12] + [0.0, 0.0, 0.0, 1.0]).reshape(1, 4, 4)
     if dev > EXACT_ROTATION:
         U, _, Vt = np.linalg.svd(batch[0, :3, :3])
         batch[0, :3, :3] = U @ Vt
     return batch
+
+
+def _not_a_rotation(i: int, gap: float, R) -> InvalidInputError:
+    """The error for target i whose rotation block R (3, 3) is not a rotation (gap: max |R Rᵀ − I|)."""
+    return InvalidInputError(f"target: rotation block of target {i} is not a rotation (orthonormal, det +1): "
+                             f"max |R Rᵀ − I| = {gap:.3g}, det = {np.linalg.det(R):.6g}")
+
+
+def _not_rigid_last_row(i: int) -> InvalidInputError:
+    return InvalidInputError(f"target: last row of target {i} is not (0, 0, 0, 1)")
 
 
 def check_kind(kind) -> str:
@@ -152,13 +158,10 @@ def _checked_poses(batch, backend, default: str):
     bad = (gap > RIGID_TOLERANCE) | (det_error > RIGID_TOLERANCE)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
-        raise InvalidInputError(
-            f"target: rotation block of target {i} is not a rotation (orthonormal, det +1): "
-            f"max |R Rᵀ − I| = {gap[i]:.3g}, det = {np.linalg.det(batch[i, :3, :3]):.6g}"
-        )
+        raise _not_a_rotation(i, gap[i], batch[i, :3, :3])
     far = last > RIGID_TOLERANCE
     if far.any():
-        raise InvalidInputError(f"target: last row of target {int(np.flatnonzero(far)[0])} is not (0, 0, 0, 1)")
+        raise _not_rigid_last_row(int(np.flatnonzero(far)[0]))
     batch = np.array(batch)
     fix = gap > EXACT_ROTATION
     if fix.any():
