@@ -47,7 +47,8 @@ def test_bench_has_the_analytic_solver_beside_eaik():
     assert 6.0 <= a["urdfkin"]["mean_solutions"] <= 8.0 and a["urdfkin"]["single_us"] > 0
     if eaik_available():
         assert a["agreement"] == {"targets": 30, "same": 30} and a["eaik"]["batched_targets_per_s"] > 0
-        assert a["eaik"]["ratio_median"] > 0 and "× EAIK" in bench.format_bench(b)
+        assert a["eaik"]["ratio_median"] > 0 and a["eaik"]["single_ratio_median"] > 0
+        assert "× EAIK" in bench.format_bench(b) and "(paired calls)" in bench.format_bench(b)
     text = bench.format_bench(b)
     assert "Analytic IK: ur5" in text and "EAIK" in text
     b = bench.bench_ik(urdfkin.load("scara"), n_targets=10, n_single=2, n_clik=2)

@@ -408,7 +408,8 @@ def _analytic_rows(a) -> list[dict]:
     else:
         agree = a["agreement"]
         eaik = (f"EAIK {e['batched_targets_per_s']:.3g} targets/s batched ({a['threads']} threads; urdfkin "
-                f"{e['ratio_median']:.2f}× EAIK, median of interleaved runs), single {e['single_us']:.3g} µs; "
+                f"{e['ratio_median']:.2f}× EAIK, median of interleaved runs), single {e['single_us']:.3g} µs "
+                f"(urdfkin {e['single_ratio_median']:.2f}× EAIK, median of alternating calls); "
                 f"same solution sets on {agree['same']}/{agree['targets']} targets")
     note = f"{a['family']}{fixed}; {u['mean_solutions']:.2f} solutions per target; {eaik}"
     batch_s = u["targets"] / u["batched_targets_per_s"]

@@ -10,8 +10,9 @@ the target rotation is taken relative to the home rotation (EAIK's tool frame is
 θ = 0). Targets are the FK of configurations drawn within the limits (the ``fixed`` joints held).
 Measured: batched throughput (targets/s, median of ``repeats`` runs, urdfkin's and EAIK's interleaved so that
 both see the same machine; ``ratio_median`` the median over those pairs of EAIK's time / urdfkin's), the
-single-target median latency
-(urdfkin: :class:`urdfkin.ik.AnalyticIK` and :func:`urdfkin.ik.solve`; EAIK: ``IK``), the mean number
+single-target median latency (urdfkin: :class:`urdfkin.ik.AnalyticIK` and :func:`urdfkin.ik.solve`; EAIK:
+``IK``; ``AnalyticIK.solutions`` and EAIK's ``IK`` called alternately on the same targets, with the median
+of their per-call ratio, ``single_ratio_median``), the mean number
 of solutions, and on how many targets the two solution sets agree (:func:`same_solutions`).
 """
 
@@ -127,6 +128,20 @@ def _median(fn, calls: int) -> float:
     return float(np.median(times))
 
 
+def _paired_medians(ours, theirs, calls: int) -> tuple[float, float, float]:
+    """(median s of ``ours(i)``, median s of ``theirs(i)``, median of their ratio theirs / ours), the two
+    called alternately on the same i, so that both see the same phase of the machine call by call."""
+    a, b = np.empty(calls), np.empty(calls)
+    for i in range(calls):
+        t = time.perf_counter()
+        ours(i)
+        a[i] = time.perf_counter() - t
+        t = time.perf_counter()
+        theirs(i)
+        b[i] = time.perf_counter() - t
+    return float(np.median(a)), float(np.median(b)), float(np.median(b / a))
+
+
 def bench_analytic(chain, *, n_targets: int = 10000, n_single: int = 1000, n_check: int = 1000, seed: int = 0,
                    fixed: dict | None = None, repeats: int = 9, tolerance: float = 1e-9) -> dict:
     """Measure urdfkin's analytic solver and EAIK (if importable) on the same reachable pose targets.
@@ -135,7 +150,7 @@ def bench_analytic(chain, *, n_targets: int = 10000, n_single: int = 1000, n_che
     batched_us_per_target, single_us (AnalyticIK.solutions), solve_single_us (ik.solve), mean_solutions,
     success_rate, first_call_s}, eaik (None when not importable; {refused: True, family} when EAIK knows
     no decomposition) {batched_targets_per_s, batched_us_per_target, single_us, mean_solutions, family,
-    ratio_median},
+    ratio_median, single_ratio_median (EAIK's single call / urdfkin's, median over calls made alternately)},
     agreement {targets, same} (when EAIK solved them too).
     ``tolerance`` (m and rad) decides which urdfkin branches are solutions (EAIK flags its own).
     """
@@ -167,11 +182,18 @@ def bench_analytic(chain, *, n_targets: int = 10000, n_single: int = 1000, n_che
     batch_s = float(np.median(runs))
     fast = AnalyticIK(chain, fixed=fixed, position_tolerance=tolerance, rotation_tolerance=tolerance)
     m = min(n_single, n_targets)
+    for i in range(min(m, 100)):  # warm: first calls fill caches and branch predictors
+        fast.solutions(T[i])
+        if bot is not None:
+            bot.IK(E[i])
+    single, e_single, single_ratio = _paired_medians(lambda i: fast.solutions(T[i % m]),
+                                                     (lambda i: bot.IK(E[i % m])) if bot is not None
+                                                     else (lambda i: None), m)
     ours = {
         "targets": n_targets,
         "batched_targets_per_s": n_targets / batch_s,
         "batched_us_per_target": batch_s / n_targets * 1e6,
-        "single_us": _median(lambda i: fast.solutions(T[i % m]), m) * 1e6,
+        "single_us": single * 1e6,
         "solve_single_us": _median(lambda i: solve(chain, T[i % m], **kw), min(m, 200)) * 1e6,
         "mean_solutions": float(np.mean(r.n_solutions)),
         "success_rate": float(np.mean(r.success)),
@@ -190,7 +212,8 @@ def bench_analytic(chain, *, n_targets: int = 10000, n_single: int = 1000, n_che
     out["eaik"] = {
         "batched_targets_per_s": n_targets / e_s,
         "batched_us_per_target": e_s / n_targets * 1e6,
-        "single_us": _median(lambda i: bot.IK(E[i % m]), m) * 1e6,
+        "single_us": e_single * 1e6,
+        "single_ratio_median": single_ratio,
         "mean_solutions": float(np.mean([len(x) for x in exact])),
         "family": bot.getKinematicFamily(),
         "ratio_median": float(np.median(np.array(eruns) / np.array(runs))),
@@ -218,6 +241,7 @@ def format_analytic(b: dict) -> str:
         f"{'batched, × EAIK (paired runs)':34}{cell(e and e['ratio_median'], '>13.2f'):>13}{'×' if e else ''}",
         f"{'batched, µs per target':34}{u['batched_us_per_target']:>14.2f}{cell(e and e['batched_us_per_target'], '>14.2f'):>14}",
         f"{'single target, median µs':34}{u['single_us']:>14.1f}{cell(e and e['single_us'], '>14.1f'):>14}",
+        f"{'single target, × EAIK (paired calls)':34}{cell(e and e['single_ratio_median'], '>13.2f'):>13}{'×' if e else ''}",
         f"{'  (urdfkin.ik.solve, one target)':34}{u['solve_single_us']:>14.1f}",
         f"{'mean solutions per target':34}{u['mean_solutions']:>14.2f}{cell(e and e['mean_solutions'], '>14.2f'):>14}",
         f"{'success within limits':34}{u['success_rate'] * 100:>13.2f}%",

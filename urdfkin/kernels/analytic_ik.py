@@ -3,7 +3,7 @@ stage of a target in one compiled call, batched (``prange`` over blocks of targe
 
 Per block of :data:`TARGETS_PER_BLOCK` targets: (A) every branch of each target
 (:func:`urdfkin.kernels.analytic_branches.branches_block`, the Paden–Kahan subproblems), (B) the poses of
-all the block's branches through the one compiled FK (:func:`urdfkin.kernels.fk._fk_block` on the chain
+all the block's branches through the one compiled FK (:func:`urdfkin.kernels.fk.fk_block_into` on the chain
 packed by :func:`urdfkin.kernels.packing.pack`, ``Chain.packed``: one FK block of K × 16 configurations),
 (C) pose errors, duplicates, order and the chosen q (:func:`_select_block`). The numpy modules are the
 reference (same branch order, tolerances, selection rule); the kernels' arguments are described in
@@ -23,7 +23,7 @@ import numpy as np
 
 from urdfkin.kernels.analytic_branches import NAN, _wrap, branches_block
 from urdfkin.kernels.arctan import atan2
-from urdfkin.kernels.fk import _fk_block
+from urdfkin.kernels.fk import WORK_ROWS, fk_block_into
 from urdfkin.kernels.jit import njit, prange, serial_and_parallel
 
 TARGETS_PER_BLOCK = 16
@@ -164,27 +164,29 @@ def _angle_differs(d, same):
 
 # ------------------------------------------------------------------ stages A–C for a block of targets
 @njit(cache=True)
-def _block_work(K, n, k):
+def _block_work(K, n, k, m):
     """The work arrays of :func:`_solve_block_into` for one block of TARGETS_PER_BLOCK targets (K branches
-    each, n joints, k solved): G, qf, th, Q, free, skip, Qfk, T, exact, order, at."""
+    each, n joints, k solved, m factors): G, qf, th, Q, free, skip, Qfk, T, exact, order, at, W, L0."""
     R = TARGETS_PER_BLOCK * K
     return (np.empty((4, 4)), np.empty(k), np.empty((3, K, k)), np.empty((R, n)), np.empty(R, dtype=np.bool_),
             np.empty(TARGETS_PER_BLOCK, dtype=np.bool_), np.empty((R, n)), np.empty((R, 4, 4)),
-            np.empty(K, dtype=np.bool_), np.empty(K, dtype=np.int64), np.empty(R, dtype=np.int64))
+            np.empty(K, dtype=np.bool_), np.empty(K, dtype=np.int64), np.empty(R, dtype=np.int64),
+            np.empty((WORK_ROWS, R)), np.empty((0, m, 4, 4)))
 
 
 @njit(cache=True)
 def _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef, Td,
                       Q0, st, cnt, ptol, rtol, same, scale, sols, inside, q, info, G, qf, th, Q, free, skip, Qfk, T,
-                      exact, order, at):
+                      exact, order, at, W, L0):
     """Targets st … st + cnt − 1 of Td (N, 4, 4) [base frame, m] with q0 Q0 (N, n): sols (N, K, n) [rad],
     inside (N, K), q (N, n) and info (N, 5) = (count, position error [m] and rotation error [rad] of q,
     any inside, singular). A target with a non-finite entry gets info[i, 0] = −1 and nothing else (the
     caller raises). Returns 1 if the FK refused a joint value (cannot happen for finite inputs), else 0.
 
     Work arrays: G (4, 4), qf (k,), th (3, K, k); the block's branches Q (R, n), free (R,), Qfk (R, n) and
-    poses T (R, 4, 4) for R ≥ cnt K rows, at (≥ R,) int64; skip (≥ cnt,); exact, order (K,). Only the
-    branches with a root go through the FK (T[at[r]]: the pose of branch row r)."""
+    poses T (R, 4, 4) for R ≥ cnt K rows, at (≥ R,) int64; skip (≥ cnt,); exact, order (K,); the FK's
+    work W (≥ WORK_ROWS, ≥ R) and L0 (0, m, 4, 4) (no link poses). Only the branches with a root go
+    through the FK (T[at[r]]: the pose of branch row r)."""
     K, n = sols.shape[1], sols.shape[2]
     R = cnt * K
     branches_block(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, Td, Q0, st, cnt,
@@ -200,7 +202,7 @@ def _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fix
                 v = Q[r, c]
                 Qfk[m, c] = v if v == v else 0.0
             m += 1
-    bad = _fk_block(coef, Qfk, 0, m, T, np.empty((0, coef.shape[0] - 1, 4, 4)))  # the chain's one FK
+    bad = fk_block_into(coef, Qfk, 0, m, T, L0, W)  # the chain's one FK
     _select_block(Q, free, T, at, K, Td, Q0, st, cnt, skip, lower, upper, ptol, rtol, same, scale, sols, inside,
                   exact, order, q, info)
     return bad
@@ -217,13 +219,14 @@ def _solve_driver(family, case, reverse, geo, Minv, solved, fixed_index, fixed_v
     threads = max(1, min(threads, nblocks))
     bad = np.zeros(threads, np.int64)
     for t in prange(threads):
-        G, qf, th, Q, free, skip, Qfk, T, exact, order, at = _block_work(K, n, solved.shape[0])
+        G, qf, th, Q, free, skip, Qfk, T, exact, order, at, W, L0 = _block_work(K, n, solved.shape[0],
+                                                                               coef.shape[0] - 1)
         for b in range(t * nblocks // threads, (t + 1) * nblocks // threads):
             st = b * TARGETS_PER_BLOCK
             bad[t] += _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower,
                                         upper, coef, Td, Q0, st, min(TARGETS_PER_BLOCK, N - st), ptol, rtol, same,
                                         scale, sols, inside, q, info, G, qf, th, Q, free, skip, Qfk, T, exact, order,
-                                        at)
+                                        at, W, L0)
     return bad.sum()
 
 
@@ -245,16 +248,18 @@ def solve_batch(args, coef, Td, Q0, ptol, rtol, same, scale, sols, inside, q, in
 
 # ------------------------------------------------------------------ one target, four arguments
 # numba's dispatch costs ~0.45 µs per array argument and an allocation ~0.15 µs: the one-target path takes
-# its constants, q0, outputs and work arrays as views of three arrays made once (:func:`pack_one`).
+# its constants, q0, outputs and work arrays as views of three arrays made once (:func:`pack_one`). Views
+# of one shape sit side by side in data and come from one reshape (numba's reshape runs a ~150-instruction
+# helper): T, G, Minv as (K + 2, 4, 4); sols, Q, Qfk as (3, K, n); q0, q as (2, 1, n).
 HEAD = 9  # codes: family, case, reverse, k, f, n, K, rows and columns of coef; then solved (k), fixed_index (f), order and at work (K each)
-CONSTANTS = 4  # data: ptol, rtol, same, scale; then geo, Minv, fixed_value, lower, upper, coef, q0, the outputs, work
+CONSTANTS = 4  # data: ptol, rtol, same, scale; then geo, fixed_value, lower, upper, coef, the grouped views, info, work
 
 
 def one_layout(k: int, f: int, n: int, K: int, coef_size: int) -> dict:
-    """Offsets in ``data`` of :func:`pack_one`: name → (start, stop)."""
-    sizes = [("consts", CONSTANTS), ("geo", (k + 2) * 6), ("Minv", 16), ("fixed_value", f), ("lower", n),
-             ("upper", n), ("coef", coef_size), ("q0", n), ("sols", K * n), ("q", n), ("info", 5), ("G", 16),
-             ("qf", k), ("th", 3 * K * k), ("Q", K * n), ("Qfk", K * n), ("T", K * 16)]
+    """Offsets in ``data`` of :func:`pack_one`: name → (start, stop), in the order :func:`solve_one` reads."""
+    sizes = [("consts", CONSTANTS), ("geo", (k + 2) * 6), ("fixed_value", f), ("lower", n), ("upper", n),
+             ("coef", coef_size), ("T", K * 16), ("G", 16), ("Minv", 16), ("sols", K * n), ("Q", K * n),
+             ("Qfk", K * n), ("q0", n), ("q", n), ("info", 5), ("qf", k), ("th", 3 * K * k), ("W", WORK_ROWS * K)]
     out, o = {}, 0
     for name, size in sizes:
         out[name] = (o, o + size)
@@ -273,7 +278,7 @@ def pack_one(args, coef, K, ptol, rtol, same, scale, q0):
     codes = np.array([family, case, int(reverse), k, f, n, K, coef.shape[0], coef.shape[1], *solved, *fixed_index,
                       *([0] * (2 * K))], dtype=np.int64)
     lay = one_layout(k, f, n, K, coef.size)
-    data = np.zeros(lay["T"][1])
+    data = np.zeros(lay["W"][1])
     for name, value in (("consts", [ptol, rtol, same, scale]), ("geo", geo), ("Minv", Minv),
                         ("fixed_value", fixed_value), ("lower", lower), ("upper", upper), ("coef", coef), ("q0", q0)):
         a, b = lay[name]
@@ -294,37 +299,30 @@ def solve_one(codes, data, flags, Td):
     o = CONSTANTS
     geo = data[o:o + (k + 2) * 6].reshape((k + 2, 2, 3))
     o += (k + 2) * 6
-    Minv = data[o:o + 16].reshape((4, 4))
-    o += 16
     fixed_value = data[o:o + f]
     o += f
     lower, upper = data[o:o + n], data[o + n:o + 2 * n]
     o += 2 * n
     coef = data[o:o + rows * cols].reshape((rows, cols))
     o += rows * cols
-    q0 = data[o:o + n].reshape((1, n))
-    o += n
-    sols = data[o:o + K * n].reshape((1, K, n))
-    o += K * n
-    q = data[o:o + n].reshape((1, n))
-    o += n
+    mats = data[o:o + (K + 2) * 16].reshape((K + 2, 4, 4))
+    o += (K + 2) * 16
+    rows3 = data[o:o + 3 * K * n].reshape((3, K, n))
+    o += 3 * K * n
+    vec2 = data[o:o + 2 * n].reshape((2, 1, n))
+    o += 2 * n
     info = data[o:o + 5].reshape((1, 5))
     o += 5
-    G = data[o:o + 16].reshape((4, 4))
-    o += 16
     qf = data[o:o + k]
     o += k
     th = data[o:o + 3 * K * k].reshape((3, K, k))
     o += 3 * K * k
-    Q = data[o:o + K * n].reshape((K, n))
-    o += K * n
-    Qfk = data[o:o + K * n].reshape((K, n))
-    o += K * n
-    T = data[o:o + K * 16].reshape((K, 4, 4))
-    inside = flags[:K].reshape((1, K))
-    bad = _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fixed_value, lower, upper, coef,
-                            Td.reshape((1, 4, 4)), q0, 0, 1, data[0], data[1], data[2], data[3], sols, inside, q, info,
-                            G, qf, th, Q, flags[K:2 * K], flags[3 * K:3 * K + 1], Qfk, T, flags[2 * K:3 * K], order, at)
+    W = data[o:o + WORK_ROWS * K].reshape((WORK_ROWS, K))
+    bad = _solve_block_into(family, case, reverse, geo, mats[K + 1], solved, fixed_index, fixed_value, lower, upper,
+                            coef, Td.reshape((1, 4, 4)), vec2[0], 0, 1, data[0], data[1], data[2], data[3], rows3[0:1],
+                            flags[:K].reshape((1, K)), vec2[1], info, mats[K], qf, th, rows3[1], flags[K:2 * K],
+                            flags[3 * K:3 * K + 1], rows3[2], mats[:K], flags[2 * K:3 * K], order, at, W,
+                            data[:0].reshape((0, rows - 1, 4, 4)))
     if bad:
         return -2
     return int(info[0, 0])

@@ -347,8 +347,14 @@ def _store_jacobian(W, coef, Jb, frame, out, st, cnt):
 def _fk_block(coef, Q, st, cnt, T, L):
     """Block of configurations st … st + cnt − 1: T[st + b] ← T_base_tip (if T has rows), and
     L[st + b, i] ← link pose i (if L has rows). Returns 1 if an angle is not finite, else 0."""
+    return fk_block_into(coef, Q, st, cnt, T, L, np.empty((WORK_ROWS, cnt)))
+
+
+@njit(cache=True, fastmath=FASTMATH)
+def fk_block_into(coef, Q, st, cnt, T, L, W):
+    """:func:`_fk_block` with the work array W (≥ WORK_ROWS, ≥ cnt) given (callers that run many small
+    blocks, such as the analytic IK's check of a target's branches, allocate it once)."""
     m = coef.shape[0] - 1
-    W = np.empty((WORK_ROWS, cnt))
     _init_block(W, cnt)
     links = L.shape[0] > 0
     for i in range(m):
