@@ -119,6 +119,25 @@ def test_jacobian_planar_is_the_tutorials_3_by_n(capsys):
     assert code == 2 and "exclude each other" in err
 
 
+def test_bench_workspace_shows_each_pair_and_the_median_of_their_shares(capsys):
+    """`bench workspace` measures single process and cluster in pairs: the text names every pair's two
+    times and the cluster's share (single-process time / cluster time), and the median share."""
+    from urdfkin.cli.format import bench_text
+    from urdfkin.workspace.bench import _row, paired_share
+
+    assert _commands()["bench"].parse_args(["workspace", "--repeat", "5"]).repeat == 5
+    code, _, err = run(capsys, "bench", "workspace", "--repeat", "0")
+    assert code == 2 and "--repeat" in err
+    single_s, cluster_s = [6.0, 5.0, 9.0], [5.0, 6.0, 12.0]
+    share, shares = paired_share(single_s, cluster_s)
+    assert shares == pytest.approx([1.2, 5 / 6, 0.75]) and share == pytest.approx(5 / 6)  # medians' ratio: 1
+    rows = [_row("fk-only", "single process", 100, single_s, 50.0, ""),
+            _row("fk-only", "LocalCluster, 2 workers", 100, cluster_s, None, "", share_median=share, shares=shares)]
+    assert rows[0]["median_s"] == 6.0 and rows[1]["median_s"] == 6.0
+    line, = [x for x in bench_text({"rows": rows}).splitlines() if "pairs in order" in x]
+    assert "6 s / 5 s (120 %), 5 s / 6 s (83 %), 9 s / 12 s (75 %); median share 83 %" in line
+
+
 def test_bench_takes_a_size_and_prints_no_goals(capsys):
     from urdfkin.bench import _row
     from urdfkin.cli.format import bench_text

@@ -111,31 +111,60 @@ def test_merging_chunks_in_any_grouping_and_order_is_exact():
     assert np.count_nonzero(sequential.best_ic) > 100
 
 
-def test_tasks_pruning_against_the_merged_map_give_its_bits_with_fewer_solves():
+TASK_GROUPS = [[0, 1], [2, 3, 4], [5, 6], [7, 8, 9]]
+
+
+@pytest.fixture(scope="module")
+def ur5_tasks():
+    """(spec of 10 UR5 chunks, its map accumulated chunk after chunk)."""
+    spec = prepare(urdfkin.load("ur5", tip="tool0"), 60_000, 0.1, chunk_samples=6000, seed=7)
+    sequential = VoxelMap.empty(spec.grid, spec.bins)
+    compute_chunks(spec, range(spec.plan.chunks), sequential)
+    return spec, sequential
+
+
+def _run_tasks(spec, floor=False, run=None):
+    """TASK_GROUPS as Dask tasks on this thread (each sent the merged map's κ⁻¹ floor when ``floor``):
+    (merged map, Jacobi solves)."""
+    merged, solves = VoxelMap.empty(spec.grid, spec.bins), 0
+    for group in TASK_GROUPS:
+        bounds = merged.prune_floor() if floor else None
+        if floor:
+            assert np.all(bounds.ic.astype(float) <= merged.best_ic[bounds.index])
+        part = compute_sparse(spec, group, floor=bounds, run=run)
+        if run is None:
+            assert not np.any(compute._scratch.map.cells), "the floor is left in the task's scratch map"
+        merged.merge_sparse(part)
+        solves += part.solves
+    return merged, solves
+
+
+def test_tasks_pruning_against_the_merged_map_give_its_bits_with_fewer_solves(ur5_tasks):
     """A Dask task given the merged map's κ⁻¹ floor (as run_on_client sends it) prunes more Jacobi
     solves than one starting from an empty map, and the merged map is the same bits as the map
     accumulated chunk after chunk (UR5)."""
-    chain = urdfkin.load("ur5", tip="tool0")
-    spec = prepare(chain, 60_000, 0.1, chunk_samples=6000, seed=7)
-    sequential = VoxelMap.empty(spec.grid, spec.bins)
-    compute_chunks(spec, range(spec.plan.chunks), sequential)
-    groups = [[0, 1], [2, 3, 4], [5, 6], [7, 8, 9]]
-    with_floor, plain = VoxelMap.empty(spec.grid, spec.bins), VoxelMap.empty(spec.grid, spec.bins)
-    solves_with_floor = solves_plain = 0
-    for group in groups:
-        floor = with_floor.prune_floor()
-        assert np.all(floor.ic.astype(float) <= with_floor.best_ic[floor.index])
-        part = compute_sparse(spec, group, floor=floor)
-        scratch, = compute._scratch.maps.values()
-        assert not np.any(scratch.cells), "the floor is left in the task's scratch map"
-        with_floor.merge_sparse(part)
-        solves_with_floor += part.solves
-        part = compute_sparse(spec, group)
-        plain.merge_sparse(part)
-        solves_plain += part.solves
+    spec, sequential = ur5_tasks
+    with_floor, solves_with_floor = _run_tasks(spec, floor=True)
+    plain, solves_plain = _run_tasks(spec)
     np.testing.assert_array_equal(with_floor.cells, sequential.cells)
     np.testing.assert_array_equal(plain.cells, sequential.cells)
     assert solves_with_floor < 0.8 * solves_plain
+
+
+def test_a_workers_tasks_of_one_run_prune_against_its_own_earlier_kappa_and_give_the_same_bits(ur5_tasks):
+    """Tasks of one run (run token) on one thread keep their best κ⁻¹ in the scratch map: later tasks
+    make fewer Jacobi solves than from an empty map, the merged map is the sequential one bit for bit,
+    and a task of another run (or of none) starts from no κ⁻¹ (UR5)."""
+    spec, sequential = ur5_tasks
+    _, solves_fresh = _run_tasks(spec)
+    kept, solves_kept = _run_tasks(spec, run="run-a")
+    scratch = compute._scratch.map
+    assert np.any(scratch.best_ic) and not np.any(scratch.counts) and not np.any(scratch.bits)
+    np.testing.assert_array_equal(kept.cells, sequential.cells)
+    np.testing.assert_array_equal(kept.stats, sequential.stats)
+    assert solves_kept < 0.8 * solves_fresh
+    other = compute_sparse(spec, TASK_GROUPS[-1], run="run-b")
+    assert other.solves == compute_sparse(spec, TASK_GROUPS[-1]).solves  # no κ⁻¹ of run-a
 
 
 def test_an_interrupted_run_resumes_to_the_uninterrupted_map(tmp_path):

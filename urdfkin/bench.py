@@ -52,7 +52,7 @@ BENCH_WHAT = ("all", "fk", "jacobian", "ik", "workspace")
 
 
 def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str | None = None,
-              size: int = BATCH_N, samples: int | None = None) -> dict:
+              size: int = BATCH_N, samples: int | None = None, repeats: int | None = None) -> dict:
     """Measure ``what`` ("all", "fk", "jacobian", "ik", or "workspace" — not part of "all": its runs
     take minutes) on ``robot``; returns {"machine": ..., "rows": [...]}.
 
@@ -60,7 +60,8 @@ def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str |
     (machine["chain"] says which). progress: optional callable taking a one-line message.
     size: configurations per batched call (the chunked row runs CHUNKED_PER_BATCH · size, the single
     calls and IK targets are capped by it).
-    samples: N of the workspace rows (default urdfkin.workspace.bench.DEFAULT_SAMPLES).
+    samples: N of the workspace rows (default urdfkin.workspace.bench.DEFAULT_SAMPLES); repeats: their
+    pairs of runs, single process then cluster (default urdfkin.workspace.bench.DEFAULT_REPEATS).
     """
     from urdfkin import backends
     from urdfkin.errors import AmbiguousTipError, InvalidInputError
@@ -94,9 +95,10 @@ def run_bench(what: str = "all", robot: str = "panda", progress=None, tip: str |
     machine["kernels_first_call_s"] = round(time.perf_counter() - t, 3)
     machine["backend"] = f"{chain.backend} ({'numba kernels' if compiled else 'numpy only: numba is not installed'})"
     if what == "workspace":
-        from urdfkin.workspace.bench import DEFAULT_SAMPLES, bench_workspace
+        from urdfkin.workspace.bench import DEFAULT_REPEATS, DEFAULT_SAMPLES, bench_workspace
 
-        return {"machine": machine, "rows": bench_workspace(chain, samples or DEFAULT_SAMPLES, progress=say)}
+        rows = bench_workspace(chain, samples or DEFAULT_SAMPLES, repeats=repeats or DEFAULT_REPEATS, progress=say)
+        return {"machine": machine, "rows": rows}
     pin_side = PinocchioSide(loaded)
     machine["pinocchio_model"] = pin_side.description
     rows = []

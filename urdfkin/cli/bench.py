@@ -6,6 +6,9 @@ from urdfkin.cli import format as fmt
 from urdfkin.bench import BATCH_N, CHUNKED_PER_BATCH, IK_TARGETS
 from urdfkin.cli.args import EXIT_OK, JSON_HELP, MAX_SAMPLES, int_between, print_json, progress
 from urdfkin.cli.workspace import sample_count
+from urdfkin.workspace.bench import DEFAULT_REPEATS
+
+MAX_WORKSPACE_REPEATS = 100
 
 
 def register(sub) -> None:
@@ -20,6 +23,9 @@ def register(sub) -> None:
                         f"{CHUNKED_PER_BATCH}·N, the IK rows at most {IK_TARGETS:,} targets")
     p.add_argument("--samples", type=sample_count, default=None,
                    help="samples per workspace run (default 1e8)")
+    p.add_argument("--repeat", type=int_between(1, MAX_WORKSPACE_REPEATS), default=None, metavar="R",
+                   help=f"workspace: pairs of runs (single process, then cluster) per map kind "
+                        f"(default {DEFAULT_REPEATS}); the cluster's share is the median over the pairs")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.set_defaults(handler=cmd_bench)
 
@@ -28,6 +34,6 @@ def cmd_bench(args) -> int:
     from urdfkin.bench import run_bench
 
     result = run_bench(args.what, robot=args.robot, tip=args.tip, progress=progress, size=args.size,
-                       samples=args.samples)
+                       samples=args.samples, repeats=args.repeat)
     print_json(result) if args.json else print(fmt.bench_text(result))
     return EXIT_OK

@@ -161,6 +161,22 @@ def _rate(x) -> str:
     return "-" if x is None else f"{x:.3g}"
 
 
+def _workspace_pairs(rows: list) -> list[str]:
+    """Per map kind of ``urdfkin bench workspace``: the pairs measured (single process, then cluster),
+    in order, with the cluster's share of each (single-process seconds / cluster seconds)."""
+    singles = {r.get("what"): r for r in rows if r.get("mode") == "single process" and r.get("runs_s")}
+    lines = []
+    for r in rows:
+        single = singles.get(r.get("what"))
+        if "shares" not in r or single is None:
+            continue
+        pairs = ", ".join(f"{_seconds(s)} / {_seconds(c)} ({100 * x:.0f} %)"
+                          for s, c, x in zip(single["runs_s"], r["runs_s"], r["shares"]))
+        lines.append(f"{r['what']}, pairs in order (single process / cluster, the cluster's share): {pairs}; "
+                     f"median share {100 * r['share_median']:.0f} %")
+    return lines
+
+
 def bench_text(result: dict) -> str:
     """An aligned table of :func:`urdfkin.bench.run_bench` rows, with the machine underneath."""
     head = ("what", "mode", "N", "median", "per s", "Pinocchio per s", "ratio", "peak MB")
@@ -178,6 +194,7 @@ def bench_text(result: dict) -> str:
     for r in result.get("rows", []):
         if str(r.get("what", "")).startswith("ik analytic") and r.get("note"):
             lines.append(f"{r['what']} {r['mode']}: {r['note']}")
+    lines += _workspace_pairs(result.get("rows", []))
     machine = result.get("machine", {})
     if machine:
         lines.append("machine: " + ", ".join(f"{k} {v}" for k, v in machine.items()))

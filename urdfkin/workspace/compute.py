@@ -119,32 +119,59 @@ _kernel_lock = threading.Lock()
 core, and its default threading layer does not take launches from two threads at once."""
 
 
-def compute_sparse(spec: MapSpec, chunks, threads: int | None = None, floor: PruneFloor | None = None) -> SparseMap:
+def _scratch_map(spec: MapSpec, run) -> VoxelMap:
+    """This thread's scratch map for ``spec`` (one at a time per thread: the previous task's, cleared,
+    when on the same grid and bins), holding the best κ⁻¹ of its earlier tasks of ``run`` (see
+    :func:`compute_sparse`) and none of any other run."""
+    vmap = getattr(_scratch, "map", None)
+    if vmap is None or vmap.grid != spec.grid or vmap.bins != spec.bins:
+        _scratch.map = None  # drop the other grid's map before making this one
+        vmap = _scratch.map = VoxelMap.empty(spec.grid, spec.bins)
+    elif getattr(_scratch, "run", None) not in (None, run):
+        vmap.best_ic[:] = 0.0  # another run's κ⁻¹
+    _scratch.run = run
+    return vmap
+
+
+def drop_scratch() -> None:
+    """Free this thread's scratch map (and the κ⁻¹ it holds)."""
+    _scratch.map = _scratch.run = None
+
+
+def compute_sparse(spec: MapSpec, chunks, threads: int | None = None, floor: PruneFloor | None = None,
+                   run: str | None = None) -> SparseMap:
     """One Dask task: the chunks' map in sparse form (occupied voxels only), from a per-thread scratch map.
 
     floor: lower bounds of the merged map's best κ⁻¹ (:meth:`VoxelMap.prune_floor` of the driver's map),
     to prune against. The part's best κ⁻¹ is then max(floor, the chunks' own), which merges into a map
-    holding at least the floor exactly as the chunks' own would: the merged map is the same bits."""
+    holding at least the floor exactly as the chunks' own would: the merged map is the same bits.
+
+    run: a token naming the run (one map: :func:`~urdfkin.workspace.dask_driver.run_on_client` makes one
+    per call), or None. With a token the scratch map keeps its best κ⁻¹ for the thread's next task of
+    the same run, which prunes against them as against a floor — they are κ⁻¹ of this map's own samples
+    (of parts returned, or returned again if lost), so the merged map is the same bits — without waiting
+    for the driver's merged map to bring them back (a LocalCluster of 2 workers, 10⁸ UR5 samples, tasks
+    of 8 chunks: 4.7 M Jacobi solves instead of 7.3 M; the single process makes 3.0 M). A checkpoint
+    may then hold, where its chunks reached, the κ⁻¹ of a chunk not yet merged; resuming computes that
+    chunk again and a maximum is idempotent, so the finished map is the same bits. Counts,
+    manipulability, bits and stats are cleared after every task; with run None the κ⁻¹ too."""
     if threads is not None and spec.compiled:
         import numba
 
         numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
-    key = (spec.grid, spec.bins)
-    vmap = getattr(_scratch, "maps", {}).get(key)
-    if vmap is None:
-        vmap = VoxelMap.empty(spec.grid, spec.bins)
-        _scratch.maps = {key: vmap}  # one grid at a time per thread
+    vmap = _scratch_map(spec, run)
     try:
         if floor is not None:
             vmap.raise_ic(floor)
         with _kernel_lock:
             solves = compute_chunks(spec, chunks, vmap)
         part = vmap.to_sparse()
-        vmap.clear(part.index)
-        if floor is not None:
+        vmap.clear(part.index, keep_ic=run is not None)
+        if floor is not None and run is None:
             vmap.clear(floor.index)  # voxels the chunks did not reach hold the floor
     except BaseException:
         vmap.clear()
+        _scratch.run = None
         raise
     part.chunks = list(chunks)
     part.solves = solves

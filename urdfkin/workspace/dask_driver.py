@@ -4,7 +4,8 @@ Chunks are grouped into tasks (a few per worker, at most MAX_CHUNKS_PER_TASK chu
 returns the sparse map of its chunks (:func:`urdfkin.workspace.compute.compute_sparse`), and the driver
 merges the parts as they complete — in any order, since merging is exact. Each task is sent the merged
 map's best κ⁻¹ so far (a :class:`~urdfkin.workspace.voxelmap.PruneFloor`) to prune its Jacobi solves
-against, as the single process prunes against its own map; the result does not depend on it. At most
+against, as the single process prunes against its own map, and a worker keeps the best κ⁻¹ of its
+earlier tasks of the same run (a token per call); the result depends on neither. At most
 IN_FLIGHT_PER_WORKER tasks per worker are queued at once, so results never pile up in memory.
 
 Only this module imports dask, and only when called: the single-process path needs none of it.
@@ -14,11 +15,15 @@ from __future__ import annotations
 
 import contextlib
 import os
+import uuid
 
 from urdfkin.errors import InvalidInputError, UrdfkinError
 
-MAX_CHUNKS_PER_TASK = 8
-"""Chunks per task at most, maps with Jacobians (~1.5 s a chunk on one thread)."""
+MAX_CHUNKS_PER_TASK = 4
+"""Chunks per task at most, maps with Jacobians (~1–1.5 s a chunk on one thread): each task prunes its
+κ⁻¹ solves against the driver's merged map as of its submission, so smaller tasks see the other workers'
+results sooner (UR5, 10⁸ samples, 2 workers: 4.5 M Jacobi solves with 4 chunks a task, 4.7 M with 8)
+and the last round leaves a worker idle for less time; a task's result costs ~0.2 s (floor, transfer, merge)."""
 MAX_REACH_CHUNKS_PER_TASK = 16
 """Chunks per task at most, positions-only maps: a chunk is ~10× faster, and each task's result costs a
 fold, a sparse copy, a transfer and a merge (~0.1 s here) that 8 chunks a task made ~10 % of the work."""
@@ -26,6 +31,21 @@ TASKS_PER_WORKER = 3
 """Aim for this many tasks per worker (load balance; each task's result costs a transfer and a merge)
 before capping the task size."""
 IN_FLIGHT_PER_WORKER = 2
+LOCAL_CLUSTER_CONFIG = {
+    "distributed.worker.daemon": False,
+    "logging.distributed": "error",
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.deploy.cluster-repr-interval": "10s",
+}
+"""Dask settings of the LocalCluster that --workers starts. Workers that may start processes (numba's
+threads need none; a daemon could not), errors-only logs, and no dashboard bookkeeping: with Dask's
+defaults the statistical profiler (every 10 ms, in each worker), the event-loop health ticks (20 ms),
+the system monitors (500 ms), memory monitors (100 ms) and the cluster's repr (500 ms) took 17 % of a
+core while the cluster was idle (7.5 % in the driver, 4.8 % in each worker; 2 workers, 2026-12-17), 2 %
+with these; those are a 2-core machine's cycles the tasks do not get."""
 CONNECT_TIMEOUT_S = 10
 """How long --scheduler waits for a scheduler to answer."""
 MAX_LOCAL_WORKERS = 256
@@ -54,7 +74,7 @@ def local_client(workers: int):
     distributed = _distributed()
     import dask
 
-    with dask.config.set({"distributed.worker.daemon": False, "logging.distributed": "error"}):
+    with dask.config.set(LOCAL_CLUSTER_CONFIG):
         cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                            dashboard_address=None, silence_logs=40)
     try:
@@ -120,7 +140,7 @@ def _warm_worker(spec, threads) -> bool:
     from urdfkin.workspace import compute
 
     compute.compute_sparse(spec, [0], threads)
-    compute._scratch.__dict__.pop("maps", None)
+    compute.drop_scratch()
     return True
 
 
@@ -138,6 +158,7 @@ def run_on_client(client, spec, chunks, on_part, local_threads: int | None = Non
     most = MAX_CHUNKS_PER_TASK if spec.space is not None else MAX_REACH_CHUNKS_PER_TASK
     groups = task_groups(list(chunks), slots, most)
     spec_future = client.scatter(spec, broadcast=True, hash=False)
+    run = uuid.uuid4().hex  # the workers keep their κ⁻¹ from task to task of this run only
     pending = iter(groups)
     window = distributed.as_completed()
     live = set()
@@ -151,7 +172,7 @@ def run_on_client(client, spec, chunks, on_part, local_threads: int | None = Non
             bounds = client.scatter(bounds, hash=False)
         else:
             bounds = None
-        future = client.submit(compute_sparse, spec_future, group, local_threads, bounds, pure=False)
+        future = client.submit(compute_sparse, spec_future, group, local_threads, bounds, run, pure=False)
         live.add(future)
         window.add(future)
         return True

@@ -110,9 +110,14 @@ class VoxelMap:
     def bits(self) -> np.ndarray:
         return _views(self.cells)[3]
 
-    def clear(self, index=None) -> None:
-        """Zero the voxels ``index`` (all when None) and the stats."""
-        self.cells[slice(None) if index is None else index] = 0
+    def clear(self, index=None, keep_ic: bool = False) -> None:
+        """Zero the voxels ``index`` (all when None; keep_ic: all but their best κ⁻¹) and the stats."""
+        rows = slice(None) if index is None else index
+        if keep_ic:
+            self.cells[rows, :CELL_IC] = 0
+            self.cells[rows, CELL_BITS:] = 0
+        else:
+            self.cells[rows] = 0
         self.stats[:] = empty_stats()
 
     def merge(self, other: "VoxelMap") -> None:
