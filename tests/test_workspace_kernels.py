@@ -146,9 +146,11 @@ def test_counter_generator_compiled_equals_numpy_and_does_not_depend_on_blocks()
 def test_fused_pipeline_equals_the_unfused_kernels_bit_for_bit(monkeypatch):
     """compute_chunks (sample → FK → codes in one kernel, no poses kept) gives the map of the unfused
     path (counter_rng.uniform_box → Chain.fk / Chain.jacobian → workspace.sample_values and scatter), bit
-    for bit with Jacobians (κ⁻¹ pruning included); positions only, its tips (moved backward:
-    kernels.workspace_reach) round differently, so only samples at a boundary could change voxel or bin
-    (test below) and at this size none does."""
+    for bit with Jacobians (κ⁻¹ pruning included) at the configurations with UR5's last joint at 0 (the
+    fused path skips it: it turns about tool0's z through its origin); positions only, its tips (moved
+    backward: kernels.workspace_reach) round differently, so only samples at a boundary could change
+    voxel or bin (test below) and at this size none does. Against the full chain (last joint as drawn):
+    the same voxels and bins, and measures equal to rounding."""
     from urdfkin.workspace import fused as fused_module
     from urdfkin.workspace.compute import compute_chunks
     from urdfkin.workspace.sampling import BLOCK_SAMPLES
@@ -158,29 +160,38 @@ def test_fused_pipeline_equals_the_unfused_kernels_bit_for_bit(monkeypatch):
         spec = prepare(chain, 150_000, 0.05, manipulability=manipulability, chunk_samples=70_000, seed=3)
         fused = VoxelMap.empty(spec.grid, spec.bins)
         fused_solves = compute_chunks(spec, range(spec.plan.chunks), fused)
-        # positions only, the fused path skips UR5's last joint (about tool0's z through its origin): the
-        # voxels and bins of the chain without it and of the full chain (their tips differ by rounding)
+        # the fused path skips UR5's last joint: the voxels and bins of the chain without it and of the
+        # full chain (their tips differ by rounding); with Jacobians, the Jacobian at q6 = 0
         kept = chain.n - spec.skipped_tail()
-        assert kept == (6 if manipulability else 5)
+        assert kept == 5
         head = Chain(chain.screw_axes[:kept], chain.home, lower=chain.lower[:kept], upper=chain.upper[:kept])
         unfused, full = VoxelMap.empty(spec.grid, spec.bins), VoxelMap.empty(spec.grid, spec.bins)
         unfused_solves = 0
         for chunk in range(spec.plan.chunks):
             for Q in chunk_configurations(spec.plan, chunk, spec.lo, spec.hi, BLOCK_SAMPLES, compiled=True):
-                J = chain.jacobian(Q, "space", backend="compiled") if manipulability else None
+                Q0 = Q.copy()
+                Q0[:, kept:] = 0.0
+                J = chain.jacobian(Q0, "space", backend="compiled") if manipulability else None
                 T = head.fk(Q[:, :kept], backend="compiled")
                 unfused_solves += measures.accumulate(unfused, T, J, spec.space, True)
-                measures.accumulate(full, chain.fk(Q, backend="compiled"), J, spec.space, True)
+                J_full = chain.jacobian(Q, "space", backend="compiled") if manipulability else None
+                measures.accumulate(full, chain.fk(Q, backend="compiled"), J_full, spec.space, True)
         np.testing.assert_array_equal(fused.cells, unfused.cells)
         if manipulability:
             np.testing.assert_array_equal(fused.stats, unfused.stats)
         np.testing.assert_allclose(fused.stats, unfused.stats, rtol=0, atol=1e-12)
-        np.testing.assert_array_equal(fused.cells, full.cells)
+        np.testing.assert_array_equal(fused.counts, full.counts)
+        np.testing.assert_array_equal(fused.bits, full.bits)
+        reached = full.counts > 0  # rounding only (near a singularity relative to the largest value)
+        top = full.best_w.max()
+        np.testing.assert_allclose(fused.best_w[reached], full.best_w[reached], rtol=1e-9, atol=1e-10 * top)
+        np.testing.assert_allclose(fused.best_ic[reached], full.best_ic[reached], rtol=1e-8, atol=1e-12)
         np.testing.assert_allclose(fused.stats, full.stats, rtol=0, atol=1e-12)
         assert fused_solves == unfused_solves
         assert fused.counts.sum() == spec.plan.samples
         assert (fused_solves > 1000) == manipulability
         if not manipulability:  # the compact accumulator folded after every chunk, not only at the end
+            np.testing.assert_array_equal(fused.cells, full.cells)
             monkeypatch.setattr(fused_module, "FOLD_PER_VOXEL", 0)
             folded, reported = VoxelMap.empty(spec.grid, spec.bins), []
             compute_chunks(spec, range(spec.plan.chunks), folded, after_chunk=lambda c, k: reported.append((c, k)))
@@ -245,13 +256,13 @@ def test_positions_only_codes_are_those_of_the_fk_kernel_up_to_boundary_samples(
 
 def test_only_trailing_joints_fixing_tip_and_approach_are_skipped():
     """UR5's last joint turns about tool0's z through its origin: skipped for the z approach, not for x
-    (it turns x); planar 3R's last joint carries its tool 1 m out: kept; no skip with Jacobians; a
+    (it turns x), with Jacobians too; planar 3R's last joint carries its tool 1 m out: kept; a
     second joint about the same axis as the last is skipped too, one moved 1e-6 m off it is not."""
     from urdfkin.workspace.tail import fixed_tail
 
     ur5 = urdfkin.load("ur5", tip="tool0")
     assert prepare(ur5, 10, 0.05, manipulability=False).skipped_tail() == 1
-    assert prepare(ur5, 10, 0.05, manipulability=True).skipped_tail() == 0
+    assert prepare(ur5, 10, 0.05, manipulability=True).skipped_tail() == 1
     assert prepare(ur5, 10, 0.05, manipulability=False, approach="x").skipped_tail() == 0
     planar = urdfkin.load("planar_3r")
     assert prepare(planar, 10, 0.05, manipulability=False).skipped_tail() == 0
@@ -300,7 +311,7 @@ def _gram_soa(rng, count):
 
 
 def test_both_tiers_of_the_inverse_condition_bound_are_never_below_the_exact_value():
-    """Tier 1 (l₁ = 1 / max (G⁻¹)_jj, h₁ = ‖G e_t‖² / G_tt) and tier 2 (Rayleigh quotients) against numpy:
+    """Tier 1 (l₁ = 1 / max (G⁻¹)_jj over the last INVERSE_DIAGONAL_ROWS j, h₁ = ‖G e_t‖² / G_tt) and tier 2 (Rayleigh quotients) against numpy:
     l ≥ λ_min, h ≤ λ_max, so a sample is pruned only where its κ⁻¹ is below its voxel's best; and the
     bounds are tight enough to prune most samples whose best is 1.5 × their κ⁻¹."""
     from urdfkin.kernels import workspace_measures as K
@@ -318,8 +329,10 @@ def test_both_tiers_of_the_inverse_condition_bound_are_never_below_the_exact_val
     inverse_diagonal = np.diagonal(np.linalg.inv(G), axis1=1, axis2=2)
     fair = ev[:, 0] > 1e-8 * ev[:, -1]  # where numpy's inverse has ≥ 6 digits
     assert 20 < fair.sum() < m
-    np.testing.assert_allclose(low[fair], 1.0 / inverse_diagonal[fair].max(axis=1), rtol=1e-6)
-    np.testing.assert_array_equal(starts[fair], inverse_diagonal[fair].argmax(axis=1))
+    last = 6 - K.INVERSE_DIAGONAL_ROWS
+    assert last > 0  # a bound from some of the entries, not all
+    np.testing.assert_allclose(low[fair], 1.0 / inverse_diagonal[fair, last:].max(axis=1), rtol=1e-6)
+    np.testing.assert_array_equal(starts[fair], last + inverse_diagonal[fair, last:].argmax(axis=1))
     t = np.diagonal(G, axis1=1, axis2=2).argmax(axis=1)
     column = G[np.arange(m), :, t]
     np.testing.assert_allclose(high, (column ** 2).sum(axis=1) / G[np.arange(m), t, t], rtol=1e-12)

@@ -6,7 +6,7 @@ the IK loop (:mod:`urdfkin.kernels.ik_loop`) and every later feature call these 
 reference is ``Chain.fk_reference`` / ``link_poses_reference`` / ``jacobian_reference``, computed by the
 same formulas (Eq. 6.4 / 10.3, App. C) and tested against these kernels and Pinocchio.
 
-- Each factor multiplies the running product P by exp(ξ^θ) = I + α ξ^ + β (ξ^)² + γ K with α = sin θ,
+- Each factor multiplies the running product P by exp(ξ^θ) (the first one is P, without a product with I) = I + α ξ^ + β (ξ^)² + γ K with α = sin θ,
   β = 1 − cos θ (the versine, from its own polynomial: no cancellation near 0) and γ = θ − sin θ (its
   series near 0), so the exponential is accurate to round-off for every θ: no series threshold of the
   Lie groups' kind is crossed.
@@ -143,13 +143,19 @@ def _pitch(coef, i):
 
 
 @njit(cache=True, fastmath=FASTMATH)
+def _exp_minus_identity(A, B, K, a, v, g):
+    """D = exp(ξ^ θ) − I = α ξ^ + β (ξ^)² + γ K (3×4 rows, 12-tuple), for A = ξ^ and B = (ξ^)² rows
+    (12-tuples), K the pitch column (3-tuple) and (α, β, γ) = (a, v, g)."""
+    return (a * A[0] + v * B[0], a * A[1] + v * B[1], a * A[2] + v * B[2], a * A[3] + v * B[3] + g * K[0],
+            a * A[4] + v * B[4], a * A[5] + v * B[5], a * A[6] + v * B[6], a * A[7] + v * B[7] + g * K[1],
+            a * A[8] + v * B[8], a * A[9] + v * B[9], a * A[10] + v * B[10], a * A[11] + v * B[11] + g * K[2])
+
+
+@njit(cache=True, fastmath=FASTMATH)
 def _times_exp(A, B, K, P, a, v, g):
-    """P · exp(ξ^ θ) = P + P[:, :3] D, D = α ξ^ + β (ξ^)² + γ K (rows 0..2), for P the 3×4 rows
-    (12-tuple), A = ξ^ and B = (ξ^)² rows (12-tuples), K the pitch column (3-tuple) and (α, β, γ) =
-    (a, v, g); returns the new 12-tuple."""
-    d00, d01, d02, d03 = a * A[0] + v * B[0], a * A[1] + v * B[1], a * A[2] + v * B[2], a * A[3] + v * B[3] + g * K[0]
-    d10, d11, d12, d13 = a * A[4] + v * B[4], a * A[5] + v * B[5], a * A[6] + v * B[6], a * A[7] + v * B[7] + g * K[1]
-    d20, d21, d22, d23 = a * A[8] + v * B[8], a * A[9] + v * B[9], a * A[10] + v * B[10], a * A[11] + v * B[11] + g * K[2]
+    """P · exp(ξ^ θ) = P + P[:, :3] D, D = :func:`_exp_minus_identity`, for P the 3×4 rows (12-tuple);
+    returns the new 12-tuple."""
+    d00, d01, d02, d03, d10, d11, d12, d13, d20, d21, d22, d23 = _exp_minus_identity(A, B, K, a, v, g)
     p00, p01, p02, p03, p10, p11, p12, p13, p20, p21, p22, p23 = P
     return (
         p00 + p00 * d00 + p01 * d10 + p02 * d20,
@@ -165,6 +171,14 @@ def _times_exp(A, B, K, P, a, v, g):
         p22 + p20 * d02 + p21 * d12 + p22 * d22,
         p23 + p20 * d03 + p21 * d13 + p22 * d23,
     )
+
+
+@njit(cache=True, fastmath=FASTMATH)
+def _exp_rows(A, B, K, a, v, g):
+    """exp(ξ^ θ) = I + D as 3×4 rows: :func:`_times_exp` of P = I without its products with 0 and 1
+    (the same bits: 1 · d and d + 0 · x are exact)."""
+    d00, d01, d02, d03, d10, d11, d12, d13, d20, d21, d22, d23 = _exp_minus_identity(A, B, K, a, v, g)
+    return 1.0 + d00, d01, d02, d03, d10, 1.0 + d11, d12, d13, d20, d21, 1.0 + d22, d23
 
 
 @njit(cache=True, fastmath=FASTMATH)
@@ -247,13 +261,6 @@ def _set_rows(W, base, b, P):
 
 
 @njit(cache=True, fastmath=FASTMATH)
-def _init_block(W, cnt):
-    """P ← I for the cnt configurations of the block."""
-    for b in range(cnt):
-        _set_rows(W, 0, b, IDENTITY_ROWS)
-
-
-@njit(cache=True, fastmath=FASTMATH)
 def _load_angles(coef, i, Q, st, cnt, W):
     """θ, α, β of factor i for configurations st … st + cnt − 1 of Q (N, n) into W's rows.
 
@@ -300,10 +307,36 @@ def _multiply_factor(coef, i, W, cnt):
 
 
 @njit(cache=True, fastmath=FASTMATH)
+def _first_factor(coef, W, cnt):
+    """P ← exp(ξ^_0 θ_0) for every configuration of the block (θ_0's rows loaded): the product P = I ·
+    exp(ξ^_0 θ_0) of :func:`_multiply_factor`, the same bits, without its products with I
+    (:func:`_exp_rows`)."""
+    A, B, K = _rows(coef, 0, COL_HAT), _rows(coef, 0, COL_HAT2), _pitch(coef, 0)
+    if coef[0, COL_KIND] == KIND_HELICAL:
+        for b in range(cnt):
+            a = W[ROW_ALPHA, b]
+            _set_rows(W, 0, b, _exp_rows(A, B, K, a, W[ROW_BETA, b], theta_minus_sin(W[ROW_THETA, b], a)))
+    else:
+        for b in range(cnt):
+            _set_rows(W, 0, b, _exp_rows(A, B, K, W[ROW_ALPHA, b], W[ROW_BETA, b], 0.0))
+
+
+@njit(cache=True, fastmath=FASTMATH)
 def _store_pose(W, M, out, st, cnt):
     """out[st + b] (4, 4) ← P_b · M for the block, M the 3×4 rows of a rigid transform (12-tuple)."""
     for b in range(cnt):
         _store_rows(out, st + b, _times_rows(_rows_at(W, 0, b), M))
+
+
+@njit(cache=True, fastmath=FASTMATH, inline="always")
+def _accumulate_column(Jb, n, k, b, g, c):
+    """Jb[r·n + k, b] += g · c[r], r < 6 (c a Jacobian column, 6-tuple)."""
+    Jb[k, b] += g * c[0]
+    Jb[n + k, b] += g * c[1]
+    Jb[2 * n + k, b] += g * c[2]
+    Jb[3 * n + k, b] += g * c[3]
+    Jb[4 * n + k, b] += g * c[4]
+    Jb[5 * n + k, b] += g * c[5]
 
 
 @njit(cache=True, fastmath=FASTMATH)
@@ -315,13 +348,19 @@ def _add_space_column(coef, i, W, Jb, cnt):
     g = coef[i, COL_MULT]
     xi = _twist(coef, i)
     for b in range(cnt):
-        c = _space_column(xi, _rows_at(W, 0, b))
-        Jb[k, b] += g * c[0]
-        Jb[n + k, b] += g * c[1]
-        Jb[2 * n + k, b] += g * c[2]
-        Jb[3 * n + k, b] += g * c[3]
-        Jb[4 * n + k, b] += g * c[4]
-        Jb[5 * n + k, b] += g * c[5]
+        _accumulate_column(Jb, n, k, b, g, _space_column(xi, _rows_at(W, 0, b)))
+
+
+@njit(cache=True, fastmath=FASTMATH)
+def _add_first_column(coef, Jb, cnt):
+    """Jb[:, k] += g · ξ_0: :func:`_add_space_column` of factor 0, whose product before it is I (Ad_I ξ
+    = ξ, the same bits)."""
+    n = Jb.shape[0] // 6
+    k = int(coef[0, COL_INDEX])
+    g = coef[0, COL_MULT]
+    c = _twist(coef, 0)
+    for b in range(cnt):
+        _accumulate_column(Jb, n, k, b, g, c)
 
 
 @njit(cache=True, fastmath=FASTMATH)
@@ -349,12 +388,14 @@ def _fk_block(coef, Q, st, cnt, T, L):
     L[st + b, i] ← link pose i (if L has rows). Returns 1 if an angle is not finite, else 0."""
     m = coef.shape[0] - 1
     W = np.empty((WORK_ROWS, cnt))
-    _init_block(W, cnt)
     links = L.shape[0] > 0
     for i in range(m):
         if not _load_angles(coef, i, Q, st, cnt, W):
             return 1
-        _multiply_factor(coef, i, W, cnt)
+        if i == 0:
+            _first_factor(coef, W, cnt)
+        else:
+            _multiply_factor(coef, i, W, cnt)
         if links:
             _store_pose(W, _rows(coef, i, COL_LINK), L[:, i], st, cnt)
     if T.shape[0] > 0:
@@ -363,20 +404,32 @@ def _fk_block(coef, Q, st, cnt, T, L):
 
 
 @njit(cache=True, fastmath=FASTMATH)
-def space_columns_block(coef, Q, st, cnt, W, Jb):
+def space_columns_block(coef, Q, st, cnt, W, Jb, factors):
     """Block st … st + cnt − 1 of Q (N, n), structure of arrays: Jb (6 n, ≥ cnt) ← the space Jacobian
-    columns (row r·n + k: entry r of column k; zeroed here), W's rows 0..11 ← the products P (the tip
-    pose is P · M). W (≥ WORK_ROWS, ≥ cnt). Returns 1 if an angle is not finite, else 0."""
+    columns (row r·n + k: entry r of column k; zeroed here), W's rows 0..11 ← the products P of the first
+    ``factors`` factors (all: coef.shape[0] − 1; the tip pose is P · M). Factors from ``factors`` on are
+    left at θ = 0: their columns are Ad_P ξ_i of that P (exact for every θ of theirs where they all turn
+    about one axis through the tip point, urdfkin.workspace.tail). W (≥ WORK_ROWS, ≥ cnt). Returns 1 if
+    an angle is not finite, else 0."""
     m = coef.shape[0] - 1
     for r in range(Jb.shape[0]):
         for b in range(cnt):
             Jb[r, b] = 0.0
-    _init_block(W, cnt)
-    for i in range(m):
+    if m == 0:
+        for b in range(cnt):
+            _set_rows(W, 0, b, IDENTITY_ROWS)
+        return 0
+    if not _load_angles(coef, 0, Q, st, cnt, W):
+        return 1
+    _add_first_column(coef, Jb, cnt)
+    _first_factor(coef, W, cnt)
+    for i in range(1, factors):
         if not _load_angles(coef, i, Q, st, cnt, W):
             return 1
         _add_space_column(coef, i, W, Jb, cnt)
         _multiply_factor(coef, i, W, cnt)
+    for i in range(factors, m):
+        _add_space_column(coef, i, W, Jb, cnt)
     return 0
 
 
@@ -394,7 +447,7 @@ def jacobian_block_into(coef, Q, st, cnt, frame, J, T, W, Jb):
     """Block st … st + cnt − 1: J[st + b] (6, n) ← Jacobian in ``frame`` (FRAME_CODES); T[st + b] ← the tip
     pose if T has rows. W (JACOBIAN_WORK_ROWS, ≥ cnt) and Jb (6 n, ≥ cnt) are work arrays (Jb is zeroed
     here). Returns 1 if an angle is not finite, else 0."""
-    if space_columns_block(coef, Q, st, cnt, W, Jb) != 0:
+    if space_columns_block(coef, Q, st, cnt, W, Jb, coef.shape[0] - 1) != 0:
         return 1
     _store_jacobian(W, coef, Jb, frame, J, st, cnt)
     if T.shape[0] > 0:

@@ -141,11 +141,11 @@ def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, where, split, at
 
 
 @njit(cache=True, parallel=True)
-def measure_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, bands, band_scale, bounds, part_bounds,
+def measure_codes(coef, factors, key, first, lo, span, origin, inv_voxel, shape, axis, bands, band_scale, bounds, part_bounds,
                   threads, task, basis, inv_scale, w_factor, rank, best_ic, codes, w, ic, splits, block_stats) -> int:
     """:func:`reach_codes` with the Jacobian measures: also w and ic (k,), placed as the codes, of each
     sample, as urdfkin.kernels.workspace_measures.sample_values computes them from its tip pose and space
-    Jacobian (task, basis (r, d) or (0, 0), inv_scale, w_factor, rank: the task space; best_ic (V,): the
+    Jacobian with the factors from ``factors`` on at θ = 0 (urdfkin.kernels.fk.space_columns_block) (task, basis (r, d) or (0, 0), inv_scale, w_factor, rank: the task space; best_ic (V,): the
     map's best κ⁻¹ so far, read only, for pruning: ic = −1 where the sample cannot beat it). Returns
     the FK blocks holding a non-finite angle."""
     k = codes.shape[0]
@@ -177,7 +177,7 @@ def measure_codes(coef, key, first, lo, span, origin, inv_voxel, shape, axis, ba
             uniform_rows(key, first + st0, lo, span, QT, cnt)
             st = block_stats[blk]
             _empty_stats(st)
-            if space_columns_block(coef, QT.T, 0, cnt, W, Jb) != 0:
+            if space_columns_block(coef, QT.T, 0, cnt, W, Jb, factors) != 0:
                 bad[t] += 1
                 splits[blk, :] = st0
                 continue

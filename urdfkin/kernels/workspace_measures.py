@@ -11,18 +11,18 @@ Per sample i (tip pose T[i] (4, 4) in the base frame, space Jacobian J[i] (6, n)
   ``basis`` (r × d) of the rows the arm can move in (planar arms: the plane);
 - G = J̃ J̃ᵀ (d ≤ n) or J̃ᵀ J̃ (s = min(d, n)); manipulability w = ∏ of the ``rank`` largest singular
   values of J̃ times L^(translational rows): with rank = s, w = √det G · L^k by Cholesky;
-- inverse condition number κ⁻¹ = σ_rank / σ_1 of J̃ (eigenvalues of G by cyclic Jacobi). It is needed
-  only where it can beat the voxel's best so far, so each sample first gets upper bounds U = √(l / h)
-  ≥ κ⁻¹ from an upper bound l ≥ λ_min and a lower bound h ≤ λ_max of G's eigenvalues, in two tiers:
-  tier 1 for every sample from the Cholesky factor, l₁ = 1 / max_j (G⁻¹)_jj (a diagonal entry of
-  G⁻¹ is at most 1/λ_min; (G⁻¹)_jj = ‖L⁻¹ e_j‖²) and h₁ = ‖G e_t‖² / G_tt (the Rayleigh quotient
-  of G^½ e_t, t the largest diagonal entry); tier 2 for tier 1's survivors, two Rayleigh quotients
-  (x_a = G⁻² e_j after INVERSE_STEPS inverse iterations from tier 1's j: R(x_a) ≥ λ_min; x_b = G e_t
-  after POWER_STEPS power iterations: R(x_b) ≤ λ_max). A sample goes on while U + PRUNE_MARGIN reaches
-  the voxel's best from earlier blocks (or that best is below PRUNE_FLOOR), and the Jacobi solve runs
-  on tier 2's survivors only. A skipped sample cannot beat that best, so the maxima are exact and the
-  same whatever the order of the samples, the blocks or the chunks (and whatever the bounds: they only
-  decide which samples are solved).
+- inverse condition number κ⁻¹ = σ_rank / σ_1 of J̃ (eigenvalues of G by cyclic Jacobi). It is needed only
+  where it can beat the voxel's best so far, so each sample first gets upper bounds U = √(l / h) ≥ κ⁻¹
+  from an upper bound l ≥ λ_min and a lower bound h ≤ λ_max of G's eigenvalues, in two tiers: tier 1 for
+  every sample from the Cholesky factor, l₁ = 1 / max_j (G⁻¹)_jj over the last INVERSE_DIAGONAL_ROWS j
+  (every diagonal entry of G⁻¹ is at most 1/λ_min; (G⁻¹)_jj = ‖L⁻¹ e_j‖²) and h₁ = ‖G e_t‖² / G_tt (the
+  Rayleigh quotient of G^½ e_t, t the largest diagonal entry); tier 2 for tier 1's survivors, two
+  Rayleigh quotients (x_a = G⁻² e_j after INVERSE_STEPS inverse iterations from tier 1's j: R(x_a) ≥
+  λ_min; x_b = G e_t after POWER_STEPS power iterations: R(x_b) ≤ λ_max). A sample goes on while U +
+  PRUNE_MARGIN reaches the voxel's best from earlier blocks (or that best is below PRUNE_FLOOR), and the
+  Jacobi solve runs on tier 2's survivors only. A skipped sample cannot beat that best, so the maxima
+  are exact and the same whatever the order of the samples, the blocks or the chunks (and whatever the
+  bounds: they only decide which samples are solved).
 
 :func:`sample_values` computes the Jacobian measures in parallel, SOA samples at a time stored
 structure-of-arrays (one row per matrix entry, one column per sample) so that the loops run across
@@ -54,6 +54,11 @@ POWER_STEPS, INVERSE_STEPS = 1, 2
 maps a second power step changed the solves by < 1 %; inverse iteration started from tier 1's j (the
 largest (G⁻¹)_jj) needs two steps to leave ~2 % of the samples for Jacobi (from G's smallest diagonal
 entry two steps left 5 %)."""
+INVERSE_DIAGONAL_ROWS = 3
+"""Tier 1 takes max (G⁻¹)_jj over the last this many j only (any j gives a valid bound): their
+substitutions are 10 of the 56 multiply-adds of all six; on UR5 pose maps (the translational rows last)
+the largest entry is among them for 98 % of samples, and tier 1's survivors went from 10.94 to 10.98 %
+(2·10⁵ samples against the map of 3·10⁷), while tier 1 took ~58 → ~15 ns a sample."""
 PRUNE_MARGIN = 1e-9
 """Rounding allowance of the bound U against the Jacobi value (their errors are ~1e-13 for κ⁻¹ ≥ PRUNE_FLOOR)."""
 PRUNE_FLOOR = 1e-3
@@ -216,13 +221,15 @@ def _determinant_measure(L, s, m, ok, w_factor, start, w, low) -> None:
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 def _inverse_diagonal(L, inv, s, m, z, acc, low, starts) -> None:
-    """Tier 1's l₁ (see module): low[b] ← 1 / max_j (G_b⁻¹)_jj ≥ λ_min, starts[b] ← that j, from the
-    Cholesky factor L (inv: 1 / its diagonal); (G⁻¹)_jj = ‖z‖², L z = e_j by forward substitution
-    (z[j:] only: z's first j entries are 0). z (≥ s, ≥ m), acc (≥ m,): work."""
+    """Tier 1's l₁ (see module): low[b] ← 1 / max_j (G_b⁻¹)_jj ≥ λ_min over the last
+    INVERSE_DIAGONAL_ROWS j, starts[b] ← that j, from the Cholesky factor L (inv: 1 / its diagonal);
+    (G⁻¹)_jj = ‖z‖², L z = e_j by forward substitution (z[j:] only: z's first j entries are 0).
+    z (≥ s, ≥ m), acc (≥ m,): work."""
+    first = max(s - INVERSE_DIAGONAL_ROWS, 0)
     for b in range(m):
         low[b] = 0.0  # the largest (G⁻¹)_jj so far
-        starts[b] = 0
-    for j in range(s):
+        starts[b] = first
+    for j in range(first, s):
         for b in range(m):
             z[j, b] = inv[j, b]
             acc[b] = inv[j, b] * inv[j, b]

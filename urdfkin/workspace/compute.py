@@ -37,11 +37,12 @@ class MapSpec:
     compiled: bool
 
     def skipped_tail(self) -> int:
-        """Trailing factors the compiled positions-only path skips (:func:`urdfkin.workspace.tail.fixed_tail`):
-        they move neither the tip point nor the approach axis; 0 with Jacobians or the numpy reference."""
+        """Trailing factors the compiled path skips (:func:`urdfkin.workspace.tail.fixed_tail`): they move
+        neither the tip point nor the approach axis, nor (with Jacobians: evaluated at θ = 0) the
+        world-aligned Jacobian; 0 on the numpy reference."""
         from urdfkin.workspace.tail import fixed_tail
 
-        return fixed_tail(self.chain, self.bins.axis) if self.compiled and self.space is None else 0
+        return fixed_tail(self.chain, self.bins.axis) if self.compiled else 0
 
     def parameters(self) -> dict:
         """The JSON-ready parameters that decide every bit of the map (compared on --resume)."""

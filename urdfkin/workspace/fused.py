@@ -85,8 +85,8 @@ class FusedRunner:
                 w = ic = self.w
             else:
                 w, ic = self.w[:k], self.ic[:k]
-                bad = F.measure_codes(self.coef, key, first, self.lo, self.span, *self.bins_args, self.bounds, parts,
-                                      *self.space_args, vmap.best_ic, codes, w, ic, splits, stats)
+                bad = F.measure_codes(self.coef, self.factors, key, first, self.lo, self.span, *self.bins_args,
+                                      self.bounds, parts, *self.space_args, vmap.best_ic, codes, w, ic, splits, stats)
             if bad:
                 raise InvalidInputError("q: a joint angle multiplier · q + offset is not finite")
             if self.acc is not None:
