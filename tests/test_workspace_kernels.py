@@ -145,12 +145,16 @@ def test_counter_generator_compiled_equals_numpy_and_does_not_depend_on_blocks()
 
 def test_fused_pipeline_equals_the_unfused_kernels_bit_for_bit(monkeypatch):
     """compute_chunks (sample → FK → codes in one kernel, no poses kept) gives the map of the unfused
-    path (counter_rng.uniform_box → Chain.fk / Chain.jacobian → workspace.sample_values and scatter), bit
-    for bit with Jacobians (κ⁻¹ pruning included) at the configurations with UR5's last joint at 0 (the
-    fused path skips it: it turns about tool0's z through its origin); positions only, its tips (moved
-    backward: kernels.workspace_reach) round differently, so only samples at a boundary could change
-    voxel or bin (test below) and at this size none does. Against the full chain (last joint as drawn):
-    the same voxels and bins, and measures equal to rounding."""
+    path (counter_rng.uniform_box → Chain.fk / Chain.jacobian → workspace.sample_values and scatter). With
+    Jacobians the fused path measures at q1 = 0 and q6 = 0 (UR5's first joint turns the whole arm, its
+    last one about tool0's z through its origin: neither changes the singular values, test below) and
+    takes voxels and bins from the whole tip: bit for bit the unfused measures at those configurations
+    scattered at the tips with q1 as drawn (only a sample at a boundary could change voxel or bin, and
+    at this size none does). Positions only, its tips (moved backward: kernels.workspace_reach) round
+    differently, likewise. Against the full chain (every joint as drawn): the same voxels and bins, and
+    measures equal to rounding."""
+    from urdfkin.kernels import workspace as K
+    from urdfkin.kernels import workspace_measures as KM
     from urdfkin.workspace import fused as fused_module
     from urdfkin.workspace.compute import compute_chunks
     from urdfkin.workspace.sampling import BLOCK_SAMPLES
@@ -160,25 +164,33 @@ def test_fused_pipeline_equals_the_unfused_kernels_bit_for_bit(monkeypatch):
         spec = prepare(chain, 150_000, 0.05, manipulability=manipulability, chunk_samples=70_000, seed=3)
         fused = VoxelMap.empty(spec.grid, spec.bins)
         fused_solves = compute_chunks(spec, range(spec.plan.chunks), fused)
-        # the fused path skips UR5's last joint: the voxels and bins of the chain without it and of the
-        # full chain (their tips differ by rounding); with Jacobians, the Jacobian at q6 = 0
         kept = chain.n - spec.skipped_tail()
-        assert kept == 5
+        assert kept == 5 and spec.skipped_head() == (1 if manipulability else 0)
         head = Chain(chain.screw_axes[:kept], chain.home, lower=chain.lower[:kept], upper=chain.upper[:kept])
         unfused, full = VoxelMap.empty(spec.grid, spec.bins), VoxelMap.empty(spec.grid, spec.bins)
-        unfused_solves = 0
+        g, bins = spec.grid, spec.bins
         for chunk in range(spec.plan.chunks):
             for Q in chunk_configurations(spec.plan, chunk, spec.lo, spec.hi, BLOCK_SAMPLES, compiled=True):
-                Q0 = Q.copy()
-                Q0[:, kept:] = 0.0
-                J = chain.jacobian(Q0, "space", backend="compiled") if manipulability else None
                 T = head.fk(Q[:, :kept], backend="compiled")
-                unfused_solves += measures.accumulate(unfused, T, J, spec.space, True)
+                if manipulability:  # every κ⁻¹ solved (no best to prune against): the same maxima
+                    Q0 = Q.copy()
+                    Q0[:, 0] = Q0[:, kept:] = 0.0
+                    T0, J0 = chain.fk(Q0, backend="compiled"), chain.jacobian(Q0, "space", backend="compiled")
+                    k = len(Q)
+                    flat, w, ic = np.empty(k, np.int64), np.empty(k), np.empty(k)
+                    KM.sample_values(T0, J0, np.asarray(g.origin), 1.0 / g.voxel, np.asarray(g.shape), 0,
+                                     np.empty((0, 0)), 1.0 / spec.space.length, spec.space.w_factor, 6,
+                                     np.zeros_like(unfused.best_ic), flat, w, ic)
+                    assert ic.min() >= 0.0
+                    flat = measures.voxel_index(T[:, :3, 3], g)
+                    K.scatter(T, flat, np.asarray(g.origin), 1.0 / g.voxel, np.asarray(g.shape), bins.axis, bins.bands,
+                              bins.band_scale, bins.sector_bounds, w, ic, 1, unfused.counts, unfused.best_w,
+                              unfused.best_ic, unfused.bits, unfused.stats)
+                else:
+                    measures.accumulate(unfused, T, None, spec.space, True)
                 J_full = chain.jacobian(Q, "space", backend="compiled") if manipulability else None
                 measures.accumulate(full, chain.fk(Q, backend="compiled"), J_full, spec.space, True)
         np.testing.assert_array_equal(fused.cells, unfused.cells)
-        if manipulability:
-            np.testing.assert_array_equal(fused.stats, unfused.stats)
         np.testing.assert_allclose(fused.stats, unfused.stats, rtol=0, atol=1e-12)
         np.testing.assert_array_equal(fused.counts, full.counts)
         np.testing.assert_array_equal(fused.bits, full.bits)
@@ -187,7 +199,6 @@ def test_fused_pipeline_equals_the_unfused_kernels_bit_for_bit(monkeypatch):
         np.testing.assert_allclose(fused.best_w[reached], full.best_w[reached], rtol=1e-9, atol=1e-10 * top)
         np.testing.assert_allclose(fused.best_ic[reached], full.best_ic[reached], rtol=1e-8, atol=1e-12)
         np.testing.assert_allclose(fused.stats, full.stats, rtol=0, atol=1e-12)
-        assert fused_solves == unfused_solves
         assert fused.counts.sum() == spec.plan.samples
         assert (fused_solves > 1000) == manipulability
         if not manipulability:  # the compact accumulator folded after every chunk, not only at the end
@@ -197,6 +208,35 @@ def test_fused_pipeline_equals_the_unfused_kernels_bit_for_bit(monkeypatch):
             compute_chunks(spec, range(spec.plan.chunks), folded, after_chunk=lambda c, k: reported.append((c, k)))
             np.testing.assert_array_equal(folded.cells, unfused.cells)
             assert reported == [([0], 70_000), ([1], 70_000), ([2], 10_000)]
+
+
+def test_measures_do_not_depend_on_the_first_joint_nor_on_a_last_joint_about_the_tip():
+    """Pinocchio's world-aligned Jacobian (LOCAL_WORLD_ALIGNED) at random q: turning joint 1 rotates it
+    rigidly, J(q) = diag(R1, R1) J(q with q1 = 0) (R1: the rotation about joint 1's axis by q1), so the
+    task Jacobian's singular values (w, κ⁻¹) are those at q1 = 0; UR5's last joint (about tool0's z
+    through its origin) does not change it at all. The map's task rows scale v by one length L."""
+    import pinocchio as pin
+
+    from test_ik_robots import robot
+    from urdfkin.lie import so3
+
+    for name in ("ur5", "panda"):
+        r = robot(name)
+        space = measures.task_space(r.chain)
+        for q in r.chain.sample(20, np.random.default_rng(8)):
+            q0 = q.copy()
+            q0[0] = 0.0
+            J, J0 = r.pin_jacobian(q, pin.LOCAL_WORLD_ALIGNED), r.pin_jacobian(q0, pin.LOCAL_WORLD_ALIGNED)
+            R1 = so3.exp(r.chain.screw_axes[0, :3] * q[0])
+            np.testing.assert_allclose(J[:3], R1 @ J0[:3], atol=1e-12)
+            np.testing.assert_allclose(J[3:], R1 @ J0[3:], atol=1e-12)
+            scale = np.r_[np.ones(3), np.full(3, 1.0 / space.length)][:, None]
+            s, s0 = np.linalg.svd(scale * J, compute_uv=False), np.linalg.svd(scale * J0, compute_uv=False)
+            np.testing.assert_allclose(s, s0, rtol=1e-10, atol=1e-12)
+            if name == "ur5":
+                q6 = q.copy()
+                q6[5] = 0.0
+                np.testing.assert_allclose(r.pin_jacobian(q6, pin.LOCAL_WORLD_ALIGNED), J, atol=1e-12)
 
 
 BOUNDARY = 1e-12

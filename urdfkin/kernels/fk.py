@@ -307,12 +307,12 @@ def _multiply_factor(coef, i, W, cnt):
 
 
 @njit(cache=True, fastmath=FASTMATH)
-def _first_factor(coef, W, cnt):
-    """P ← exp(ξ^_0 θ_0) for every configuration of the block (θ_0's rows loaded): the product P = I ·
-    exp(ξ^_0 θ_0) of :func:`_multiply_factor`, the same bits, without its products with I
+def _first_factor(coef, i, W, cnt):
+    """P ← exp(ξ^_i θ_i) for every configuration of the block (θ_i's rows loaded): the product P = I ·
+    exp(ξ^_i θ_i) of :func:`_multiply_factor`, the same bits, without its products with I
     (:func:`_exp_rows`)."""
-    A, B, K = _rows(coef, 0, COL_HAT), _rows(coef, 0, COL_HAT2), _pitch(coef, 0)
-    if coef[0, COL_KIND] == KIND_HELICAL:
+    A, B, K = _rows(coef, i, COL_HAT), _rows(coef, i, COL_HAT2), _pitch(coef, i)
+    if coef[i, COL_KIND] == KIND_HELICAL:
         for b in range(cnt):
             a = W[ROW_ALPHA, b]
             _set_rows(W, 0, b, _exp_rows(A, B, K, a, W[ROW_BETA, b], theta_minus_sin(W[ROW_THETA, b], a)))
@@ -352,13 +352,13 @@ def _add_space_column(coef, i, W, Jb, cnt):
 
 
 @njit(cache=True, fastmath=FASTMATH)
-def _add_first_column(coef, Jb, cnt):
-    """Jb[:, k] += g · ξ_0: :func:`_add_space_column` of factor 0, whose product before it is I (Ad_I ξ
-    = ξ, the same bits)."""
+def _add_first_column(coef, i, Jb, cnt):
+    """Jb[:, k] += g · ξ_i: :func:`_add_space_column` of factor i where the product before it is I (Ad_I
+    ξ = ξ, the same bits)."""
     n = Jb.shape[0] // 6
-    k = int(coef[0, COL_INDEX])
-    g = coef[0, COL_MULT]
-    c = _twist(coef, 0)
+    k = int(coef[i, COL_INDEX])
+    g = coef[i, COL_MULT]
+    c = _twist(coef, i)
     for b in range(cnt):
         _accumulate_column(Jb, n, k, b, g, c)
 
@@ -393,7 +393,7 @@ def _fk_block(coef, Q, st, cnt, T, L):
         if not _load_angles(coef, i, Q, st, cnt, W):
             return 1
         if i == 0:
-            _first_factor(coef, W, cnt)
+            _first_factor(coef, 0, W, cnt)
         else:
             _multiply_factor(coef, i, W, cnt)
         if links:
@@ -404,13 +404,14 @@ def _fk_block(coef, Q, st, cnt, T, L):
 
 
 @njit(cache=True, fastmath=FASTMATH)
-def space_columns_block(coef, Q, st, cnt, W, Jb, factors):
+def space_columns_block(coef, Q, st, cnt, W, Jb, first, factors):
     """Block st … st + cnt − 1 of Q (N, n), structure of arrays: Jb (6 n, ≥ cnt) ← the space Jacobian
-    columns (row r·n + k: entry r of column k; zeroed here), W's rows 0..11 ← the products P of the first
-    ``factors`` factors (all: coef.shape[0] − 1; the tip pose is P · M). Factors from ``factors`` on are
-    left at θ = 0: their columns are Ad_P ξ_i of that P (exact for every θ of theirs where they all turn
-    about one axis through the tip point, urdfkin.workspace.tail). W (≥ WORK_ROWS, ≥ cnt). Returns 1 if
-    an angle is not finite, else 0."""
+    columns (row r·n + k: entry r of column k; zeroed here), W's rows 0..11 ← the products P of factors
+    ``first`` … ``factors`` − 1 (all: 0 and coef.shape[0] − 1; the tip pose is P · M), the others left at
+    θ = 0: the columns of the factors before ``first`` are their twists (the product before them is I),
+    those of the factors from ``factors`` on Ad_P ξ_i of that P (urdfkin.workspace.tail says where either
+    changes no measure of a workspace map). W (≥ WORK_ROWS, ≥ cnt). Returns 1 if an angle is not finite,
+    else 0."""
     m = coef.shape[0] - 1
     for r in range(Jb.shape[0]):
         for b in range(cnt):
@@ -419,11 +420,13 @@ def space_columns_block(coef, Q, st, cnt, W, Jb, factors):
         for b in range(cnt):
             _set_rows(W, 0, b, IDENTITY_ROWS)
         return 0
-    if not _load_angles(coef, 0, Q, st, cnt, W):
+    for i in range(first):
+        _add_first_column(coef, i, Jb, cnt)
+    if not _load_angles(coef, first, Q, st, cnt, W):
         return 1
-    _add_first_column(coef, Jb, cnt)
-    _first_factor(coef, W, cnt)
-    for i in range(1, factors):
+    _add_first_column(coef, first, Jb, cnt)
+    _first_factor(coef, first, W, cnt)
+    for i in range(first + 1, factors):
         if not _load_angles(coef, i, Q, st, cnt, W):
             return 1
         _add_space_column(coef, i, W, Jb, cnt)
@@ -431,6 +434,33 @@ def space_columns_block(coef, Q, st, cnt, W, Jb, factors):
     for i in range(factors, m):
         _add_space_column(coef, i, W, Jb, cnt)
     return 0
+
+
+@njit(cache=True, fastmath=FASTMATH)
+def head_tips_block(coef, Q, st, cnt, W, axis, X):
+    """X rows 0..2 ← exp(ξ^_0 θ_0) · p, rows 3..5 ← its rotation times a, for the tip point p and axis
+    column ``axis`` a of the block's tip poses in W (rows ROW_TIP …, from :func:`tip_rows_block` after
+    :func:`space_columns_block` with first = 1): the tips with factor 0 put back. Overwrites W's angle
+    rows. Returns 1 if an angle is not finite, else 0."""
+    if not _load_angles(coef, 0, Q, st, cnt, W):
+        return 1
+    A, B, K = _rows(coef, 0, COL_HAT), _rows(coef, 0, COL_HAT2), _pitch(coef, 0)
+    helical = coef[0, COL_KIND] == KIND_HELICAL
+    for b in range(cnt):
+        a = W[ROW_ALPHA, b]
+        E = _exp_rows(A, B, K, a, W[ROW_BETA, b], theta_minus_sin(W[ROW_THETA, b], a) if helical else 0.0)
+        p = _transform_point(E, W[ROW_TIP + 3, b], W[ROW_TIP + 7, b], W[ROW_TIP + 11, b], 1.0)
+        d = _transform_point(E, W[ROW_TIP + axis, b], W[ROW_TIP + 4 + axis, b], W[ROW_TIP + 8 + axis, b], 0.0)
+        X[0, b], X[1, b], X[2, b], X[3, b], X[4, b], X[5, b] = p[0], p[1], p[2], d[0], d[1], d[2]
+    return 0
+
+
+@njit(cache=True, fastmath=FASTMATH)
+def _transform_point(E, x, y, z, h):
+    """E · [x, y, z, h] for E the 3×4 rows of a rigid transform (12-tuple): a point (h = 1) or a
+    direction (h = 0)."""
+    return (E[0] * x + E[1] * y + E[2] * z + E[3] * h, E[4] * x + E[5] * y + E[6] * z + E[7] * h,
+            E[8] * x + E[9] * y + E[10] * z + E[11] * h)
 
 
 @njit(cache=True, fastmath=FASTMATH)
@@ -447,7 +477,7 @@ def jacobian_block_into(coef, Q, st, cnt, frame, J, T, W, Jb):
     """Block st … st + cnt − 1: J[st + b] (6, n) ← Jacobian in ``frame`` (FRAME_CODES); T[st + b] ← the tip
     pose if T has rows. W (JACOBIAN_WORK_ROWS, ≥ cnt) and Jb (6 n, ≥ cnt) are work arrays (Jb is zeroed
     here). Returns 1 if an angle is not finite, else 0."""
-    if space_columns_block(coef, Q, st, cnt, W, Jb, coef.shape[0] - 1) != 0:
+    if space_columns_block(coef, Q, st, cnt, W, Jb, 0, coef.shape[0] - 1) != 0:
         return 1
     _store_jacobian(W, coef, Jb, frame, J, st, cnt)
     if T.shape[0] > 0:

@@ -32,7 +32,7 @@ import math
 import numpy as np
 
 from urdfkin.kernels.counter_rng import uniform_rows
-from urdfkin.kernels.fk import BLOCK, JACOBIAN_WORK_ROWS, ROW_TIP, space_columns_block, tip_rows_block
+from urdfkin.kernels.fk import BLOCK, JACOBIAN_WORK_ROWS, ROW_TIP, head_tips_block, space_columns_block, tip_rows_block
 from urdfkin.kernels.jit import FASTMATH, njit, prange
 from urdfkin.kernels.workspace import add_sample
 from urdfkin.kernels.workspace_measures import QUEUE, SOA, block_measures_soa, enqueue, flush, gram_size, \
@@ -141,13 +141,15 @@ def _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, where, split, at
 
 
 @njit(cache=True, parallel=True)
-def measure_codes(coef, factors, key, first, lo, span, origin, inv_voxel, shape, axis, bands, band_scale, bounds, part_bounds,
-                  threads, task, basis, inv_scale, w_factor, rank, best_ic, codes, w, ic, splits, block_stats) -> int:
-    """:func:`reach_codes` with the Jacobian measures: also w and ic (k,), placed as the codes, of each
-    sample, as urdfkin.kernels.workspace_measures.sample_values computes them from its tip pose and space
-    Jacobian with the factors from ``factors`` on at θ = 0 (urdfkin.kernels.fk.space_columns_block) (task, basis (r, d) or (0, 0), inv_scale, w_factor, rank: the task space; best_ic (V,): the
-    map's best κ⁻¹ so far, read only, for pruning: ic = −1 where the sample cannot beat it). Returns
-    the FK blocks holding a non-finite angle."""
+def measure_codes(coef, head, factors, key, first, lo, span, origin, inv_voxel, shape, axis, bands, band_scale,
+                  bounds, part_bounds, threads, task, basis, inv_scale, w_factor, rank, best_ic, codes, w, ic, splits,
+                  block_stats) -> int:
+    """:func:`reach_codes` with the Jacobian measures: also w and ic (k,), placed as the codes, of each sample, as
+    urdfkin.kernels.workspace_measures.sample_values computes them from its tip pose and space Jacobian with the
+    factors before ``head`` (0 or 1) and from ``factors`` on at θ = 0, its voxel and bin from its tip with them
+    as drawn (urdfkin.kernels.fk.space_columns_block, head_tips_block) (task, basis (r, d) or (0, 0), inv_scale,
+    w_factor, rank: the task space; best_ic (V,): the map's best κ⁻¹ so far, read only, for pruning: ic = −1
+    where the sample cannot beat it). Returns the FK blocks holding a non-finite angle."""
     k = codes.shape[0]
     n = lo.shape[0]
     nblocks = (k + BLOCK - 1) // BLOCK
@@ -177,20 +179,26 @@ def measure_codes(coef, factors, key, first, lo, span, origin, inv_voxel, shape,
             uniform_rows(key, first + st0, lo, span, QT, cnt)
             st = block_stats[blk]
             _empty_stats(st)
-            if space_columns_block(coef, QT.T, 0, cnt, W, Jb, factors) != 0:
+            if space_columns_block(coef, QT.T, 0, cnt, W, Jb, head, factors) != 0:
                 bad[t] += 1
                 splits[blk, :] = st0
                 continue
             tip_rows_block(coef, W, cnt)
+            if head == 0:
+                for r in range(3):
+                    for b in range(cnt):
+                        X[r, b] = W[ROW_TIP + 4 * r + 3, b]
+                        X[3 + r, b] = W[ROW_TIP + 4 * r + axis, b]
+            elif head_tips_block(coef, QT.T, 0, cnt, W, axis, X) != 0:
+                bad[t] += 1
+                splits[blk, :] = st0
+                continue
             q0 = qn
             for s0 in range(0, cnt, SOA):  # the κ⁻¹ left to solve go to the queue (with their b here)
-                need = block_measures_soa(W, ROW_TIP, Jb, s0, min(SOA, cnt - s0), task, basis, inv_scale, w_factor,
-                                          rank, best_ic, origin, inv_voxel, shape, flat, wl, icl, work, False)
+                need = block_measures_soa(W, ROW_TIP, Jb, X, s0, min(SOA, cnt - s0), task, basis, inv_scale,
+                                          w_factor, rank, best_ic, origin, inv_voxel, shape, flat, wl, icl, work,
+                                          False)
                 qn = enqueue(work, s, need, s0, queue, qn)
-            for r in range(3):
-                for b in range(cnt):
-                    X[r, b] = W[ROW_TIP + 4 * r + 3, b]
-                    X[3 + r, b] = W[ROW_TIP + 4 * r + axis, b]
             _block_codes(X, cnt, origin, inv_voxel, shape, bands, band_scale, bounds, local, st)
             _place(local, wl, icl, cnt, part_bounds, st0, codes, w, ic, where, splits[blk], at)
             relocate(queue, q0, qn, where)

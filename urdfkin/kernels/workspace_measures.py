@@ -110,15 +110,15 @@ def _task_rows(T, J, start, m, task, inv_scale, origin, inv_voxel, shape, flat, 
 
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
-def _task_rows_soa(W, tip, Jb, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R) -> None:
+def _task_rows_soa(W, tip, Jb, X, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R) -> None:
     """:func:`_task_rows` (same values) of the samples in columns start … start + m − 1 of fk's block
     arrays: Jb (6 n, ·) the space columns (row r·n + k), W rows tip … tip + 11 the tip poses' 3×4 rows
-    (urdfkin.kernels.fk.space_columns_block / tip_rows_block); loops across the samples."""
+    (urdfkin.kernels.fk.space_columns_block / tip_rows_block), the voxels from the points in X's rows
+    0..2 (the same tips, or those with a first factor put back); loops across the samples."""
     n = Jb.shape[0] // 6
     r0 = 3 if task == TASK_POSE else 0
     for b in range(m):
-        flat[start + b] = _voxel(W[tip + 3, start + b], W[tip + 7, start + b], W[tip + 11, start + b], origin,
-                                 inv_voxel, shape)
+        flat[start + b] = _voxel(X[0, start + b], X[1, start + b], X[2, start + b], origin, inv_voxel, shape)
     for j in range(n):
         for b in range(m):
             i = start + b
@@ -527,12 +527,12 @@ def block_measures(T, J, start, m, task, basis, inv_scale, w_factor, rank, best_
 
 
 @njit(cache=True)
-def block_measures_soa(W, tip, Jb, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin, inv_voxel,
+def block_measures_soa(W, tip, Jb, X, start, m, task, basis, inv_scale, w_factor, rank, best_ic, origin, inv_voxel,
                        shape, flat, w, ic, work, solve=True) -> int:
     """:func:`block_measures` (the same values) of the samples in columns start … start + m − 1 of fk's
     block arrays (see :func:`_task_rows_soa`), without poses and Jacobians stored per sample."""
     R, P, G, L, inv, x, y, low, high, ok, A, ev, idx, bests, starts, keep = work
-    _task_rows_soa(W, tip, Jb, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R)
+    _task_rows_soa(W, tip, Jb, X, start, m, task, inv_scale, origin, inv_voxel, shape, flat, R)
     return _measures_of_rows(Jb.shape[0] // 6, start, m, task, basis, w_factor, rank, best_ic, flat, w, ic, R, P, G,
                              L, inv, x, y, low, high, ok, A, ev, idx, bests, starts, keep, solve)
 

@@ -44,6 +44,16 @@ class MapSpec:
 
         return fixed_tail(self.chain, self.bins.axis) if self.compiled else 0
 
+    def skipped_head(self) -> int:
+        """Leading factors (0 or 1) the compiled path leaves at θ = 0 for the Jacobian measures
+        (:func:`urdfkin.workspace.tail.free_head`; their voxels and bins come from the whole tip); 0
+        without Jacobians or on the numpy reference."""
+        from urdfkin.workspace.tail import free_head
+
+        if not self.compiled or self.space is None:
+            return 0
+        return free_head(self.chain) if self.skipped_tail() < len(self.chain.coupling.variable_index) - 1 else 0
+
     def parameters(self) -> dict:
         """The JSON-ready parameters that decide every bit of the map (compared on --resume)."""
         c, s = self.chain, self.space
@@ -60,6 +70,7 @@ class MapSpec:
             "basis": None if s is None or s.basis is None else np.asarray(s.basis).tolist(),
             "compiled": bool(self.compiled), "skipped_tail_factors": self.skipped_tail(),
             "reach_tips": REACH_TIPS if self.compiled and s is None else None,
+            "measures_head_at_zero": self.skipped_head() if s is not None else None,
         }
 
     def parameters_json(self) -> str:

@@ -44,6 +44,7 @@ class FusedRunner:
         g, bins, space = spec.grid, spec.bins, spec.space
         self.coef = np.ascontiguousarray(spec.chain.packed)
         self.factors = len(self.coef) - 1 - spec.skipped_tail()
+        self.head = spec.skipped_head()
         self.joints = drawn_variables(spec.chain, self.factors)
         self.lo = np.asarray(spec.lo, dtype=float)
         self.span = np.asarray(spec.hi, dtype=float) - self.lo
@@ -85,8 +86,9 @@ class FusedRunner:
                 w = ic = self.w
             else:
                 w, ic = self.w[:k], self.ic[:k]
-                bad = F.measure_codes(self.coef, self.factors, key, first, self.lo, self.span, *self.bins_args,
-                                      self.bounds, parts, *self.space_args, vmap.best_ic, codes, w, ic, splits, stats)
+                bad = F.measure_codes(self.coef, self.head, self.factors, key, first, self.lo, self.span,
+                                      *self.bins_args, self.bounds, parts, *self.space_args, vmap.best_ic, codes, w, ic,
+                                      splits, stats)
             if bad:
                 raise InvalidInputError("q: a joint angle multiplier · q + offset is not finite")
             if self.acc is not None:

@@ -81,8 +81,8 @@ def load_partial(path, spec) -> tuple[object, np.ndarray] | None:
         with np.load(path, allow_pickle=False) as data:
             theirs = json.loads(str(data["parameters"]))
             ours = json.loads(spec.parameters_json())
-            if theirs != ours:
-                diff = sorted(k for k in set(ours) | set(theirs) if theirs.get(k) != ours.get(k))
+            diff = sorted(k for k in set(ours) | set(theirs) if theirs.get(k) != ours.get(k))  # absent: None
+            if diff:
                 raise InvalidInputError(f"--resume: {path} was made with other parameters ({', '.join(diff)}); "
                                         "run without --resume to start over")
             arrays = dict(data)

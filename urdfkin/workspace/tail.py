@@ -38,6 +38,23 @@ def fixed_tail(chain, axis: int) -> int:
     return skipped
 
 
+def free_head(chain) -> int:
+    """1 if the world-aligned Jacobian's singular values (the measures of a map) may be computed with
+    factor 0 at θ = 0, else 0: its variable drives no other factor (a mimic coupling would move them
+    too), with a finite coupling, and at least one more factor follows.
+
+    T = e^{ξ_0 θ_0} T' moves the whole arm rigidly: the world-aligned column (ω; v − t × ω) of every
+    joint is that of T' rotated by e^{ξ_0 θ_0}'s R (revolute, helical; the identity for prismatic), so
+    J(θ) = diag(R, R) J(θ with θ_0 = 0), and with the tip rows scaled by one L the task Jacobian's
+    singular values do not depend on θ_0 (tests/test_workspace_kernels.py checks it with Pinocchio)."""
+    from urdfkin.kernels.packing import COL_MULT, COL_OFFSET
+
+    coef = chain.packed
+    index = np.asarray(chain.coupling.variable_index)
+    return int(len(index) > 1 and not np.any(index[1:] == index[0])
+               and bool(np.isfinite(coef[0, [COL_MULT, COL_OFFSET]]).all()))
+
+
 def drawn_variables(chain, factors: int) -> np.ndarray:
     """The variables (int64, increasing) that the first ``factors`` factors of ``chain`` read."""
     return np.unique(np.asarray(chain.coupling.variable_index[:factors], dtype=np.int64))
