@@ -37,11 +37,22 @@ class MapSpec:
     compiled: bool
 
     def skipped_tail(self) -> int:
-        """Trailing factors the compiled positions-only path skips (:func:`urdfkin.workspace.tail.fixed_tail`):
-        they move neither the tip point nor the approach axis; 0 with Jacobians or the numpy reference."""
+        """Trailing factors the compiled path skips (:func:`urdfkin.workspace.tail.fixed_tail`): they move
+        neither the tip point nor the approach axis, nor (with Jacobians: evaluated at θ = 0) the
+        world-aligned Jacobian; 0 on the numpy reference."""
         from urdfkin.workspace.tail import fixed_tail
 
-        return fixed_tail(self.chain, self.bins.axis) if self.compiled and self.space is None else 0
+        return fixed_tail(self.chain, self.bins.axis) if self.compiled else 0
+
+    def skipped_head(self) -> int:
+        """Leading factors (0 or 1) the compiled path leaves at θ = 0 for the Jacobian measures
+        (:func:`urdfkin.workspace.tail.free_head`; their voxels and bins come from the whole tip); 0
+        without Jacobians or on the numpy reference."""
+        from urdfkin.workspace.tail import free_head
+
+        if not self.compiled or self.space is None:
+            return 0
+        return free_head(self.chain) if self.skipped_tail() < len(self.chain.coupling.variable_index) - 1 else 0
 
     def parameters(self) -> dict:
         """The JSON-ready parameters that decide every bit of the map (compared on --resume)."""
@@ -59,6 +70,7 @@ class MapSpec:
             "basis": None if s is None or s.basis is None else np.asarray(s.basis).tolist(),
             "compiled": bool(self.compiled), "skipped_tail_factors": self.skipped_tail(),
             "reach_tips": REACH_TIPS if self.compiled and s is None else None,
+            "measures_head_at_zero": self.skipped_head() if s is not None else None,
         }
 
     def parameters_json(self) -> str:
