@@ -207,8 +207,8 @@ def _kernel_args(chain, dec):
             kb.FAMILY_CODES[dec.family], kb.CASE_CODES.get(dec.position, 0), bool(dec.reverse),
             kb.pack(dec, FREE_TOLERANCE, TANGENT_TOLERANCE), se3.inverse(dec.home),
             np.ascontiguousarray(dec.solved, dtype=np.int64), fixed_index, fixed_value,
-            np.ascontiguousarray(chain.lower, dtype=float), np.ascontiguousarray(chain.upper, dtype=float),
-        )
+            np.array(chain.lower, dtype=float), np.array(chain.upper, dtype=float),
+        )  # the limits copied: writable like the one-target kernel's (a read-only array compiles the kernels again)
     return dec.cache["args"]
 
 

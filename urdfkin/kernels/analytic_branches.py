@@ -297,13 +297,16 @@ def _planar_elbow(ph, b1, b2, u1, u2, t1, t2, tt_, qa, free_tol):
 
 
 # ------------------------------------------------------------------ families (urdfkin.ik.analytic)
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _ax(geo, i):
+    """Axis direction i of geo (a load only: inlined at numba's level, since a call with each literal index
+    would compile a copy of its own)."""
     return (geo[i, 0, 0], geo[i, 0, 1], geo[i, 0, 2])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _pt(geo, i):
+    """Point i of geo (inlined like :func:`_ax`)."""
     return (geo[i, 1, 0], geo[i, 1, 1], geo[i, 1, 2])
 
 

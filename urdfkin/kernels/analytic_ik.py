@@ -194,7 +194,7 @@ def _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fix
     for t in range(cnt):
         if skip[t]:
             info[st + t, 0] = -1.0
-    m = 0
+    m = np.int64(0)  # not a literal 0: numba would also compile fk_block_into for cnt = Literal[int](0)
     for r in range(R):  # the rows with a root, packed (a NaN in them → 0: the FK refuses NaN)
         at[r] = m
         if Q[r, 0] == Q[r, 0]:
@@ -202,7 +202,7 @@ def _solve_block_into(family, case, reverse, geo, Minv, solved, fixed_index, fix
                 v = Q[r, c]
                 Qfk[m, c] = v if v == v else 0.0
             m += 1
-    bad = fk_block_into(coef, Qfk, 0, m, T, L0, W)  # the chain's one FK
+    bad = fk_block_into(coef, Qfk, np.int64(0), m, T, L0, W)  # the chain's one FK (int64 0: see solve_one)
     _select_block(Q, free, T, at, K, Td, Q0, st, cnt, skip, lower, upper, ptol, rtol, same, scale, sols, inside,
                   exact, order, q, info)
     return bad
@@ -318,10 +318,12 @@ def solve_one(codes, data, flags, Td):
     th = data[o:o + 3 * K * k].reshape((3, K, k))
     o += 3 * K * k
     W = data[o:o + WORK_ROWS * K].reshape((WORK_ROWS, K))
+    # st = 0, cnt = 1 as int64, not literals: numba would compile _solve_block_into (and everything it calls)
+    # once more for Literal[int](0) and Literal[int](1) besides the batch drivers' int64 arguments.
     bad = _solve_block_into(family, case, reverse, geo, mats[K + 1], solved, fixed_index, fixed_value, lower, upper,
-                            coef, Td.reshape((1, 4, 4)), vec2[0], 0, 1, data[0], data[1], data[2], data[3], rows3[0:1],
-                            flags[:K].reshape((1, K)), vec2[1], info, mats[K], qf, th, rows3[1], flags[K:2 * K],
-                            flags[3 * K:3 * K + 1], rows3[2], mats[:K], flags[2 * K:3 * K], order, at, W,
+                            coef, Td.reshape((1, 4, 4)), vec2[0], np.int64(0), np.int64(1), data[0], data[1], data[2],
+                            data[3], rows3[0:1], flags[:K].reshape((1, K)), vec2[1], info, mats[K], qf, th, rows3[1],
+                            flags[K:2 * K], flags[3 * K:3 * K + 1], rows3[2], mats[:K], flags[2 * K:3 * K], order, at, W,
                             data[:0].reshape((0, rows - 1, 4, 4)))
     if bad:
         return -2
