@@ -142,7 +142,7 @@ def test_restart_numbers_agree_between_numba_and_numpy():
     u = iterative.restart_uniform(12345, np.array([0, 1, 7, 10**6]), 3, 5)
     for a, t in enumerate([0, 1, 7, 10**6]):
         for j in range(5):
-            assert kernels.restart_uniform(12345, t, 3, j) == u[a, j]
+            assert kernels.restart_uniform(np.uint64(12345), t, 3, j) == u[a, j]  # the IK loop's seed type
     big = iterative.restart_uniform(1, np.arange(20000), 1, 2)
     assert 0.0 <= big.min() and big.max() < 1.0
     assert abs(big.mean() - 0.5) < 0.01 and abs(big.var() - 1 / 12) < 0.005

@@ -180,7 +180,7 @@ def test_fused_pipeline_equals_the_unfused_kernels_bit_for_bit(monkeypatch):
                     flat, w, ic = np.empty(k, np.int64), np.empty(k), np.empty(k)
                     KM.sample_values(T0, J0, np.asarray(g.origin), 1.0 / g.voxel, np.asarray(g.shape), 0,
                                      np.empty((0, 0)), 1.0 / spec.space.length, spec.space.w_factor, 6,
-                                     np.zeros_like(unfused.best_ic), flat, w, ic)
+                                     VoxelMap.empty(g, bins).best_ic, flat, w, ic)  # zeros, strided as a map's
                     assert ic.min() >= 0.0
                     flat = measures.voxel_index(T[:, :3, 3], g)
                     K.scatter(T, flat, np.asarray(g.origin), 1.0 / g.voxel, np.asarray(g.shape), bins.axis, bins.bands,

@@ -389,10 +389,12 @@ class Chain:
         K = _fk_kernels()
         coef = self.packed
         N = Q.shape[0]
-        step = N if (Q.dtype is _F64 and Q.flags.c_contiguous) else CHUNK_SIZE
+        direct = Q.dtype is _F64 and Q.flags.c_contiguous  # else converted chunk by chunk (also when N == CHUNK_SIZE)
+        step = N if direct else CHUNK_SIZE
         no_links = self._no_links if what != "links" else None
         for start in range(0, N, max(step, 1)):
-            Qc = Q if step == N else np.ascontiguousarray(Q[start:start + step], dtype=np.float64)
+            # C-contiguous float64 always, so that each kernel compiles once (not again for a strided Q)
+            Qc = Q if direct else np.ascontiguousarray(Q[start:start + step], dtype=np.float64)
             oc = out if step == N else out[start:start + step]
             parallel = Qc.shape[0] >= K.PARALLEL_MIN
             if what == "jacobian":

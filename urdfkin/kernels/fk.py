@@ -242,6 +242,10 @@ def _store_rows(out, o, P):
 
 
 # ---------------------------------------------------------------------------------------------- blocks
+# One compilation per kernel: numba compiles a function once per argument types, and a constant argument
+# in compiled code (f(x, 0)), or a variable that starts as one, is typed Literal[int](0), a type of its
+# own. Calls between kernels therefore pass an index variable or np.int64(0) (typed int64, not literal)
+# where the callee would otherwise compile a second time for a literal 0.
 # The block work array W holds P's 12 entries in rows 0..11 (the tip pose's in ROW_TIP..ROW_TIP + 11 for
 # Jacobians), one column per configuration; the helpers index it element by element (W[r, b]): a row
 # view would cost a reference-count update each.
@@ -321,9 +325,11 @@ def _first_factor(coef, i, W, cnt):
             _set_rows(W, 0, b, _exp_rows(A, B, K, W[ROW_ALPHA, b], W[ROW_BETA, b], 0.0))
 
 
-@njit(cache=True, fastmath=FASTMATH)
+@njit(cache=True, fastmath=FASTMATH, inline="always")
 def _store_pose(W, M, out, st, cnt):
-    """out[st + b] (4, 4) ← P_b · M for the block, M the 3×4 rows of a rigid transform (12-tuple)."""
+    """out[st + b] (4, 4) ← P_b · M for the block, M the 3×4 rows of a rigid transform (12-tuple). A store
+    loop (the product is :func:`_times_rows`, compiled on its own), inlined: not compiled again for each
+    layout of ``out`` (link poses L[:, i] are strided, tip poses T contiguous)."""
     for b in range(cnt):
         _store_rows(out, st + b, _times_rows(_rows_at(W, 0, b), M))
 
@@ -402,7 +408,7 @@ def fk_block_into(coef, Q, st, cnt, T, L, W):
         if not _load_angles(coef, i, Q, st, cnt, W):
             return 1
         if i == 0:
-            _first_factor(coef, 0, W, cnt)
+            _first_factor(coef, i, W, cnt)  # i, not 0: one compilation (see above)
         else:
             _multiply_factor(coef, i, W, cnt)
         if links:
@@ -451,7 +457,7 @@ def head_tips_block(coef, Q, st, cnt, W, axis, X):
     column ``axis`` a of the block's tip poses in W (rows ROW_TIP …, from :func:`tip_rows_block` after
     :func:`space_columns_block` with first = 1): the tips with factor 0 put back. Overwrites W's angle
     rows. Returns 1 if an angle is not finite, else 0."""
-    if not _load_angles(coef, 0, Q, st, cnt, W):
+    if not _load_angles(coef, np.int64(0), Q, st, cnt, W):  # factor 0, not a literal (see above)
         return 1
     A, B, K = _rows(coef, 0, COL_HAT), _rows(coef, 0, COL_HAT2), _pitch(coef, 0)
     helical = coef[0, COL_KIND] == KIND_HELICAL
@@ -486,7 +492,7 @@ def jacobian_block_into(coef, Q, st, cnt, frame, J, T, W, Jb):
     """Block st … st + cnt − 1: J[st + b] (6, n) ← Jacobian in ``frame`` (FRAME_CODES); T[st + b] ← the tip
     pose if T has rows. W (JACOBIAN_WORK_ROWS, ≥ cnt) and Jb (6 n, ≥ cnt) are work arrays (Jb is zeroed
     here). Returns 1 if an angle is not finite, else 0."""
-    if space_columns_block(coef, Q, st, cnt, W, Jb, 0, coef.shape[0] - 1) != 0:
+    if space_columns_block(coef, Q, st, cnt, W, Jb, np.int64(0), coef.shape[0] - 1) != 0:  # not literal
         return 1
     _store_jacobian(W, coef, Jb, frame, J, st, cnt)
     if T.shape[0] > 0:

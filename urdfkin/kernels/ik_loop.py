@@ -72,8 +72,9 @@ WORLD_ALIGNED = FRAME_CODES["world_aligned"]
 @njit(cache=True)
 def _fk_jacobian(coef, q, T, Jw):
     """T (4, 4) ← T_base_tip(q), Jw (6, n) ← the world-aligned Jacobian at q (n,), by the one compiled
-    FK. False if an angle is not finite."""
-    return jacobian_pose_one(coef, q, WORLD_ALIGNED, Jw, T) == 0
+    FK. False if an angle is not finite. The frame as np.int64, not the literal constant: the frame
+    change compiles once for every caller (see urdfkin.kernels.fk)."""
+    return jacobian_pose_one(coef, q, np.int64(WORLD_ALIGNED), Jw, T) == 0
 
 
 # ---------------------------------------------------------------------------------------------- IK

@@ -168,7 +168,8 @@ def measure_codes(coef, head, factors, key, first, lo, span, origin, inv_voxel, 
         work = measure_work(n)
         where = np.empty(BLOCK, np.int64)
         queue = queue_work()
-        qn = 0
+        qn = np.int64(0)  # not a literal 0: flush, enqueue and relocate compile once (see urdfkin.kernels.fk)
+        row0 = np.int64(0)  # the block's first row in QT.T, likewise
         s = gram_size(task, basis, n)
         for blk in range(t * nblocks // threads, (t + 1) * nblocks // threads):
             st0 = blk * BLOCK
@@ -179,7 +180,7 @@ def measure_codes(coef, head, factors, key, first, lo, span, origin, inv_voxel, 
             uniform_rows(key, first + st0, lo, span, QT, cnt)
             st = block_stats[blk]
             _empty_stats(st)
-            if space_columns_block(coef, QT.T, 0, cnt, W, Jb, head, factors) != 0:
+            if space_columns_block(coef, QT.T, row0, cnt, W, Jb, head, factors) != 0:
                 bad[t] += 1
                 splits[blk, :] = st0
                 continue
@@ -189,7 +190,7 @@ def measure_codes(coef, head, factors, key, first, lo, span, origin, inv_voxel, 
                     for b in range(cnt):
                         X[r, b] = W[ROW_TIP + 4 * r + 3, b]
                         X[3 + r, b] = W[ROW_TIP + 4 * r + axis, b]
-            elif head_tips_block(coef, QT.T, 0, cnt, W, axis, X) != 0:
+            elif head_tips_block(coef, QT.T, row0, cnt, W, axis, X) != 0:
                 bad[t] += 1
                 splits[blk, :] = st0
                 continue

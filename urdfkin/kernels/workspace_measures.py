@@ -434,10 +434,11 @@ def flush(queue, work, s, qn, ic) -> None:
     :func:`measure_work`); the others' ic stay as they are (−1)."""
     QG, dest, qbest, qstart, active, off, diag, R = queue
     _, _, G, L, inv, x, y, low, high, ok, _, _, tdest, bests, starts, keep = work
-    kept = 0  # the front: kept ≤ every queue place still to be read
+    kept = np.int64(0)  # the front: kept ≤ every queue place still to be read (np.int64, not a
+    # literal 0: _refine's and solve_lockstep's kernels compile once, see urdfkin.kernels.fk)
     for c0 in range(0, qn, SOA):
         m = min(SOA, qn - c0)
-        u = 0
+        u = np.int64(0)
         for j in range(m):
             q = c0 + j
             if qbest[q] < PRUNE_FLOOR:  # solved whatever its bound

@@ -115,12 +115,13 @@ def reach_codes(coef, factors, joints, key, first, lo, span, origin, inv_voxel, 
             cnt = min(BLOCK, k - st0)
             uniform_rows_of(key, first + st0, lo, span, joints, QT, cnt)
             Q = QT.T  # (BLOCK, n) rows read across the block by _load_angles
+            row0 = np.int64(0)  # Q's first row; not a literal 0: _load_angles compiles once (see urdfkin.kernels.fk)
             for r in range(6):
                 for b in range(cnt):
                     X[r, b] = home[r]
             finite = True
             for i in range(factors - 1, -1, -1):
-                if not _load_angles(coef, i, Q, 0, cnt, W):
+                if not _load_angles(coef, i, Q, row0, cnt, W):
                     finite = False
                     break
                 _move_block(coef, i, W, X, cnt)
