@@ -130,26 +130,14 @@ def solve(
     backends.check(chain.backend if backend is None else backend)
     T_d, single = check_targets(chain, target, kind, backend)
     N = len(T_d)
-    Q0 = check_q0(chain, q0, N)
     if fixed is not None and method != "analytic":
         raise InvalidInputError(f"fixed: only method 'analytic' holds joints fixed, not {method!r}")
+    if method == "analytic":
+        return _solve_analytic(chain, kind, T_d, single, q0, position_tolerance, rotation_tolerance, fixed, backend)
+    Q0 = check_q0(chain, q0, N)
     if method == "closed_form":
         out = closed_form.solve_chain(chain, kind, T_d, Q0, position_tolerance, rotation_tolerance)
         return _assemble(chain, kind, method, out, single, np.zeros(N, dtype=bool), None, backends.NUMPY)
-    if method == "analytic":
-        from urdfkin.ik import analytic_solve  # the subproblems and decompositions load on first use
-
-        _check_tolerances(position_tolerance, rotation_tolerance)
-        use = backends.resolve(backend, chain.backend, compiled_pays=True,
-                               compiled_exists=analytic_solve.compiled_available())
-        if single and kind == "pose" and use == backends.COMPILED:
-            from urdfkin.ik import analytic_one
-
-            one = analytic_one.solve(chain, T_d[0], Q0[0], position_tolerance, rotation_tolerance, fixed)
-            if one is not None:
-                return one
-        out = analytic_solve.solve_chain(chain, kind, T_d, Q0, position_tolerance, rotation_tolerance, fixed, use)
-        return _assemble(chain, kind, method, out, single, np.zeros(N, dtype=bool), None, use)
     s = Settings.for_method(
         method,
         position_tolerance=position_tolerance,
@@ -214,6 +202,27 @@ def solve(
             out["path"][idx, : h.shape[1]] = path
     reason = (dist, radius)
     return _assemble(chain, kind, s.method, out, single, unreachable, reason, chosen)
+
+
+def _solve_analytic(chain, kind, T_d, single, q0, position_tolerance, rotation_tolerance, fixed, backend):
+    """solve(method="analytic") on checked targets T_d (N, 4, 4): one pose on the compiled one-target
+    kernel (urdfkin.ik.analytic_one, which checks q0 itself: the default q0 is packed in once), else the
+    batch route."""
+    from urdfkin.ik import analytic_solve  # the subproblems and decompositions load on first use
+
+    _check_tolerances(position_tolerance, rotation_tolerance)
+    use = backends.resolve(backend, chain.backend, compiled_pays=True,
+                           compiled_exists=analytic_solve.compiled_available())
+    if single and kind == "pose" and use == backends.COMPILED:
+        from urdfkin.ik import analytic_one
+
+        one = analytic_one.solve(chain, T_d[0], q0, position_tolerance, rotation_tolerance, fixed)
+        if one is not None:
+            return one
+    N = len(T_d)
+    Q0 = check_q0(chain, q0, N)
+    out = analytic_solve.solve_chain(chain, kind, T_d, Q0, position_tolerance, rotation_tolerance, fixed, use)
+    return _assemble(chain, kind, "analytic", out, single, np.zeros(N, dtype=bool), None, use)
 
 
 def _check_objective(objective, method: str) -> None:
