@@ -189,11 +189,14 @@ def test_an_interrupted_run_resumes_to_the_uninterrupted_map(tmp_path):
     np.testing.assert_array_equal(npz(part / outputs.MAP_NPZ)["singular_q"], whole.singularities.q)
 
 
-_KILLED_RUN = """
+# Chunks of the killed run: enough that it cannot end in the 0.1 s between its first checkpoint and the
+# kill (200 chunks, ~0.3 s on a fast machine, once wrote the whole map before the kill and failed the test).
+_KILLED_CHUNKS = 2000
+_KILLED_RUN = f"""
 import sys
 import urdfkin
 from urdfkin.workspace import workspace_map
-workspace_map(urdfkin.load("planar_2r"), 200 * 4096, 0.05, out_dir=sys.argv[1], chunk_samples=4096,
+workspace_map(urdfkin.load("planar_2r"), {_KILLED_CHUNKS} * 4096, 0.05, out_dir=sys.argv[1], chunk_samples=4096,
               checkpoint_seconds=0, singularity_starts=0, manipulability=False)
 """
 
@@ -218,9 +221,9 @@ def test_a_killed_run_resumes_to_the_uninterrupted_map(tmp_path):
     done = npz(checkpoint)["chunks_done"]
     assert 0 < done.sum() < done.size
     kwargs = dict(chunk_samples=4096, singularity_starts=0, manipulability=False, figures=False, page=False)
-    resumed = workspace_map(urdfkin.load("planar_2r"), 200 * 4096, 0.05, out_dir=out, resume=True, **kwargs)
+    resumed = workspace_map(urdfkin.load("planar_2r"), _KILLED_CHUNKS * 4096, 0.05, out_dir=out, resume=True, **kwargs)
     assert resumed.resumed_chunks == done.sum()
-    whole = workspace_map(urdfkin.load("planar_2r"), 200 * 4096, 0.05, **kwargs)
+    whole = workspace_map(urdfkin.load("planar_2r"), _KILLED_CHUNKS * 4096, 0.05, **kwargs)
     np.testing.assert_array_equal(resumed.map.cells, whole.map.cells)
     written = npz(out / outputs.MAP_NPZ)
     for key, value in whole.map.arrays().items():
