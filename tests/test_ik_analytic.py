@@ -220,6 +220,30 @@ def test_pincher_position_and_pitch():
     assert not r.success and r.n_solutions == 0
 
 
+def test_pincher_upright_and_near_it():
+    """The tool on axis 1 (the arm upright, as at home) leaves θ1 free in the position but not in the
+    rotation: the source configuration must be found whatever q0 says (once reported out of reach unless
+    θ1 equalled q0's), also 1e-8 rad and 1e-5 rad away from upright, on both backends and on one target."""
+    chain = urdfkin.load("pincher")
+    yaw = np.array([-2.5, -0.7, 0.3, 1.1, 2.6])  # within the limits (±150°)
+    Q = np.concatenate([np.stack([yaw, np.zeros(5), np.zeros(5), np.zeros(5)], axis=1),
+                        np.stack([yaw, np.full(5, 1e-8), np.full(5, -2e-8), np.full(5, 1e-8)], axis=1),
+                        np.stack([yaw, np.full(5, 1e-5), np.full(5, 0.3), np.full(5, -0.2)], axis=1)])
+    T = chain.fk(Q)
+    o1, w1 = chain.screw_axes[0, 3:], chain.screw_axes[0, :3]
+    assert np.allclose(np.cross(w1, T[:5, :3, 3]), 0.0, atol=1e-15)  # upright: the tool point on axis 1 (o1 = 0)
+    assert np.allclose(o1, 0.0)
+    for backend in ("numpy", "compiled"):
+        r = ik.solve(chain, T, method="analytic", position_tolerance=TOL, rotation_tolerance=TOL, backend=backend)
+        assert np.all(r.success) and np.all(r.n_solutions >= 1), (backend, r.message)
+        check_solutions(chain, r, Q, T)
+        assert not any("singular" in m for m in r.message)
+    for i in range(len(Q)):
+        one = ik.solve(chain, T[i], method="analytic", q0=[0.5, 0.2, 0.1, 0.0], position_tolerance=TOL,
+                       rotation_tolerance=TOL)
+        assert one.success and np.max(np.abs(wrapped(one.q - Q[i]))) <= 1e-7, (i, one.message)
+
+
 @pytest.mark.parametrize("name, kind", [("planar_3r", "planar"), ("planar_2r", "planar"), ("planar_2r", "position")])
 def test_planar_arms_as_the_closed_form(name, kind):
     chain = urdfkin.load(name)

@@ -19,6 +19,9 @@ on an axis are fixed by its joint, which is what splits the problem (Murray, Li 
 - "pincher" (4R: axis 1, then axes 2, 3, 4 parallel to k; the tutorial's Pincher): the tool point p_t
   gives kᵀ(e1⁻¹ p_d) = kᵀ p_t (SP4, θ1), the tool pitch θ2 + θ3 + θ4 comes from R1ᵀ R_G = R(k, ·)
   (SP1), and the planar 2R places o4. A target whose rotation is not R1 R(k, ·) has no exact solution.
+  With p_d on axis 1 (the arm upright, as at home) the position leaves θ1 free, but the rotation does
+  not: joints 2–4 keep k, so R_G k = R1 k (SP1, θ1). Within ON_AXIS of the axis θ1 comes from there
+  (one root; not a singular target), since near it the position's direction is too noisy for the FK check.
 
 Arms whose axes meet the other way round (a spherical shoulder, axes 3, 4, 5 parallel) are solved as
 the inverse chain G⁻¹ = e^{−ξ̂k θk} ⋯ e^{−ξ̂1 θ1} (:mod:`urdfkin.ik.decompose` sets that up).
@@ -34,8 +37,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from urdfkin.ik.subproblems import rotate, sp1, sp2, sp3, sp4, wrap
+from urdfkin.ik.subproblems import _scale, rotate, sp1, sp2, sp3, sp4, wrap
 from urdfkin.lie import so3
+
+ON_AXIS = 1e-6
+"""Pincher: the SP4 of θ1 is taken as free (p_d on axis 1, θ1 from the rotation) when its r is at most
+ON_AXIS × its scale (the same test as SP4's FREE_TOLERANCE, looser). Beyond it θ1 from the position
+errs by ~1e-16 / ON_AXIS rad; within it, for a target whose rotation is not R1 R(k, ·) (no exact
+solution), using the rotation moves the least-squares answer's position by at most ~2 ON_AXIS × scale."""
 
 
 def _rot(k, theta):
@@ -183,7 +192,11 @@ def pincher(dec, G, q_free):
     k, pt = w2, dec.centre
     R, t = G[:, :3, :3], G[:, :3, 3]
     pd = _apply(R, pt) + t
-    t1, f1 = _roots(sp4(pd - o1, k, w1, _dot(k, pt - o1)), q_free[:, 0])  # (N, 2)
+    h, d = pd - o1, _dot(k, pt - o1)
+    t1, _ = _roots(sp4(h, k, w1, d), q_free[:, 0])  # (N, 2)
+    near = _on_axis(h, k, w1, d)  # θ1 from the rotation: R_G k = R1 k (module docstring)
+    by_rotation = sp1(k, _apply(R, k), w1).theta
+    t1 = np.where(near[:, None], np.stack([by_rotation, np.full(len(G), np.nan)], axis=-1), t1)
     R1T_R = np.swapaxes(_rot(w1, t1), -1, -2) @ R[:, None]
     v = np.cross(k, w1)
     v /= np.linalg.norm(v)
@@ -194,8 +207,15 @@ def pincher(dec, G, q_free):
     s3, s4 = _dot(w3, k), _dot(w4, k)
     t4 = s4 * (total[..., None] - t2 - s3 * t3)
     Q = np.stack([np.broadcast_to(t1[..., None], t2.shape), t2, t3, t4], axis=-1)
-    free = f1[:, None, None] | f23
-    return wrap(Q.reshape(len(G), 4, 4)), free.reshape(len(G), 4)
+    return wrap(Q.reshape(len(G), 4, 4)), np.broadcast_to(f23, t2.shape).reshape(len(G), 4).copy()
+
+
+def _on_axis(h, k, w, d):
+    """(N,) whether SP4 hᵀ R(w, θ) k = d is free of θ to ON_AXIS (h (N, 3), k and w (3,), d a float):
+    r = ‖(hᵀ(w × k), hᵀ(k − w wᵀk))‖ at most ON_AXIS × max(‖h‖ ‖k‖, |d|)."""
+    wk = _dot(w, k)
+    r = np.hypot(_dot(h, np.cross(w, k)), _dot(h, k) - _dot(h, w) * wk)
+    return r <= ON_AXIS * _scale(np.linalg.norm(h, axis=-1) * np.linalg.norm(k), abs(d))
 
 
 SOLVERS = {"spherical_wrist": spherical_wrist, "three_parallel": three_parallel, "pincher": pincher}

@@ -33,13 +33,14 @@ NAN = math.nan
 TINY = 2.2250738585072014e-308
 
 
-def pack(dec, free_tolerance: float, tangent_tolerance: float) -> np.ndarray:
-    """The decomposition's arrays as the kernels' ``geo`` (k + 2, 2, 3) float array."""
+def pack(dec, free_tolerance: float, tangent_tolerance: float, on_axis_tolerance: float) -> np.ndarray:
+    """The decomposition's arrays as the kernels' ``geo`` (k + 2, 2, 3) float array: axes and points,
+    centre and meet, then the three tolerances (urdfkin.ik.subproblems, urdfkin.ik.analytic.ON_AXIS)."""
     k = len(dec.axes)
     geo = np.zeros((k + 2, 2, 3))
     geo[:k, 0], geo[:k, 1] = dec.axes, dec.points
     geo[k, 0], geo[k, 1] = dec.centre, dec.meet
-    geo[k + 1, 0, 0], geo[k + 1, 0, 1] = free_tolerance, tangent_tolerance
+    geo[k + 1, 0] = free_tolerance, tangent_tolerance, on_axis_tolerance
     return geo
 
 
@@ -498,9 +499,11 @@ def _pincher(geo, G, qf, th, fr, fr0, ft, tt):
     k = w2
     pt = _ax(geo, 4)  # the tool point
     pd = _add(_mat(G, pt), (G[0, 3], G[1, 3], G[2, 3]))
-    a0, a1, f1 = _sp4(_sub(pd, o1), k, w1, _dot(k, _sub(pt, o1)), ft, tt)
-    if f1:
-        a0, a1 = _angle(qf[0]), NO_ANGLE
+    on_axis = geo[5, 0, 2]  # pack(): the third tolerance (row k + 1, k = 4)
+    a0, a1, near = _sp4(_sub(pd, o1), k, w1, _dot(k, _sub(pt, o1)), on_axis, tt)
+    if near:  # p_d on (or near) axis 1: θ1 from the rotation, R_G k = R1 k (urdfkin.ik.analytic)
+        a0, _ = _sp1(k, _mat(G, k), w1, ft)
+        a1 = NO_ANGLE
     vv = _cross(k, w1)
     vv = _mul(vv, 1.0 / _norm(vv))
     Gv = _mat(G, vv)
@@ -521,7 +524,7 @@ def _pincher(geo, G, qf, th, fr, fr0, ft, tt):
             t3 = tb0 if e == 0 else tb1
             if t2[0] != t2[0]:
                 continue
-            _put(th, fr, fr0, 2 * i + e, (t1, t2, t3, total), f1 or (fe0 if e == 0 else fe1))  # total: θ4 below
+            _put(th, fr, fr0, 2 * i + e, (t1, t2, t3, total), fe0 if e == 0 else fe1)  # total: θ4 below
     _resolve(th)
     _fourth_from_total(th, s3, s4)
 
