@@ -115,3 +115,36 @@ def test_analytic_fixed_joint_and_its_errors():
         parse_fixed(["panda_joint7"])
     with pytest.raises(InvalidInputError, match="fixed=\\{name: value\\}"):
         cli_solve(panda, pose=T.reshape(-1).tolist(), method="analytic")
+
+
+def test_fixed_option_repeats_and_stands_anywhere(capsys):
+    """`--fixed NAME=VALUE` takes one joint per option: repeated, every one is held (a second one was once
+    dropped silently); before the robot name it does not swallow it; a joint given twice is refused."""
+    from urdfkin.cli import main
+
+    T = robot("panda").chain.fk(np.array([0.2, -0.3, 0.1, -2.0, 0.3, 1.6, 0.5]))
+    pose = ["--pose", *map(repr, T.reshape(-1).tolist())]
+    base = ["--tip", "panda_hand", *pose, "--method", "analytic", "--json"]
+    assert main(["ik", "--fixed", "panda_joint7=0.5", "panda", *base]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["success"] and abs(out["q"][6] - 0.5) < 1e-15
+    assert main(["ik", "panda", *base, "--fixed", "panda_joint7=0.5", "--fixed", "panda_joint6=1.6"]) != 0
+    err = capsys.readouterr().err
+    assert "no known decomposition for panda (5R" in err and "Traceback" not in err  # both held: a 5R arm
+    assert main(["ik", "panda", *base, "--fixed", "panda_joint7=0.5", "--fixed", "panda_joint7=0.4"]) != 0
+    assert "joint 'panda_joint7' given twice" in capsys.readouterr().err
+
+
+def test_analytic_errors_name_the_joint_and_what_works():
+    from urdfkin import ik
+
+    panda, ur5 = robot("panda").chain, robot("ur5").chain
+    T = panda.fk(np.array([0.2, -0.3, 0.1, -2.0, 0.3, 1.6, 0.5]))
+    with pytest.raises(InvalidInputError, match="the value of 'panda_joint7' must be a number, got 'a'"):
+        ik.solve(panda, T, method="analytic", fixed={"panda_joint7": "a"})
+    with pytest.raises(InvalidInputError, match="fixing one of panda_joint4, panda_joint6, panda_joint7 instead"):
+        ik.solve(panda, T, method="analytic", fixed={"panda_joint1": 0.3})
+    with pytest.raises(InvalidInputError, match="^q0: "):
+        ik.AnalyticIK(ur5).solutions(ur5.fk(np.zeros(6)), q0=[0.0, 0.0])
+    with pytest.raises(InvalidInputError, match="6 decimals or more"):
+        ik.solve(ur5, np.round(ur5.fk(np.full(6, 0.3)), 4), method="analytic")

@@ -410,8 +410,9 @@ def _analytic_rows(a) -> list[dict]:
     else:
         agree = a["agreement"]
         eaik = (f"EAIK {e['batched_targets_per_s']:.3g} targets/s batched ({a['threads']} threads; urdfkin "
-                f"{e['ratio_median']:.2f}× EAIK, median of interleaved runs), single {e['single_us']:.3g} µs "
-                f"(urdfkin {e['single_ratio_median']:.2f}× EAIK, median of alternating calls); "
+                f"{e['ratio_median']:.2f}× EAIK's throughput, median of interleaved runs), single {e['single_us']:.3g} µs "
+                f"(urdfkin {e['single_ratio_median']:.2f}× EAIK's speed: EAIK's time / urdfkin's, median of "
+                f"alternating calls; above 1: urdfkin is faster); "
                 f"same solution sets on {agree['same']}/{agree['targets']} targets")
     note = f"{a['family']}{fixed}; {u['mean_solutions']:.2f} solutions per target; {eaik}"
     batch_s = u["targets"] / u["batched_targets_per_s"]

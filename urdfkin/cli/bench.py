@@ -20,7 +20,8 @@ def register(sub) -> None:
     p.add_argument("--tip", help="tip frame (default: the robot's first leaf)")
     p.add_argument("--size", type=int_between(1, MAX_SAMPLES), default=BATCH_N, metavar="N",
                    help=f"configurations per batch (default {BATCH_N:,}); the chunked FK row runs "
-                        f"{CHUNKED_PER_BATCH}·N, the IK rows at most {IK_TARGETS:,} targets")
+                        f"{CHUNKED_PER_BATCH}·N, the iterative IK rows at most {IK_TARGETS:,} targets, the "
+                        f"analytic IK rows ten times as many")
     p.add_argument("--samples", type=sample_count, default=None,
                    help="samples per workspace run (default 1e8)")
     p.add_argument("--repeat", type=int_between(1, MAX_WORKSPACE_REPEATS), default=None, metavar="R",

@@ -40,8 +40,9 @@ def register(sub) -> None:
     p.add_argument("--method", default=None, choices=METHODS, metavar="METHOD",
                    help=f"solver: {', '.join(METHODS)} (default: closed_form where one exists, else lm)")
     p.add_argument("--all", action="store_true", help="list every solution (closed_form, analytic)")
-    p.add_argument("--fixed", nargs="+", metavar="NAME=VALUE", default=None,
-                   help="analytic: hold joints at values (a 7R arm with one joint fixed), radians (degrees with --deg)")
+    p.add_argument("--fixed", action="append", metavar="NAME=VALUE", default=None,
+                   help="analytic: hold a joint at a value (a 7R arm with one joint fixed), radians (degrees with "
+                        "--deg); repeat the option for more joints")
     p.add_argument("--seed", type=seed, default=0, help="seed of the random restarts (default 0)")
     p.add_argument("--deg", action="store_true", help=DEG_HELP)
     p.add_argument("--json", action="store_true", help=JSON_HELP)
@@ -73,7 +74,8 @@ CLI_BACKEND = "numpy"
 
 
 def parse_fixed(items, degrees: bool = False) -> dict | None:
-    """``--fixed NAME=VALUE ...`` → {name: radians}; UsageError naming a malformed item."""
+    """The items of ``--fixed NAME=VALUE`` (the option repeated) → {name: radians}; UsageError naming a
+    malformed item or a joint given twice."""
     if not items:
         return None
     out = {}
@@ -81,6 +83,8 @@ def parse_fixed(items, degrees: bool = False) -> dict | None:
         name, sep, text = item.partition("=")
         if not sep or not name:
             raise UsageError(f"--fixed: expected NAME=VALUE, got {item!r}")
+        if name in out:
+            raise UsageError(f"--fixed: joint {name!r} given twice")
         value = finite_numbers([text], f"--fixed {name}", 1)[0]
         out[name] = float(np.radians(value)) if degrees else float(value)
     return out

@@ -29,7 +29,7 @@ from urdfkin.errors import InvalidInputError
 from urdfkin.ik import analytic, closed_form, iterative
 from urdfkin.ik.decompose import decompose
 from urdfkin.ik.subproblems import FREE_TOLERANCE, TANGENT_TOLERANCE, wrap
-from urdfkin.ik.targets import planar_pose
+from urdfkin.ik.targets import check_q0, planar_pose
 from urdfkin.lie import se3, so3
 
 _F64 = np.dtype(np.float64)
@@ -305,8 +305,6 @@ class AnalyticIK:
             raise InvalidInputError("AnalyticIK: planar arms take planar targets: use urdfkin.ik.solve(method='analytic')")
         self.backend = backends.resolve(backend, chain.backend, compiled_pays=True)
         self._fused = self.backend == "compiled" and not self.dec.approximate  # refinement runs in numpy
-        from urdfkin.ik.targets import check_q0
-
         self._q0 = check_q0(chain, None, 1)
         if self._fused:
             from urdfkin.kernels import analytic_ik as kern
@@ -330,7 +328,7 @@ class AnalyticIK:
             T = np.ascontiguousarray(T_d, dtype=float)
             if T.shape != (4, 4):
                 raise InvalidInputError(f"T_d: expected one (4, 4) pose, got shape {T.shape}")
-        q0 = None if q0 is None else self.chain.check_q(q0).reshape(1, self.chain.n)
+        q0 = None if q0 is None else check_q0(self.chain, q0, 1)  # (1, n); its errors name q0
         if not self._fused:
             if not np.isfinite(T).all():
                 raise InvalidInputError("T_d: contains NaN or inf")

@@ -278,7 +278,7 @@ def decompose(chain, fixed: dict | None = None) -> Decomposition:
     """The :class:`Decomposition` that solves ``chain`` (with the joints of ``fixed`` held), or
     InvalidInputError naming its family and suggesting the iterative methods. Cached per chain (and its
     screw axes, home and limit arrays) and ``fixed``."""
-    key = tuple(sorted((str(k), float(v)) for k, v in fixed.items())) if isinstance(fixed, dict) and fixed else ()
+    key = _cache_key(fixed)
     entry = _CACHE.get(chain)
     if entry is not None and _same_arrays(entry, chain) and key in entry["by"]:
         return entry["by"][key]
@@ -286,12 +286,50 @@ def decompose(chain, fixed: dict | None = None) -> Decomposition:
         raise _unknown(chain, describe(chain).family, "a 7R arm has infinitely many solutions per pose")
     _check_plain(chain)
     sub, solved, held = reduced_chain(chain, fixed)
-    dec = _detect(sub, solved, held, chain.joint_names)
+    try:
+        dec = _detect(sub, solved, held, chain.joint_names)
+    except InvalidInputError as exc:
+        names = fixable_joints(chain) if chain.n == 7 else []
+        if not names:
+            raise
+        raise InvalidInputError(f"{exc}; on {chain.name}, fixing one of {', '.join(names)} instead leaves an arm "
+                                "that has one") from None
     if entry is None or not _same_arrays(entry, chain):
         entry = {"axes": chain.screw_axes, "home": chain.home, "lower": chain.lower, "upper": chain.upper, "by": {}}
         _CACHE[chain] = entry
     entry["by"][key] = dec
     return dec
+
+
+def _cache_key(fixed) -> tuple | None:
+    """``fixed`` as sorted (name, float value) pairs; None when a value is not a number (reduced_chain
+    then raises the error that names it)."""
+    if not (isinstance(fixed, dict) and fixed):
+        return ()
+    try:
+        return tuple(sorted((str(k), float(v)) for k, v in fixed.items()))
+    except (TypeError, ValueError):
+        return None
+
+
+def _detect_reduced(chain, fixed) -> Decomposition:
+    """The decomposition of the chain with the joints of ``fixed`` held (uncached)."""
+    sub, solved, held = reduced_chain(chain, fixed)
+    return _detect(sub, solved, held, chain.joint_names)
+
+
+def fixable_joints(chain) -> list[str]:
+    """The joints of a 7R chain that, held at generic values (GENERIC_VALUES; some joints decompose only
+    at special ones), leave a 6R arm with a decomposition."""
+    names = []
+    for name in chain.joint_names:
+        try:
+            for v in GENERIC_VALUES:
+                _detect_reduced(chain, {name: v})
+            names.append(name)
+        except InvalidInputError:
+            pass
+    return names
 
 
 def analytic_support(chain) -> str:
@@ -300,15 +338,7 @@ def analytic_support(chain) -> str:
         return "yes: " + decompose(chain).description
     except InvalidInputError:
         pass
-    if chain.n == 7:
-        names = []
-        for name in chain.joint_names:  # at generic values: some joints only decompose at special ones
-            try:
-                for v in GENERIC_VALUES:
-                    decompose(chain, {name: v})
-                names.append(name)
-            except InvalidInputError:
-                pass
-        if names:
-            return f"with one joint fixed (fixed={{name: value}}), one of: {', '.join(names)}"
+    names = fixable_joints(chain) if chain.n == 7 else []
+    if names:
+        return f"with one joint fixed (fixed={{name: value}}), one of: {', '.join(names)}"
     return "no (use an iterative method)"

@@ -117,7 +117,8 @@ def _checked_pose(entries: list) -> np.ndarray:
 def _not_a_rotation(i: int, gap: float, R) -> InvalidInputError:
     """The error for target i whose rotation block R (3, 3) is not a rotation (gap: max |R Rᵀ − I|)."""
     return InvalidInputError(f"target: rotation block of target {i} is not a rotation (orthonormal, det +1): "
-                             f"max |R Rᵀ − I| = {gap:.3g}, det = {np.linalg.det(R):.6g}")
+                             f"max |R Rᵀ − I| = {gap:.3g}, det = {np.linalg.det(R):.6g} (at most {RIGID_TOLERANCE:g} "
+                             "is accepted: give the entries to 6 decimals or more, e.g. from `urdfkin fk --json`)")
 
 
 def _not_rigid_last_row(i: int) -> InvalidInputError:
