@@ -232,7 +232,7 @@ def _detect(chain, solved, held, names) -> Decomposition:
     if miss > EXACT_GEOMETRY:
         words += f"; the axes meet only to {miss:.2g} (relative): branches refined by Newton steps"
     if held:
-        words += "; " + ", ".join(f"{names[i]} fixed at {v:g}" for i, v in held)
+        words += "; " + ", ".join(f"{names[i]} fixed at {v:g} rad" for i, v in held)  # revolute joints only
     return Decomposition(
         family=family, position=position, reverse=reverse,
         axes=np.array([line.direction for line in lines]), points=np.array([line.point for line in lines]),
