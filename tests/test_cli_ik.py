@@ -148,3 +148,17 @@ def test_analytic_errors_name_the_joint_and_what_works():
         ik.AnalyticIK(ur5).solutions(ur5.fk(np.zeros(6)), q0=[0.0, 0.0])
     with pytest.raises(InvalidInputError, match="6 decimals or more"):
         ik.solve(ur5, np.round(ur5.fk(np.full(6, 0.3)), 4), method="analytic")
+
+
+def test_a_printed_pose_pastes_back_as_a_target(capsys):
+    """`urdfkin fk` prints the pose to 6 decimals: its 16 numbers, given to `urdfkin ik --pose`, pass the
+    target check and are solved (at 4 decimals the rotation failed it by 5e-5)."""
+    from urdfkin.cli import main
+
+    q = ["0.1", "0.2", "0.3", "0.4", "0.5", "0.6"]
+    assert main(["fk", "ur5", "--tip", "tool0", *q]) == 0
+    numbers = capsys.readouterr().out.split("\n", 1)[1].split()
+    assert len(numbers) == 16
+    assert main(["ik", "ur5", "--tip", "tool0", "--pose", *numbers, "--method", "analytic", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["success"] and np.max(np.abs(np.array(out["q"]) - np.array(q, dtype=float))) < 1e-4

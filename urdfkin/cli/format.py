@@ -62,14 +62,19 @@ def chain_info(chain, family: str | None = None, analytic: str | None = None) ->
     }
 
 
-def _fmt(x: float, width: int = 9) -> str:
+def _fmt(x: float, width: int = 9, decimals: int = 4) -> str:
     if not np.isfinite(x):
         return f"{'-' if x < 0 else ''}inf".rjust(width)
-    return f"{round(float(x), 4) + 0.0:{width}.4f}"  # + 0.0 turns −0.0 into 0.0
+    return f"{round(float(x), decimals) + 0.0:{width}.{decimals}f}"  # + 0.0 turns −0.0 into 0.0
 
 
-def _matrix(M) -> str:
-    return "\n".join("  " + " ".join(_fmt(v) for v in row) for row in np.asarray(M))
+def _matrix(M, decimals: int = 4) -> str:
+    return "\n".join("  " + " ".join(_fmt(v, decimals + 5, decimals) for v in row) for row in np.asarray(M))
+
+
+POSE_DECIMALS = 6
+"""Poses print to 6 decimals: pasted back as ``urdfkin ik --pose`` their rotation passes the target check
+(urdfkin.ik.targets.RIGID_TOLERANCE = 1e-5; at 4 decimals it often does not)."""
 
 
 def info_text(chain, family: str | None = None, analytic: str | None = None) -> str:
@@ -92,9 +97,9 @@ def info_text(chain, family: str | None = None, analytic: str | None = None) -> 
             f"{name:<24} " + " ".join(_fmt(c, 7) for c in s[:3]) + " " + " ".join(_fmt(c) for c in s[3:])
             + f"   {point:<24} {pitch}"
         )
-    lines += ["", f"home pose T_{chain.base}_{chain.tip} with every joint value zero (θ = 0), translation in m:", _matrix(chain.home)]
+    lines += ["", f"home pose T_{chain.base}_{chain.tip} with every joint value zero (θ = 0), translation in m:", _matrix(chain.home, POSE_DECIMALS)]
     if np.any(chain.coupling.offset != 0):  # mimic offsets: q = 0 is not θ = 0
-        lines += ["", "pose at q = 0 (mimic offsets applied):", _matrix(chain.fk(np.zeros(chain.n)))]
+        lines += ["", "pose at q = 0 (mimic offsets applied):", _matrix(chain.fk(np.zeros(chain.n)), POSE_DECIMALS)]
     return "\n".join(lines)
 
 
@@ -109,7 +114,7 @@ def planar_pose(chain, q):
 
 def fk_text(T, planar, deg: bool) -> str:
     """The tip pose (translation in m) and, for planar chains, (x, y, θ) with θ's unit (rad, or deg with deg)."""
-    text = "tip pose (translation in m):\n" + _matrix(T)
+    text = "tip pose (translation in m):\n" + _matrix(T, POSE_DECIMALS)
     if planar is not None:
         theta = f"{number(np.degrees(planar[2]))} deg" if deg else f"{number(planar[2])} rad"
         text += f"\nplanar (x, y, θ): ({number(planar[0])} m, {number(planar[1])} m, θ = {theta})"
