@@ -366,3 +366,24 @@ def test_tutorial_arms_load_from_the_repository_root():
     run = subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr[-2000:]
     assert run.stdout.strip() == "4"
+
+
+def test_an_example_robot_data_alias_warns_which_file_it_loads():
+    """example-robot-data 5.0.0 maps "ur3" to the UR5 loader: resolving it warns and names the real UR3
+    models; "ur5" itself and "ur3_limited" resolve without a warning. The reference is example-robot-data's
+    own table (the loader class), not urdfkin's."""
+    import warnings
+
+    from example_robot_data import robots_loader
+
+    from urdfkin.errors import UrdfkinWarning
+    from urdfkin.model.robots import resolve_robot
+
+    assert robots_loader.ROBOTS["ur3"] is robots_loader.ROBOTS["ur5"]  # the alias this test is about
+    with pytest.warns(UrdfkinWarning, match=r"ur3: example-robot-data loads it with the ur5 loader.*ur3_limited"):
+        source = resolve_robot("ur3")
+    assert source.urdf_path == resolve_robot("ur5").urdf_path
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        resolve_robot("ur5")
+        resolve_robot("ur3_limited")

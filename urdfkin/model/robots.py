@@ -20,11 +20,12 @@ from __future__ import annotations
 
 import functools
 import os
+import warnings
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
-from urdfkin.errors import InvalidInputError, UnknownRobotError, UrdfReadError
+from urdfkin.errors import InvalidInputError, UnknownRobotError, UrdfkinWarning, UrdfReadError
 
 TUTORIAL_ARMS: tuple[str, ...] = ("planar_2r", "planar_3r", "planar_redundant", "pincher", "scara")
 """The tutorial's arms shipped with urdfkin (files ``urdf/<name>.urdf``, package ``urdfkin.arms``)."""
@@ -147,6 +148,13 @@ def resolve_robot(robot: str | os.PathLike, *, package_dirs=(), xacro_args=None)
             return RobotSource(robot, urdf, (urdf.parent,), KIND_TUTORIAL, free_flyer=False)
         table = _example_robot_table()[0]
         if robot in table:
+            owner = _example_robot_aliases().get(robot)
+            if owner is not None:
+                others = [n for n in sorted(table) if n.startswith(robot + "_")]
+                warnings.warn(UrdfkinWarning(
+                    f"{robot}: example-robot-data loads it with the {owner} loader, the same file "
+                    f"({table[robot].urdf_path.name})" + (f"; {', '.join(others)} load files of their own" if others
+                                                          else "")), stacklevel=2)
             return table[robot]
     if path.is_file():
         return _file_source(path)
@@ -208,6 +216,20 @@ def ros_package_path(env=None) -> list[Path]:
 def _file_source(path: Path) -> RobotSource:
     urdf = path.resolve()
     return RobotSource(urdf.stem, urdf, (urdf.parent, urdf.parent.parent), KIND_FILE, free_flyer=False)
+
+
+@functools.lru_cache(maxsize=1)
+def _example_robot_aliases() -> dict[str, str]:
+    """Names of example_robot_data ROBOTS whose loader class is another name's (the name its class is
+    called after, UR5Loader → "ur5"): alias → that name. In example-robot-data 5.0.0 only "ur3" → "ur5"."""
+    from example_robot_data import robots_loader
+
+    out = {}
+    for name, loader in robots_loader.ROBOTS.items():
+        owner = loader.__name__.lower().removesuffix("loader")
+        if owner != name and robots_loader.ROBOTS.get(owner) is loader:
+            out[name] = owner
+    return out
 
 
 @functools.lru_cache(maxsize=1)
