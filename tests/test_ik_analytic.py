@@ -174,6 +174,28 @@ def test_wrist_singular_target_gives_a_representative_set(name, free_joint):
         assert np.any(np.abs(wrapped(r.solutions[:, free_joint] - value)) < 1e-12)  # the representative
 
 
+@pytest.mark.parametrize("name", ["ur3", "ur5", "ur10"])
+def test_wrist_singular_and_nearly_singular_ur_targets_are_solved(name):
+    """θ5 at 0 or π (or within 1e-7 of 0): θ6 is free or ill-conditioned, and axis 6 is offset from axis
+    4, so θ6 moves o4; it must be picked where the elbow reaches o4. Before, 2-4 % of these reachable
+    targets were "out of reach" (q0's θ6 put o4 beyond the elbow). Every target gets a solution, every
+    solution reaches it by FK, on both backends and on one target."""
+    chain = arm(name)
+    rng = np.random.default_rng(11)
+    Q = chain.sample(300, rng)
+    Q[:, 4] = rng.choice([0.0, np.pi, 1e-12, 1e-9, -1e-7], 300)
+    T = chain.fk_reference(Q)
+    for backend in ("numpy", "compiled"):
+        r = ik.solve(chain, T, method="analytic", backend=backend)
+        assert np.all(r.n_solutions >= 1), (backend, int(np.sum(r.n_solutions == 0)))
+        valid = np.isfinite(r.solutions[..., 0])
+        pe, re = pose_errors(chain, r.solutions[valid], T[np.nonzero(valid)[0]])
+        assert pe.max() <= 1e-6 and re.max() <= 1e-6  # the solve's default tolerances
+    for i in range(0, 300, 30):
+        one = ik.solve(chain, T[i], method="analytic")
+        assert one.n_solutions >= 1 and np.allclose(one.solutions, r.solutions[i, : r.n_solutions[i]], atol=1e-9)
+
+
 def test_unreachable_target_least_squares_answer():
     chain = arm("ur5")
     T = chain.fk(np.array([0.3, -1.1, 1.2, -0.7, 1.3, 0.4]))

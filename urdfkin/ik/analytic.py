@@ -40,6 +40,11 @@ import numpy as np
 from urdfkin.ik.subproblems import _scale, rotate, sp1, sp2, sp3, sp4, wrap
 from urdfkin.lie import so3
 
+NEAR_WRIST = 1e-6
+"""Three-parallel arms: a branch with |sin θ5| at most this is (nearly) wrist-singular. θ6 is free or
+ill-conditioned there (SP4 returns θ5 within ~1e-6 of 0 as its tangent root 0), so it is chosen where
+the elbow reaches o4 (:func:`wrist_free_theta6`)."""
+
 ON_AXIS = 1e-6
 """Pincher: the SP4 of θ1 is taken as free (p_d on axis 1, θ1 from the rotation) when its r is at most
 ON_AXIS × its scale (the same test as SP4's FREE_TOLERANCE, looser). Beyond it θ1 from the position
@@ -166,6 +171,11 @@ def three_parallel(dec, G, q_free):
     t5, f5 = _roots(sp4(k, w6, w5, d5), q_free[:, None, 4])  # (N, 2, 2)
     a = _apply(np.swapaxes(R, -1, -2)[:, None], _apply(R1, k))[:, :, None, :]  # R_Gᵀ R1 k
     t6, f6 = _one(sp1(a, rotate(w5, -t5, k), w6), q_free[:, None, None, 5])
+    near = (f6 | (np.abs(np.sin(t5)) <= NEAR_WRIST)) & np.isfinite(t6)
+    if np.any(near):  # wrist singular: θ6 is free, but not every θ6 leaves o4 within the elbow's reach
+        t6 = np.array(t6)
+        for b in zip(*np.nonzero(near)):
+            t6[b] = wrist_free_theta6(dec.axes, dec.points, R[b[0]], t[b[0]], t1[b[:2]], t5[b], t6[b])
     R1T_R = np.swapaxes(R1, -1, -2) @ R[:, None]  # (N, 2, 3, 3)
     R65T = np.swapaxes(_rot(w5, t5) @ _rot(w6, t6), -1, -2)  # (R5 R6)ᵀ, (N, 2, 2, 3, 3)
     v = np.cross(k, w5 if abs(_dot(k, w5)) < 0.9 else w6)
@@ -183,6 +193,40 @@ def three_parallel(dec, G, q_free):
     Q = np.stack([_expand(t1, shape), t2, t3, t4, _expand(t5, shape), _expand(t6, shape)], axis=-1)
     free = _expand(f1, shape) | _expand(f5, shape) | _expand(f6, shape) | f23
     return wrap(Q.reshape(len(G), 8, 6)), free.reshape(len(G), 8)
+
+
+def wrist_free_theta6(axes, points, R, t, t1, t5, t6):
+    """θ6 [rad] of a three-parallel arm when it is free (θ5 = 0: axis 6 along axis 4): ``t6`` (q0's) if
+    o4 then lies within the elbow's reach, else the θ6 nearest t6 that puts o4 in the middle of it (SP3;
+    the least-squares answer where no θ6 does). Axis 6 is offset from axis 4, so θ6 moves o4 on a circle
+    around axis 6: the representative of a singular target must pick θ6 where the 2R arm reaches o4.
+    R (3, 3), t (3,): the target G; t1, t5 [rad] the branch's θ1, θ5."""
+    (w1, w2, w3, w4, w5, w6), (o1, o2, o3, o4, o5, o6) = axes, points
+
+    def moved(p):  # R1ᵀ R_G p
+        return rotate(w1, -t1, R @ p)
+
+    y5 = o5 + rotate(w5, -t5, o4 - o5)
+    c = moved(o6) + o1 + rotate(w1, -t1, t - o1)  # y(θ6) = c + R(A w6, −θ6) A (y5 − o6), A = R1ᵀ R_G
+    lo, hi = elbow_reach(w2, o2, o3, o4)
+    d = c + moved(rotate(w6, -t6, y5 - o6)) - o2
+    h = _dot(d, w2)
+    rho = np.linalg.norm(d - h * w2)
+    if lo <= rho <= hi:
+        return t6
+    s = sp3(moved(y5 - o6), o2 - c, -moved(w6), np.hypot(0.5 * (lo + hi), h))
+    roots = s.theta[np.isfinite(s.theta)]
+    return float(roots[np.argmax(np.cos(roots - t6))])
+
+
+def elbow_reach(k, oa, ob, x):
+    """(lo, hi): the distances from axis a (through oa, direction k) in its plane at which the planar 2R
+    of axes a, b (ob, parallel) puts the point x (its position at θ = 0)."""
+    def across(v):
+        return np.linalg.norm(v - k * _dot(v, k))
+
+    la, lb = across(ob - oa), across(x - ob)
+    return abs(la - lb), la + lb
 
 
 def pincher(dec, G, q_free):

@@ -205,7 +205,7 @@ def _kernel_args(chain, dec):
         fixed_value = np.array([v for _, v in dec.fixed], dtype=float)
         dec.cache["args"] = (
             kb.FAMILY_CODES[dec.family], kb.CASE_CODES.get(dec.position, 0), bool(dec.reverse),
-            kb.pack(dec, FREE_TOLERANCE, TANGENT_TOLERANCE, analytic.ON_AXIS), se3.inverse(dec.home),
+            kb.pack(dec, FREE_TOLERANCE, TANGENT_TOLERANCE, analytic.ON_AXIS, analytic.NEAR_WRIST), se3.inverse(dec.home),
             np.ascontiguousarray(dec.solved, dtype=np.int64), fixed_index, fixed_value,
             np.array(chain.lower, dtype=float), np.array(chain.upper, dtype=float),
         )  # the limits copied: writable like the one-target kernel's (a read-only array compiles the kernels again)

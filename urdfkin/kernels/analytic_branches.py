@@ -33,14 +33,16 @@ NAN = math.nan
 TINY = 2.2250738585072014e-308
 
 
-def pack(dec, free_tolerance: float, tangent_tolerance: float, on_axis_tolerance: float) -> np.ndarray:
+def pack(dec, free_tolerance: float, tangent_tolerance: float, on_axis: float, near_wrist: float) -> np.ndarray:
     """The decomposition's arrays as the kernels' ``geo`` (k + 2, 2, 3) float array: axes and points,
-    centre and meet, then the three tolerances (urdfkin.ik.subproblems, urdfkin.ik.analytic.ON_AXIS)."""
+    centre and meet, then the tolerances (urdfkin.ik.subproblems; urdfkin.ik.analytic.ON_AXIS and
+    NEAR_WRIST) in row k + 1."""
     k = len(dec.axes)
     geo = np.zeros((k + 2, 2, 3))
     geo[:k, 0], geo[:k, 1] = dec.axes, dec.points
     geo[k, 0], geo[k, 1] = dec.centre, dec.meet
-    geo[k + 1, 0] = free_tolerance, tangent_tolerance, on_axis_tolerance
+    geo[k + 1, 0] = free_tolerance, tangent_tolerance, on_axis
+    geo[k + 1, 1, 0] = near_wrist
     return geo
 
 
@@ -447,6 +449,7 @@ def _three_parallel(geo, G, qf, th, fr, fr0, ft, tt):
     c = _ax(geo, 6)  # the 5 ∩ 6 point
     t = (G[0, 3], G[1, 3], G[2, 3])
     pc = _add(_mat(G, c), t)
+    near_wrist = geo[7, 1, 0]  # pack(): the fourth tolerance (row k + 1, k = 6)
     a0, a1, f1 = _sp4(_sub(pc, o1), k, w1, _dot(k, _sub(c, o1)), ft, tt)
     if f1:
         a0, a1 = _angle(qf[0]), NO_ANGLE
@@ -473,6 +476,8 @@ def _three_parallel(geo, G, qf, th, fr, fr0, ft, tt):
             t6, f6 = _sp1(a, _rot(w5, m5, k), w6, ft)
             if f6:
                 t6 = _angle(qf[5])
+            if f6 or abs(t5[2]) <= near_wrist:  # θ6 free or ill-conditioned: where the elbow reaches o4
+                t6 = _wrist_free_theta6(geo, G, t, t1, m5, t6, ft, tt)
             m6 = _neg(t6)
             total, _ = _sp1(vv, _rot(w1, _neg(t1), _mat(G, _rot(w6, m6, _rot(w5, m5, vv)))), k, ft)
             y = _add(o5, _rot(w5, m5, _sub(o4, o5)))
@@ -489,6 +494,31 @@ def _three_parallel(geo, G, qf, th, fr, fr0, ft, tt):
                      f1 or f5 or f6 or (fe0 if e == 0 else fe1))
     _resolve(th)
     _fourth_from_total(th, s3, s4)
+
+
+@njit(cache=True)
+def _wrist_free_theta6(geo, G, t, t1, m5, t6, ft, tt):
+    """urdfkin.ik.analytic.wrist_free_theta6 (an angle): θ6 = t6 if o4 then lies within the elbow's
+    reach, else the SP3 root nearest t6 that puts o4 mid-reach (t the target's translation, t1 the
+    branch's θ1, m5 its −θ5)."""
+    w1, w2, w5, w6 = _ax(geo, 0), _ax(geo, 1), _ax(geo, 4), _ax(geo, 5)
+    o1, o2, o3, o4, o5, o6 = _pt(geo, 0), _pt(geo, 1), _pt(geo, 2), _pt(geo, 3), _pt(geo, 4), _pt(geo, 5)
+    m1 = _neg(t1)
+    y5 = _add(o5, _rot(w5, m5, _sub(o4, o5)))
+    c = _add(_add(_rot(w1, m1, _mat(G, o6)), o1), _rot(w1, m1, _sub(t, o1)))
+    d = _sub(_add(c, _rot(w1, m1, _mat(G, _rot(w6, _neg(t6), _sub(y5, o6))))), o2)
+    h = _dot(d, w2)
+    rho = _norm(_sub(d, _mul(w2, h)))
+    va, vb = _sub(o3, o2), _sub(o4, o3)
+    la, lb = _norm(_sub(va, _mul(w2, _dot(va, w2)))), _norm(_sub(vb, _mul(w2, _dot(vb, w2))))
+    if abs(la - lb) <= rho <= la + lb:
+        return t6
+    mid = 0.5 * (abs(la - lb) + la + lb)
+    r0, r1, _ = _sp3(_rot(w1, m1, _mat(G, _sub(y5, o6))), _sub(o2, c), _mul(_rot(w1, m1, _mat(G, w6)), -1.0),
+                     math.sqrt(mid * mid + h * h), ft, tt)
+    if r1[0] == r1[0] and r1[1] * t6[1] + r1[2] * t6[2] > r0[1] * t6[1] + r0[2] * t6[2]:
+        return r1
+    return r0
 
 
 @njit(cache=True)
