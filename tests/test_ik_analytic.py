@@ -196,6 +196,24 @@ def test_wrist_singular_and_nearly_singular_ur_targets_are_solved(name):
         assert one.n_solutions >= 1 and np.allclose(one.solutions, r.solutions[i, : r.n_solutions[i]], atol=1e-9)
 
 
+@pytest.mark.parametrize("name", ["pincher", "panda"])
+def test_a_target_made_at_the_joint_limits_is_solved_within_them(name):
+    """A configuration with every joint at its lower (or upper) limit: its solution comes back ~1e-16 past
+    the limit by rounding and was flagged outside ("none within the joint limits", success False); within
+    constants.LIMIT_SLACK it is put on the limit. Both backends. (Limits spanning 2π, as the UR arms',
+    never showed it: the 2π shift brings such a value back inside.)"""
+    chain = urdfkin.load("pincher") if name == "pincher" else urdfkin.load("panda", tip="panda_hand")
+    for q in (chain.lower, chain.upper):
+        fixed = {"panda_joint7": float(q[6])} if name == "panda" else None
+        T = chain.fk(q)
+        for backend in ("numpy", "compiled"):
+            r = ik.solve(chain, T, method="analytic", fixed=fixed, backend=backend)
+            assert r.success and r.within_limits, (backend, r.message)
+            at = np.flatnonzero(np.max(np.abs(wrapped(r.solutions - q)), axis=1) <= 1e-9)  # ur3: ±π alike
+            assert at.size == 1 and r.solutions_within_limits[at[0]]
+            assert chain.within_limits(r.solutions[at[0]])  # on the limits, not past them
+
+
 def test_unreachable_target_least_squares_answer():
     chain = arm("ur5")
     T = chain.fk(np.array([0.3, -1.1, 1.2, -0.7, 1.3, 0.4]))

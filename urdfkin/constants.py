@@ -55,3 +55,9 @@ AUTO_COMPILE_BATCH = 2000
 and a smaller one with numpy: numpy finishes 2,000 7-joint poses in about a millisecond, less than
 importing numba and loading its cache costs a new process (~0.3-0.7 s). The choice depends on the
 call's own size only (see ``Chain.backend_for``), never on what ran before."""
+
+# ---------------------------------------------------------------- closed-form and analytic IK
+LIMIT_SLACK = 1e-9
+"""rad: a closed-form or analytic solution at most this far outside a joint limit (after its 2π shifts)
+is put on the limit. A target made at a limit (a robot parked there) comes back ~1e-16 past it by
+rounding and was "outside the joint limits"; moving it by ≤ 1e-9 rad moves the tip by ≤ 1e-9 × reach."""

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from urdfkin.constants import LIMIT_SLACK
 from urdfkin.errors import InvalidInputError
 from urdfkin.lie.screws import axis_point
 from urdfkin.ik.iterative import wrap_angle
@@ -154,7 +155,8 @@ def planar_solutions(arm: PlanarArm, x, y, theta=None, tol: float = 0.0, q1=None
 
 
 def into_limits(chain, q, q0):
-    """Shift each angle by multiples of 2π to lie within the limits, nearest q0 among the choices."""
+    """Shift each angle by multiples of 2π to lie within the limits, nearest q0 among the choices; one
+    still outside by at most constants.LIMIT_SLACK is put on the limit."""
     k = np.round((q0 - q) / (2 * np.pi))
     best = q + 2 * np.pi * k
     for shift in (0.0, -1.0, 1.0, -2.0, 2.0):
@@ -162,7 +164,8 @@ def into_limits(chain, q, q0):
         inside = (cand >= chain.lower) & (cand <= chain.upper)
         best_inside = (best >= chain.lower) & (best <= chain.upper)
         best = np.where(inside & ~best_inside, cand, best)
-    return best
+    best = np.where((best < chain.lower) & (best >= chain.lower - LIMIT_SLACK), chain.lower, best)
+    return np.where((best > chain.upper) & (best <= chain.upper + LIMIT_SLACK), chain.upper, best)
 
 
 def solve_chain(chain, kind: str, T_d, Q0, position_tolerance: float, rotation_tolerance: float) -> dict:

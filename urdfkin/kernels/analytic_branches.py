@@ -22,6 +22,7 @@ import math
 
 import numpy as np
 
+from urdfkin.constants import LIMIT_SLACK
 from urdfkin.kernels.arctan import DEFERRED, resolve_deferred
 from urdfkin.kernels.jit import njit
 
@@ -637,6 +638,10 @@ def _branches_one(family, case, reverse, geo, Minv, solved, fixed_index, fixed_v
                         if cand >= lower[c] and cand <= upper[c]:
                             best = cand
                             break
+                if best < lower[c] and best >= lower[c] - LIMIT_SLACK:  # on the limit (constants.LIMIT_SLACK)
+                    best = lower[c]
+                elif best > upper[c] and best <= upper[c] + LIMIT_SLACK:
+                    best = upper[c]
                 v = best
             Q[row + r, c] = v if valid else NAN
         for f in range(fixed_index.shape[0]):
