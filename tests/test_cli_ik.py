@@ -133,6 +133,9 @@ def test_fixed_option_repeats_and_stands_anywhere(capsys):
     assert "no known decomposition for panda (5R" in err and "Traceback" not in err  # both held: a 5R arm
     assert main(["ik", "panda", *base, "--fixed", "panda_joint7=0.5", "--fixed", "panda_joint7=0.4"]) != 0
     assert "joint 'panda_joint7' given twice" in capsys.readouterr().err
+    no_method = [a for a in base if a not in ("--method", "analytic")]
+    assert main(["ik", "panda", *no_method, "--fixed", "panda_joint7=0.5"]) == 0  # --fixed implies analytic
+    assert json.loads(capsys.readouterr().out)["method"] == "analytic"
 
 
 def test_analytic_errors_name_the_joint_and_what_works():
@@ -162,3 +165,20 @@ def test_a_printed_pose_pastes_back_as_a_target(capsys):
     assert main(["ik", "ur5", "--tip", "tool0", "--pose", *numbers, "--method", "analytic", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["success"] and np.max(np.abs(np.array(out["q"]) - np.array(q, dtype=float))) < 1e-4
+
+
+def test_exponent_negatives_after_options_and_the_q0_limits_note_in_degrees(capsys):
+    """`--planar 5 -1e-3 0` and `--q0 -1e-3 ...` (numbers as numpy prints them) are values, not options
+    (argparse's own pattern stopped at them: "expected 3 arguments"); with --deg the limits note on --q0
+    compares degrees converted to radians (-63° was "outside [-3.14159, 3.14159] rad")."""
+    from urdfkin.cli import main
+
+    assert main(["ik", "planar_3r", "--planar", "5", "-1e-3", "0", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["success"]
+    assert main(["ik", "ur5", "--tip", "tool0", "--position", "0.3", "-2e-1", "0.4", "--q0", "-1e-3", "0", "0", "0",
+                 "0", "0", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["success"]
+    assert main(["ik", "planar_3r", "--planar", "5", "5", "0", "--deg", "--q0", "-63", "74", "-100"]) == 0
+    assert "outside the joint limits" not in capsys.readouterr().err
+    assert main(["ik", "planar_3r", "--planar", "5", "5", "0", "--deg", "--q0", "-263", "74", "-100"]) == 0
+    assert "joint1 = -4.59022 not in" in capsys.readouterr().err  # -263° in rad: outside ±π

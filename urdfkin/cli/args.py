@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 
 import numpy as np
@@ -25,7 +26,16 @@ class UsageError(Exception):
     """A command line that argparse (or a handler) rejects."""
 
 
+# argparse takes "-1e-3" for an option (its own pattern knows only -1 and -0.5), so "--pose ... -1e-3 ..."
+# ended the option's values early; numbers as numpy prints them (-1.2e-16) must pass as values.
+NEGATIVE_NUMBER = re.compile(r"^-(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$")
+
+
 class Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER  # argparse's own attribute (3.8-3.13)
+
     def error(self, message):  # one line, no usage dump: the error contract of the CLI
         raise UsageError(message)
 

@@ -98,8 +98,8 @@ def cli_solve(chain, *, pose=None, position=None, planar=None, q0=None, method: 
     Exactly one of ``pose`` (16 numbers, row-major T_base_tip), ``position`` (x y z, meters) or ``planar``
     (x y θ). With ``degrees`` the planar θ and the revolute entries of q0 are in degrees. The payload
     is in SI units whatever ``degrees`` says (q and solutions in rad / m per joint, errors in m and rad;
-    :func:`format_text` shows degrees). ``method`` None means "closed_form" where one
-    exists (planar 2R / 3R arms), else "lm". ``seed`` seeds the restarts; ``backend`` as in solve
+    :func:`format_text` shows degrees). ``method`` None means "analytic" with ``fixed``,
+    else "closed_form" where one exists (planar 2R / 3R arms), else "lm". ``seed`` seeds the restarts; ``backend`` as in solve
     (default numpy: see CLI_BACKEND); ``fixed`` {name: radians} for method "analytic". Payload keys:
     success, q, solutions (every solution with ``all_solutions``, else None), n_solutions and
     solutions_within_limits (closed_form, analytic), position_error, rotation_error, iterations, method,
@@ -118,8 +118,8 @@ def cli_solve(chain, *, pose=None, position=None, planar=None, q0=None, method: 
     q0_rad = None if q0 is None else _numbers(q0, chain.n, "--q0")
     if q0_rad is not None and degrees:
         q0_rad = chain.from_degrees(q0_rad)
-    if method is None:
-        method = "closed_form" if _has_closed_form(chain, kind) else "lm"
+    if method is None:  # --fixed holds joints for the analytic solver only: it implies that method
+        method = "analytic" if fixed else ("closed_form" if _has_closed_form(chain, kind) else "lm")
     extra = {} if method == "closed_form" else {"seed": seed, "backend": backend}
     if fixed is not None:
         extra["fixed"] = fixed
@@ -175,7 +175,8 @@ def cmd_ik(args) -> int:
     planar = finite_numbers(args.planar, "--planar") if args.planar is not None else None
     q0 = None
     if args.q0 is not None:
-        q0 = joint_values(chain, args.q0, False, what="--q0")  # cli_solve converts degrees itself
+        joint_values(chain, args.q0, args.deg, what="--q0")  # checked, and its limits note, in rad / m
+        q0 = finite_numbers(args.q0, "--q0")  # as given: cli_solve converts degrees itself
     fixed = parse_fixed(args.fixed, args.deg)
     code, payload = cli_solve(chain, pose=pose, position=position, planar=planar, q0=q0, method=args.method,
                               all_solutions=args.all, degrees=args.deg, seed=args.seed, fixed=fixed)
