@@ -38,7 +38,8 @@ def register(sub) -> None:
                         help="planar arms: tool x, y (m) and angle θ (rad; degrees with --deg)")
     p.add_argument("--q0", nargs="+", help="initial guess, one value per joint variable (rad or m; degrees with --deg)")
     p.add_argument("--method", default=None, choices=METHODS, metavar="METHOD",
-                   help=f"solver: {', '.join(METHODS)} (default: closed_form where one exists, else lm)")
+                   help=f"solver: {', '.join(METHODS)} (default: analytic with --fixed, else closed_form where "
+                        "one exists, else lm)")
     p.add_argument("--all", action="store_true", help="list every solution (closed_form, analytic)")
     p.add_argument("--fixed", action="append", metavar="NAME=VALUE", default=None,
                    help="analytic: hold a joint at a value (a 7R arm with one joint fixed), radians (degrees with "
