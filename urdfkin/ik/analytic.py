@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from urdfkin.ik.subproblems import _scale, rotate, sp1, sp2, sp3, sp4, wrap
+from urdfkin.ik.subproblems import rotate, sp1, sp2, sp3, sp4, wrap
 from urdfkin.lie import so3
 
 NEAR_WRIST = 1e-6
@@ -46,8 +46,8 @@ ill-conditioned there (SP4 returns θ5 within ~1e-6 of 0 as its tangent root 0),
 the elbow reaches o4 (:func:`wrist_free_theta6`)."""
 
 ON_AXIS = 1e-6
-"""Pincher: the SP4 of θ1 is taken as free (p_d on axis 1, θ1 from the rotation) when its r is at most
-ON_AXIS × its scale (the same test as SP4's FREE_TOLERANCE, looser). Beyond it θ1 from the position
+"""Pincher: the SP4 of θ1 is taken as free (p_d on axis 1, θ1 from the rotation) to this relative
+tolerance (its ``free_tol``: the same test as FREE_TOLERANCE, looser). Beyond it θ1 from the position
 errs by ~1e-16 / ON_AXIS rad; within it, for a target whose rotation is not R1 R(k, ·) (no exact
 solution), using the rotation moves the least-squares answer's position by at most ~2 ON_AXIS × scale."""
 
@@ -236,11 +236,9 @@ def pincher(dec, G, q_free):
     k, pt = w2, dec.centre
     R, t = G[:, :3, :3], G[:, :3, 3]
     pd = _apply(R, pt) + t
-    h, d = pd - o1, _dot(k, pt - o1)
-    t1, _ = _roots(sp4(h, k, w1, d), q_free[:, 0])  # (N, 2)
-    near = _on_axis(h, k, w1, d)  # θ1 from the rotation: R_G k = R1 k (module docstring)
-    by_rotation = sp1(k, _apply(R, k), w1).theta
-    t1 = np.where(near[:, None], np.stack([by_rotation, np.full(len(G), np.nan)], axis=-1), t1)
+    s = sp4(pd - o1, k, w1, _dot(k, pt - o1), free_tol=ON_AXIS)  # free: p_d on (or near) axis 1
+    by_rotation = sp1(k, _apply(R, k), w1).theta  # θ1 from the rotation there: R_G k = R1 k (module docstring)
+    t1 = np.where(s.free[:, None], np.stack([by_rotation, np.full(len(G), np.nan)], axis=-1), s.theta)  # (N, 2)
     R1T_R = np.swapaxes(_rot(w1, t1), -1, -2) @ R[:, None]
     v = np.cross(k, w1)
     v /= np.linalg.norm(v)
@@ -251,15 +249,7 @@ def pincher(dec, G, q_free):
     s3, s4 = _dot(w3, k), _dot(w4, k)
     t4 = s4 * (total[..., None] - t2 - s3 * t3)
     Q = np.stack([np.broadcast_to(t1[..., None], t2.shape), t2, t3, t4], axis=-1)
-    return wrap(Q.reshape(len(G), 4, 4)), np.broadcast_to(f23, t2.shape).reshape(len(G), 4).copy()
-
-
-def _on_axis(h, k, w, d):
-    """(N,) whether SP4 hᵀ R(w, θ) k = d is free of θ to ON_AXIS (h (N, 3), k and w (3,), d a float):
-    r = ‖(hᵀ(w × k), hᵀ(k − w wᵀk))‖ at most ON_AXIS × max(‖h‖ ‖k‖, |d|)."""
-    wk = _dot(w, k)
-    r = np.hypot(_dot(h, np.cross(w, k)), _dot(h, k) - _dot(h, w) * wk)
-    return r <= ON_AXIS * _scale(np.linalg.norm(h, axis=-1) * np.linalg.norm(k), abs(d))
+    return wrap(Q.reshape(len(G), 4, 4)), f23.reshape(len(G), 4)
 
 
 SOLVERS = {"spherical_wrist": spherical_wrist, "three_parallel": three_parallel, "pincher": pincher}

@@ -111,7 +111,7 @@ def sp1(p1, p2, k, tol: float = EXACT_TOLERANCE) -> Subproblem1:
     return Subproblem1(theta, residual <= tol * scale, free)
 
 
-def sp4(h, p, k, d, tol: float = EXACT_TOLERANCE) -> Subproblem:
+def sp4(h, p, k, d, tol: float = EXACT_TOLERANCE, free_tol: float = FREE_TOLERANCE) -> Subproblem:
     """SP4: θ with hᵀ R(k, θ) p = d (IK-Geo subproblem 4: rotate p onto the plane hᵀx = d).
 
     Args: h (..., 3) the plane's normal (any length), p (..., 3) the point, k (..., 3) unit axis, d (...).
@@ -119,7 +119,7 @@ def sp4(h, p, k, d, tol: float = EXACT_TOLERANCE) -> Subproblem:
     r = ‖(x_s, x_c)‖, φ = atan2(x_s, x_c) and b = d − (hᵀk)(kᵀp) the equation is r cos(θ − φ) = b, so
     θ = φ ± acos(b / r): two solutions for |b| < r, one at |b| = r (tangent), none beyond; then the
     least-squares answer (minimising |hᵀR p − d|) is θ = φ (b > 0) or φ + π. ``free``: r = 0 (p on the
-    axis, or h parallel to k): θ = 0, exact when b = 0.
+    axis, or h parallel to k), to ``free_tol`` relative: θ = 0, exact when b = 0.
     """
     h, p, k = (np.asarray(x, dtype=float) for x in (h, p, k))
     d = np.asarray(d, dtype=float)
@@ -130,7 +130,7 @@ def sp4(h, p, k, d, tol: float = EXACT_TOLERANCE) -> Subproblem:
     b = d - hk * kp
     r = np.hypot(x_s, x_c)
     scale = _scale(_norm(h) * _norm(p), np.abs(d))
-    free = r <= FREE_TOLERANCE * scale
+    free = r <= free_tol * scale
     ratio = np.clip(b / np.where(free, 1.0, r), -1.0, 1.0)
     phi = np.arctan2(x_s, x_c)
     half = np.arccos(ratio)
